@@ -1,0 +1,3 @@
+//! Subcommands of the `miga` binary.
+
+pub mod render;

@@ -1,0 +1,9 @@
+//! miga grows the crumb of bread, cake and sponge as a 3D voxel field and renders it with
+//! emission–absorption direct volume rendering in Vulkan compute shaders.
+
+pub mod crumb;
+pub mod error;
+pub mod vol;
+
+pub use error::{Error, Result};
+pub mod scene;

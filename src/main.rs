@@ -1,0 +1,37 @@
+//! The `miga` command line. Each subcommand lives in `src/cli/`.
+
+mod cli;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Grow bread crumb as a voxel field and render it with volume rendering in Vulkan compute.
+#[derive(Parser)]
+#[command(name = "miga", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a scene (the built-in bread slice by default) to PNG and optionally EXR.
+    Render(cli::render::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Render(args) => cli::render::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            let code = err
+                .downcast_ref::<miga::Error>()
+                .map_or(1, miga::Error::exit_code);
+            ExitCode::from(code)
+        }
+    }
+}

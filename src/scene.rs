@@ -1,0 +1,554 @@
+//! Scene files (TOML): every key optional with a default, unknown keys and out-of-range values
+//! rejected with the key, the value and the allowed range. Plain Rust, no Vulkan.
+
+use crate::crumb::CrumbParams;
+use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// A whole scene.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Scene {
+    pub image: ImageCfg,
+    pub camera: CameraCfg,
+    pub volume: VolumeCfg,
+    pub crumb: CrumbParams,
+    pub material: Material,
+    pub crust: Crust,
+    pub cut: Vec<Cut>,
+    pub light: Light,
+    pub render: RenderCfg,
+}
+
+/// `[image]`: output size and the background seen through (and behind) the volume.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ImageCfg {
+    pub width: u32,
+    pub height: u32,
+    /// Linear RGB added as T · background at the end of every ray.
+    pub background: [f32; 3],
+}
+
+/// `[camera]`: a pinhole camera in world space.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CameraCfg {
+    pub position: [f32; 3],
+    pub target: [f32; 3],
+    pub up: [f32; 3],
+    /// Vertical field of view in degrees.
+    pub fov_deg: f32,
+}
+
+/// Where the density grid comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum VolumeSource {
+    /// Grown by the crumb generator from `[crumb]`.
+    Crumb,
+    /// Read from a Mitsuba `.vol` file at `path`.
+    File,
+}
+
+/// `[volume]`: the density grid and its placement in the world.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct VolumeCfg {
+    pub source: VolumeSource,
+    pub path: Option<PathBuf>,
+    /// Grid resolution N (N×N×N) for generated volumes.
+    pub size: u32,
+    pub seed: u64,
+    /// World-space centre of the volume's box.
+    pub center: [f32; 3],
+    /// World-space size of the volume's box.
+    pub extent: [f32; 3],
+}
+
+/// `[material]`: extinction and shading.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Material {
+    /// k: σ = k · ρ per unit world length.
+    pub extinction: f32,
+    pub crumb_color: [f32; 3],
+    pub crust_color: [f32; 3],
+    pub ambient: f32,
+    pub diffuse: f32,
+    pub specular: f32,
+}
+
+/// Shape of the crust region.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CrustShape {
+    None,
+    /// A cylinder around the volume's z axis through the centre, radius 0.5: outside it is
+    /// air, within `thickness` of its surface is crust.
+    Cylinder,
+    /// The volume's box: within `thickness` of a face is crust.
+    Box,
+}
+
+/// `[crust]`: where the material is crust rather than crumb (volume-space units).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Crust {
+    pub shape: CrustShape,
+    pub thickness: f32,
+    /// Density of the crust (it has few bubbles).
+    pub density: f32,
+}
+
+/// `[[cut]]`: keeps points p (volume space) with dot(normal, p) <= offset.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Cut {
+    pub normal: [f32; 3],
+    pub offset: f32,
+}
+
+/// Kind of light.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LightKind {
+    None,
+    /// Parallel light travelling along `direction`.
+    Directional,
+    /// Light from `position` (world space), without distance falloff.
+    Point,
+}
+
+/// `[light]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Light {
+    pub kind: LightKind,
+    /// Direction the light travels (Mitsuba's convention), world space.
+    pub direction: [f32; 3],
+    pub position: [f32; 3],
+    pub color: [f32; 3],
+    pub intensity: f32,
+}
+
+/// How the light transmittance T_L at a primary sample is found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum ShadowMode {
+    /// A light pass fills a volume of optical depth; the march samples it.
+    Precomputed,
+    /// A secondary ray toward the light at every primary sample (the paper's method).
+    Naive,
+    /// T_L = 1.
+    None,
+}
+
+impl ShadowMode {
+    /// The name used in scene files, on the command line and in JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            ShadowMode::Precomputed => "precomputed",
+            ShadowMode::Naive => "naive",
+            ShadowMode::None => "none",
+        }
+    }
+}
+
+/// Storage format of the light volume.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum LightFormat {
+    /// Half float: optical depth saturates at 65504 (where T is 0 anyway).
+    R16f,
+    R32f,
+}
+
+/// `[render]`: sampling of the march and of the shadows.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RenderCfg {
+    /// Primary steps across the box's diagonal: step h = |extent| / steps.
+    pub steps: u32,
+    pub shadows: ShadowMode,
+    /// Shadow steps across the box's diagonal, for the light pass and naive rays alike.
+    pub shadow_steps: u32,
+    /// Light-volume resolution per axis.
+    pub light_res: u32,
+    pub light_format: LightFormat,
+    /// The march stops once camera transmittance falls below this.
+    pub min_transmittance: f32,
+}
+
+impl Default for ImageCfg {
+    fn default() -> Self {
+        ImageCfg {
+            width: 1440,
+            height: 990,
+            background: [0.06, 0.06, 0.07],
+        }
+    }
+}
+
+impl Default for CameraCfg {
+    fn default() -> Self {
+        CameraCfg {
+            position: [0.55, 0.75, 1.75],
+            target: [0.0, -0.02, 0.05],
+            up: [0.0, 1.0, 0.0],
+            fov_deg: 36.0,
+        }
+    }
+}
+
+impl Default for VolumeCfg {
+    fn default() -> Self {
+        VolumeCfg {
+            source: VolumeSource::Crumb,
+            path: None,
+            size: 128,
+            seed: 1,
+            center: [0.0, 0.0, 0.0],
+            extent: [1.0, 1.0, 1.0],
+        }
+    }
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Material {
+            extinction: 15.0,
+            crumb_color: [0.93, 0.84, 0.64],
+            crust_color: [0.55, 0.30, 0.11],
+            ambient: 0.25,
+            diffuse: 0.9,
+            specular: 0.08,
+        }
+    }
+}
+
+impl Default for Crust {
+    fn default() -> Self {
+        Crust {
+            shape: CrustShape::Cylinder,
+            thickness: 0.05,
+            density: 1.0,
+        }
+    }
+}
+
+impl Default for Cut {
+    fn default() -> Self {
+        Cut {
+            normal: [0.0, 0.0, 1.0],
+            offset: 0.5,
+        }
+    }
+}
+
+impl Default for Light {
+    fn default() -> Self {
+        Light {
+            kind: LightKind::Directional,
+            direction: [0.45, -0.6, -0.65],
+            position: [1.5, 1.5, 1.5],
+            color: [1.0, 0.97, 0.9],
+            intensity: 1.0,
+        }
+    }
+}
+
+impl Default for RenderCfg {
+    fn default() -> Self {
+        RenderCfg {
+            steps: 140,
+            shadows: ShadowMode::Precomputed,
+            shadow_steps: 64,
+            light_res: 128,
+            light_format: LightFormat::R16f,
+            min_transmittance: 0.003,
+        }
+    }
+}
+
+impl Scene {
+    /// The built-in bread slice (the paper's Fig. 6, left): a loaf cut open to show its crumb.
+    pub fn builtin_default() -> Self {
+        Scene {
+            cut: vec![Cut::default()],
+            ..Scene::default()
+        }
+    }
+
+    /// Parses a scene from TOML text; `path` names the file in errors. The result is validated.
+    pub fn from_toml(text: &str, path: &Path) -> Result<Self> {
+        let scene: Scene = toml::from_str(text).map_err(|e| {
+            let (line, column) = e
+                .span()
+                .map(|s| line_column(text, s.start))
+                .unwrap_or((1, 1));
+            Error::SceneParse {
+                path: path.to_path_buf(),
+                line,
+                column,
+                message: e.message().to_string(),
+            }
+        })?;
+        scene.validate()?;
+        Ok(scene)
+    }
+
+    /// Loads a scene file, or the built-in default when `path` is `None`.
+    pub fn load(path: Option<&Path>) -> Result<Self> {
+        match path {
+            None => Ok(Scene::builtin_default()),
+            Some(p) => {
+                let text = std::fs::read_to_string(p).map_err(|source| Error::Io {
+                    path: p.to_path_buf(),
+                    source,
+                })?;
+                Scene::from_toml(&text, p)
+            }
+        }
+    }
+
+    /// Checks every value against its allowed range.
+    pub fn validate(&self) -> Result<()> {
+        let i = &self.image;
+        range_u32("image.width", i.width, 1, 16384)?;
+        range_u32("image.height", i.height, 1, 16384)?;
+        color("image.background", i.background, 1e6)?;
+        let c = &self.camera;
+        finite3("camera.position", c.position)?;
+        finite3("camera.target", c.target)?;
+        nonzero3("camera.up", c.up)?;
+        range_f32("camera.fov_deg", c.fov_deg, 0.01, 179.0)?;
+        let forward = sub(c.target, c.position);
+        if length(forward) < 1e-6 {
+            return Err(Error::invalid(
+                "camera.target",
+                fmt3(c.target),
+                "a point different from camera.position",
+            ));
+        }
+        if length(cross(forward, c.up)) < 1e-6 * length(forward) * length(c.up) {
+            return Err(Error::invalid(
+                "camera.up",
+                fmt3(c.up),
+                "a vector not parallel to the view direction (target - position)",
+            ));
+        }
+        let v = &self.volume;
+        range_u32("volume.size", v.size, 1, 2048)?;
+        if v.source == VolumeSource::File && v.path.is_none() {
+            return Err(Error::invalid(
+                "volume.path",
+                "(missing)",
+                "a .vol file path when volume.source = \"file\"",
+            ));
+        }
+        finite3("volume.center", v.center)?;
+        for (axis, e) in v.extent.iter().enumerate() {
+            if !(e.is_finite() && *e > 0.0 && *e <= 1e6) {
+                return Err(Error::invalid(
+                    &format!("volume.extent[{axis}]"),
+                    e,
+                    "a finite length in (0, 1e6]",
+                ));
+            }
+        }
+        let m = &self.material;
+        range_f32("material.extinction", m.extinction, 0.0, 1e6)?;
+        color("material.crumb_color", m.crumb_color, 1.0)?;
+        color("material.crust_color", m.crust_color, 1.0)?;
+        range_f32("material.ambient", m.ambient, 0.0, 1e3)?;
+        range_f32("material.diffuse", m.diffuse, 0.0, 1e3)?;
+        range_f32("material.specular", m.specular, 0.0, 1e3)?;
+        range_f32("crust.thickness", self.crust.thickness, 0.0, 0.5)?;
+        range_f32("crust.density", self.crust.density, 0.0, 1.0)?;
+        if self.cut.len() > MAX_CUTS {
+            return Err(Error::invalid(
+                "cut",
+                format!("{} cuts", self.cut.len()),
+                &format!("at most {MAX_CUTS} [[cut]] tables"),
+            ));
+        }
+        for (n, cut) in self.cut.iter().enumerate() {
+            nonzero3(&format!("cut[{n}].normal"), cut.normal)?;
+            range_f32(&format!("cut[{n}].offset"), cut.offset, -1e6, 1e6)?;
+        }
+        let l = &self.light;
+        if l.kind == LightKind::Directional {
+            nonzero3("light.direction", l.direction)?;
+        }
+        finite3("light.position", l.position)?;
+        color("light.color", l.color, 1e6)?;
+        range_f32("light.intensity", l.intensity, 0.0, 1e6)?;
+        let r = &self.render;
+        range_u32("render.steps", r.steps, 1, 100_000)?;
+        range_u32("render.shadow_steps", r.shadow_steps, 1, 100_000)?;
+        range_u32("render.light_res", r.light_res, 2, 2048)?;
+        range_f32("render.min_transmittance", r.min_transmittance, 0.0, 1.0)?;
+        self.crumb_validate()
+    }
+
+    fn crumb_validate(&self) -> Result<()> {
+        let c = &self.crumb;
+        range_f32("crumb.randomness", c.randomness as f32, 0.0, 1.0)
+    }
+}
+
+/// Most `[[cut]]` tables a scene may have (a fixed-size array on the GPU).
+pub const MAX_CUTS: usize = 8;
+
+fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+fn range_u32(key: &str, v: u32, lo: u32, hi: u32) -> Result<()> {
+    if (lo..=hi).contains(&v) {
+        Ok(())
+    } else {
+        Err(Error::invalid(key, v, &format!("an integer in [{lo}, {hi}]")))
+    }
+}
+
+fn range_f32(key: &str, v: f32, lo: f32, hi: f32) -> Result<()> {
+    if v.is_finite() && (lo..=hi).contains(&v) {
+        Ok(())
+    } else {
+        Err(Error::invalid(key, v, &format!("a number in [{lo}, {hi}]")))
+    }
+}
+
+fn color(key: &str, c: [f32; 3], hi: f32) -> Result<()> {
+    if c.iter().all(|x| x.is_finite() && (0.0..=hi).contains(x)) {
+        Ok(())
+    } else {
+        Err(Error::invalid(key, fmt3(c), &format!("three numbers in [0, {hi}]")))
+    }
+}
+
+fn finite3(key: &str, v: [f32; 3]) -> Result<()> {
+    if v.iter().all(|x| x.is_finite() && x.abs() <= 1e6) {
+        Ok(())
+    } else {
+        Err(Error::invalid(key, fmt3(v), "three finite numbers in [-1e6, 1e6]"))
+    }
+}
+
+fn nonzero3(key: &str, v: [f32; 3]) -> Result<()> {
+    finite3(key, v)?;
+    if length(v) > 1e-12 {
+        Ok(())
+    } else {
+        Err(Error::invalid(key, fmt3(v), "a non-zero vector"))
+    }
+}
+
+fn fmt3(v: [f32; 3]) -> String {
+    format!("[{}, {}, {}]", v[0], v[1], v[2])
+}
+
+fn sub(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn length(a: [f32; 3]) -> f32 {
+    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<Scene> {
+        Scene::from_toml(text, Path::new("s.toml"))
+    }
+
+    #[test]
+    fn empty_file_gives_every_default() {
+        assert_eq!(parse("").unwrap(), Scene::default());
+        Scene::builtin_default().validate().unwrap();
+    }
+
+    #[test]
+    fn keys_are_read() {
+        let s = parse(
+            "[image]\nwidth = 64\nheight = 32\n[render]\nshadows = \"naive\"\nsteps = 9\n\
+             [[cut]]\nnormal = [1, 0, 0]\noffset = 0.25\n[light]\nkind = \"point\"\n",
+        )
+        .unwrap();
+        assert_eq!((s.image.width, s.image.height), (64, 32));
+        assert_eq!(s.render.shadows, ShadowMode::Naive);
+        assert_eq!(s.render.steps, 9);
+        assert_eq!(s.cut, vec![Cut { normal: [1.0, 0.0, 0.0], offset: 0.25 }]);
+        assert_eq!(s.light.kind, LightKind::Point);
+    }
+
+    #[test]
+    fn syntax_errors_give_line_and_column() {
+        let err = parse("[image]\nwidth = 64\nheight = = 3\n").unwrap_err().to_string();
+        assert!(err.starts_with("s.toml:3:"), "{err}");
+    }
+
+    #[test]
+    fn unknown_keys_are_named_with_their_place() {
+        let err = parse("[image]\nwidth = 64\nwidht = 3\n").unwrap_err().to_string();
+        assert!(err.starts_with("s.toml:3:1"), "{err}");
+        assert!(err.contains("widht"), "{err}");
+        let err = parse("[imag]\n").unwrap_err().to_string();
+        assert!(err.contains("imag"), "{err}");
+    }
+
+    #[test]
+    fn wrong_enum_values_are_rejected() {
+        let err = parse("[render]\nshadows = \"soft\"\n").unwrap_err().to_string();
+        assert!(err.contains("soft") && err.contains("precomputed"), "{err}");
+    }
+
+    #[test]
+    fn out_of_range_values_name_key_value_and_range() {
+        let cases = [
+            ("[image]\nwidth = 0", "image.width", "0", "[1, 16384]"),
+            ("[render]\nsteps = 0", "render.steps", "0", "[1, 100000]"),
+            ("[render]\nlight_res = 1", "render.light_res", "1", "[2, 2048]"),
+            ("[render]\nmin_transmittance = 2.0", "render.min_transmittance", "2", "[0, 1]"),
+            ("[material]\nextinction = -1.0", "material.extinction", "-1", "[0, 1000000]"),
+            ("[material]\ncrumb_color = [1, 2, 0]", "material.crumb_color", "[1, 2, 0]", "[0, 1]"),
+            ("[camera]\nfov_deg = 180.0", "camera.fov_deg", "180", "[0.01, 179]"),
+            ("[camera]\nup = [0, 0, 0]", "camera.up", "[0, 0, 0]", "non-zero"),
+            ("[camera]\nposition = [0, 0, 0]\ntarget = [0, 0, 0]", "camera.target", "[0, 0, 0]", "different"),
+            ("[volume]\nextent = [1, 0, 1]", "volume.extent[1]", "0", "(0, 1e6]"),
+            ("[volume]\nsource = \"file\"", "volume.path", "missing", ".vol"),
+            ("[crust]\nthickness = 0.7", "crust.thickness", "0.7", "[0, 0.5]"),
+            ("[light]\ndirection = [0, 0, 0]", "light.direction", "[0, 0, 0]", "non-zero"),
+            ("[crumb]\nrandomness = 1.5", "crumb.randomness", "1.5", "[0, 1]"),
+            ("[[cut]]\nnormal = [0, 0, 0]", "cut[0].normal", "[0, 0, 0]", "non-zero"),
+        ];
+        for (text, key, value, allowed) in cases {
+            let err = parse(text).unwrap_err().to_string();
+            assert!(err.contains(&format!("`{key}`")), "{text}: {err}");
+            assert!(err.contains(value), "{text}: {err}");
+            assert!(err.contains(allowed), "{text}: {err}");
+        }
+    }
+
+    #[test]
+    fn too_many_cuts_are_refused() {
+        let text = "[[cut]]\n".repeat(MAX_CUTS + 1);
+        assert!(parse(&text).unwrap_err().to_string().contains("at most 8"));
+    }
+}

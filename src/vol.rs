@@ -1,0 +1,280 @@
+//! Mitsuba's `.vol` grid format: a 48-byte header ("VOL", version 3, encoding 1 = float32,
+//! xres, yres, zres, channels, bounding box as 6 float32) followed by float32 data with x
+//! fastest, then y, then z. miga reads and writes single-channel density grids.
+
+use crate::error::{Error, Result};
+use std::path::Path;
+
+const HEADER_LEN: usize = 48;
+
+/// A single-channel density grid, x fastest.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Volume {
+    /// Resolution along x, y, z.
+    pub dims: [usize; 3],
+    /// Densities, `dims[0] * dims[1] * dims[2]` values, x fastest.
+    pub data: Vec<f32>,
+    /// Bounding box: min x, y, z then max x, y, z (world units of the file's origin).
+    pub bbox: [f32; 6],
+}
+
+/// What to do with densities outside [0, 1] or not finite.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DensityPolicy {
+    /// Reject the volume, naming the first offending voxel.
+    Reject,
+    /// Clamp into [0, 1]; NaN becomes 0.
+    Clamp,
+}
+
+impl Volume {
+    /// A volume of `dims` filled with `value`, in the unit box.
+    pub fn filled(dims: [usize; 3], value: f32) -> Self {
+        Volume {
+            dims,
+            data: vec![value; dims[0] * dims[1] * dims[2]],
+            bbox: [0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
+        }
+    }
+
+    /// Number of voxels.
+    pub fn len(&self) -> usize {
+        self.data.len()
+    }
+
+    /// True when the volume holds no voxel.
+    pub fn is_empty(&self) -> bool {
+        self.data.is_empty()
+    }
+
+    /// Linear index of voxel (x, y, z).
+    pub fn index(&self, x: usize, y: usize, z: usize) -> usize {
+        x + self.dims[0] * (y + self.dims[1] * z)
+    }
+
+    /// Density at voxel (x, y, z).
+    pub fn at(&self, x: usize, y: usize, z: usize) -> f32 {
+        self.data[self.index(x, y, z)]
+    }
+
+    /// Encodes the volume as `.vol` bytes.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut out = Vec::with_capacity(HEADER_LEN + 4 * self.data.len());
+        out.extend_from_slice(b"VOL");
+        out.push(3);
+        out.extend_from_slice(&1i32.to_le_bytes());
+        for d in self.dims {
+            out.extend_from_slice(&(d as i32).to_le_bytes());
+        }
+        out.extend_from_slice(&1i32.to_le_bytes());
+        for b in self.bbox {
+            out.extend_from_slice(&b.to_le_bytes());
+        }
+        for v in &self.data {
+            out.extend_from_slice(&v.to_le_bytes());
+        }
+        out
+    }
+
+    /// Decodes `.vol` bytes; `path` is only used in error messages.
+    pub fn from_bytes(bytes: &[u8], path: &Path, policy: DensityPolicy) -> Result<Self> {
+        let bad = |reason: String| Error::Vol {
+            path: path.to_path_buf(),
+            reason,
+        };
+        if bytes.len() < HEADER_LEN {
+            return Err(bad(format!(
+                "file is {} bytes, shorter than the 48-byte header",
+                bytes.len()
+            )));
+        }
+        if &bytes[0..3] != b"VOL" {
+            return Err(bad("missing the \"VOL\" magic at the start".into()));
+        }
+        if bytes[3] != 3 {
+            return Err(bad(format!("version {} (only version 3 is supported)", bytes[3])));
+        }
+        let int = |at: usize| i32::from_le_bytes([bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]]);
+        let float = |at: usize| f32::from_le_bytes([bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]]);
+        let encoding = int(4);
+        if encoding != 1 {
+            return Err(bad(format!(
+                "encoding {encoding} (only 1 = float32 is supported; convert the grid to float32)"
+            )));
+        }
+        let mut dims = [0usize; 3];
+        for (i, d) in dims.iter_mut().enumerate() {
+            let v = int(8 + 4 * i);
+            if v <= 0 {
+                return Err(bad(format!("resolution {} along {} must be positive", v, ["x", "y", "z"][i])));
+            }
+            *d = v as usize;
+        }
+        let channels = int(20);
+        if channels != 1 {
+            return Err(bad(format!(
+                "{channels} channels (miga reads single-channel density grids)"
+            )));
+        }
+        let mut bbox = [0f32; 6];
+        for (i, b) in bbox.iter_mut().enumerate() {
+            *b = float(24 + 4 * i);
+        }
+        let count = dims
+            .iter()
+            .try_fold(1usize, |acc, &d| acc.checked_mul(d))
+            .ok_or_else(|| bad(format!("resolution {dims:?} overflows")))?;
+        let expected = count
+            .checked_mul(4)
+            .and_then(|n| n.checked_add(HEADER_LEN))
+            .ok_or_else(|| bad(format!("resolution {dims:?} overflows")))?;
+        if bytes.len() != expected {
+            return Err(bad(format!(
+                "{} bytes, but a {}x{}x{} float32 grid needs {} (truncated or trailing data)",
+                bytes.len(),
+                dims[0],
+                dims[1],
+                dims[2],
+                expected
+            )));
+        }
+        let mut data: Vec<f32> = bytes[HEADER_LEN..]
+            .chunks_exact(4)
+            .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+            .collect();
+        sanitize_densities(&mut data, dims, policy).map_err(bad)?;
+        Ok(Volume { dims, data, bbox })
+    }
+
+    /// Reads a `.vol` file.
+    pub fn read(path: &Path, policy: DensityPolicy) -> Result<Self> {
+        let bytes = std::fs::read(path).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_bytes(&bytes, path, policy)
+    }
+
+    /// Writes a `.vol` file atomically: a temporary file in the same folder, then a rename, so
+    /// a failure never leaves a half-written volume behind.
+    pub fn write(&self, path: &Path) -> Result<()> {
+        write_atomic(path, &self.to_bytes())
+    }
+}
+
+/// Checks (or clamps) that every density is finite and in [0, 1].
+fn sanitize_densities(data: &mut [f32], dims: [usize; 3], policy: DensityPolicy) -> Result<(), String> {
+    for (i, v) in data.iter_mut().enumerate() {
+        if v.is_finite() && (0.0..=1.0).contains(v) {
+            continue;
+        }
+        match policy {
+            DensityPolicy::Clamp => *v = if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) },
+            DensityPolicy::Reject => {
+                let (x, y, z) = (i % dims[0], (i / dims[0]) % dims[1], i / (dims[0] * dims[1]));
+                return Err(format!(
+                    "density {v} at voxel ({x}, {y}, {z}) is outside [0, 1]; \
+                     fix the file or pass --clamp-density to clamp it"
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Writes `bytes` to `path` through a temporary sibling file and a rename.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let io = |source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let file_name = path
+        .file_name()
+        .ok_or_else(|| io(std::io::Error::other("not a file path")))?;
+    let tmp = path.with_file_name(format!(".{}.tmp{}", file_name.to_string_lossy(), std::process::id()));
+    std::fs::write(&tmp, bytes).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        io(e)
+    })?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        io(e)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_trip_keeps_every_byte() {
+        let mut v = Volume::filled([3, 2, 4], 0.25);
+        v.data[5] = 1.0;
+        v.bbox = [-1.0, 0.0, 2.0, 1.0, 3.0, 4.5];
+        let bytes = v.to_bytes();
+        assert_eq!(bytes.len(), 48 + 4 * 24);
+        let back = Volume::from_bytes(&bytes, Path::new("t.vol"), DensityPolicy::Reject).unwrap();
+        assert_eq!(back, v);
+        assert_eq!(back.to_bytes(), bytes);
+    }
+
+    #[test]
+    fn header_layout_matches_mitsuba() {
+        let bytes = Volume::filled([5, 6, 7], 0.0).to_bytes();
+        assert_eq!(&bytes[0..4], &[b'V', b'O', b'L', 3]);
+        assert_eq!(i32::from_le_bytes(bytes[4..8].try_into().unwrap()), 1);
+        assert_eq!(i32::from_le_bytes(bytes[8..12].try_into().unwrap()), 5);
+        assert_eq!(i32::from_le_bytes(bytes[16..20].try_into().unwrap()), 7);
+        assert_eq!(i32::from_le_bytes(bytes[20..24].try_into().unwrap()), 1);
+    }
+
+    #[test]
+    fn corrupt_files_are_rejected_with_a_reason() {
+        let good = Volume::filled([2, 2, 2], 0.5).to_bytes();
+        let p = Path::new("bad.vol");
+        let cases: Vec<(Vec<u8>, &str)> = vec![
+            (good[..20].to_vec(), "shorter than the 48-byte header"),
+            ([b"VOX".as_slice(), &good[3..]].concat(), "magic"),
+            ({ let mut b = good.clone(); b[3] = 2; b }, "version 2"),
+            ({ let mut b = good.clone(); b[4] = 2; b }, "encoding 2"),
+            ({ let mut b = good.clone(); b[20] = 3; b }, "3 channels"),
+            ({ let mut b = good.clone(); b[8..12].copy_from_slice(&(-4i32).to_le_bytes()); b }, "must be positive"),
+            (good[..good.len() - 4].to_vec(), "truncated"),
+            ({ let mut b = good.clone(); b.push(0); b }, "trailing"),
+        ];
+        for (bytes, needle) in cases {
+            let err = Volume::from_bytes(&bytes, p, DensityPolicy::Reject).unwrap_err().to_string();
+            assert!(err.contains(needle), "error `{err}` should mention `{needle}`");
+            assert!(err.contains("bad.vol"), "error `{err}` should name the file");
+        }
+    }
+
+    #[test]
+    fn bad_densities_are_rejected_with_the_voxel_or_clamped() {
+        for (value, clamped) in [(f32::NAN, 0.0), (f32::INFINITY, 1.0), (-0.5, 0.0), (1.5, 1.0)] {
+            let mut v = Volume::filled([3, 3, 3], 0.5);
+            let i = v.index(1, 2, 0);
+            v.data[i] = value;
+            let bytes = v.to_bytes();
+            let err = Volume::from_bytes(&bytes, Path::new("d.vol"), DensityPolicy::Reject)
+                .unwrap_err()
+                .to_string();
+            assert!(err.contains("voxel (1, 2, 0)"), "{err}");
+            let ok = Volume::from_bytes(&bytes, Path::new("d.vol"), DensityPolicy::Clamp).unwrap();
+            assert_eq!(ok.data[i], clamped);
+        }
+    }
+
+    #[test]
+    fn atomic_write_leaves_nothing_on_failure() {
+        let dir = std::env::temp_dir().join(format!("miga-vol-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let missing = dir.join("no/such/dir/x.vol");
+        assert!(Volume::filled([1, 1, 1], 0.0).write(&missing).is_err());
+        let ok = dir.join("x.vol");
+        Volume::filled([1, 1, 1], 0.0).write(&ok).unwrap();
+        let names: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+        assert_eq!(names, vec![std::ffi::OsString::from("x.vol")]);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
