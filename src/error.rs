@@ -11,7 +11,10 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 pub enum Error {
     /// A Vulkan call returned an error code.
     #[error("Vulkan call {call} failed: {result}")]
-    Vulkan { call: &'static str, result: vk::Result },
+    Vulkan {
+        call: &'static str,
+        result: vk::Result,
+    },
 
     /// The Vulkan loader (libvulkan.so.1) could not be loaded.
     #[error(

@@ -6,4 +6,8 @@ pub mod error;
 pub mod vol;
 
 pub use error::{Error, Result};
+pub mod output;
+pub mod passes;
+pub mod renderer;
 pub mod scene;
+pub mod vk;

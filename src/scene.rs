@@ -413,7 +413,11 @@ fn range_u32(key: &str, v: u32, lo: u32, hi: u32) -> Result<()> {
     if (lo..=hi).contains(&v) {
         Ok(())
     } else {
-        Err(Error::invalid(key, v, &format!("an integer in [{lo}, {hi}]")))
+        Err(Error::invalid(
+            key,
+            v,
+            &format!("an integer in [{lo}, {hi}]"),
+        ))
     }
 }
 
@@ -429,7 +433,11 @@ fn color(key: &str, c: [f32; 3], hi: f32) -> Result<()> {
     if c.iter().all(|x| x.is_finite() && (0.0..=hi).contains(x)) {
         Ok(())
     } else {
-        Err(Error::invalid(key, fmt3(c), &format!("three numbers in [0, {hi}]")))
+        Err(Error::invalid(
+            key,
+            fmt3(c),
+            &format!("three numbers in [0, {hi}]"),
+        ))
     }
 }
 
@@ -437,7 +445,11 @@ fn finite3(key: &str, v: [f32; 3]) -> Result<()> {
     if v.iter().all(|x| x.is_finite() && x.abs() <= 1e6) {
         Ok(())
     } else {
-        Err(Error::invalid(key, fmt3(v), "three finite numbers in [-1e6, 1e6]"))
+        Err(Error::invalid(
+            key,
+            fmt3(v),
+            "three finite numbers in [-1e6, 1e6]",
+        ))
     }
 }
 
@@ -494,19 +506,29 @@ mod tests {
         assert_eq!((s.image.width, s.image.height), (64, 32));
         assert_eq!(s.render.shadows, ShadowMode::Naive);
         assert_eq!(s.render.steps, 9);
-        assert_eq!(s.cut, vec![Cut { normal: [1.0, 0.0, 0.0], offset: 0.25 }]);
+        assert_eq!(
+            s.cut,
+            vec![Cut {
+                normal: [1.0, 0.0, 0.0],
+                offset: 0.25
+            }]
+        );
         assert_eq!(s.light.kind, LightKind::Point);
     }
 
     #[test]
     fn syntax_errors_give_line_and_column() {
-        let err = parse("[image]\nwidth = 64\nheight = = 3\n").unwrap_err().to_string();
+        let err = parse("[image]\nwidth = 64\nheight = = 3\n")
+            .unwrap_err()
+            .to_string();
         assert!(err.starts_with("s.toml:3:"), "{err}");
     }
 
     #[test]
     fn unknown_keys_are_named_with_their_place() {
-        let err = parse("[image]\nwidth = 64\nwidht = 3\n").unwrap_err().to_string();
+        let err = parse("[image]\nwidth = 64\nwidht = 3\n")
+            .unwrap_err()
+            .to_string();
         assert!(err.starts_with("s.toml:3:1"), "{err}");
         assert!(err.contains("widht"), "{err}");
         let err = parse("[imag]\n").unwrap_err().to_string();
@@ -515,7 +537,9 @@ mod tests {
 
     #[test]
     fn wrong_enum_values_are_rejected() {
-        let err = parse("[render]\nshadows = \"soft\"\n").unwrap_err().to_string();
+        let err = parse("[render]\nshadows = \"soft\"\n")
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("soft") && err.contains("precomputed"), "{err}");
     }
 
@@ -524,19 +548,84 @@ mod tests {
         let cases = [
             ("[image]\nwidth = 0", "image.width", "0", "[1, 16384]"),
             ("[render]\nsteps = 0", "render.steps", "0", "[1, 100000]"),
-            ("[render]\nlight_res = 1", "render.light_res", "1", "[2, 2048]"),
-            ("[render]\nmin_transmittance = 2.0", "render.min_transmittance", "2", "[0, 1]"),
-            ("[material]\nextinction = -1.0", "material.extinction", "-1", "[0, 1000000]"),
-            ("[material]\ncrumb_color = [1, 2, 0]", "material.crumb_color", "[1, 2, 0]", "[0, 1]"),
-            ("[camera]\nfov_deg = 180.0", "camera.fov_deg", "180", "[0.01, 179]"),
-            ("[camera]\nup = [0, 0, 0]", "camera.up", "[0, 0, 0]", "non-zero"),
-            ("[camera]\nposition = [0, 0, 0]\ntarget = [0, 0, 0]", "camera.target", "[0, 0, 0]", "different"),
-            ("[volume]\nextent = [1, 0, 1]", "volume.extent[1]", "0", "(0, 1e6]"),
-            ("[volume]\nsource = \"file\"", "volume.path", "missing", ".vol"),
-            ("[crust]\nthickness = 0.7", "crust.thickness", "0.7", "[0, 0.5]"),
-            ("[light]\ndirection = [0, 0, 0]", "light.direction", "[0, 0, 0]", "non-zero"),
-            ("[crumb]\nrandomness = 1.5", "crumb.randomness", "1.5", "[0, 1]"),
-            ("[[cut]]\nnormal = [0, 0, 0]", "cut[0].normal", "[0, 0, 0]", "non-zero"),
+            (
+                "[render]\nlight_res = 1",
+                "render.light_res",
+                "1",
+                "[2, 2048]",
+            ),
+            (
+                "[render]\nmin_transmittance = 2.0",
+                "render.min_transmittance",
+                "2",
+                "[0, 1]",
+            ),
+            (
+                "[material]\nextinction = -1.0",
+                "material.extinction",
+                "-1",
+                "[0, 1000000]",
+            ),
+            (
+                "[material]\ncrumb_color = [1, 2, 0]",
+                "material.crumb_color",
+                "[1, 2, 0]",
+                "[0, 1]",
+            ),
+            (
+                "[camera]\nfov_deg = 180.0",
+                "camera.fov_deg",
+                "180",
+                "[0.01, 179]",
+            ),
+            (
+                "[camera]\nup = [0, 0, 0]",
+                "camera.up",
+                "[0, 0, 0]",
+                "non-zero",
+            ),
+            (
+                "[camera]\nposition = [0, 0, 0]\ntarget = [0, 0, 0]",
+                "camera.target",
+                "[0, 0, 0]",
+                "different",
+            ),
+            (
+                "[volume]\nextent = [1, 0, 1]",
+                "volume.extent[1]",
+                "0",
+                "(0, 1e6]",
+            ),
+            (
+                "[volume]\nsource = \"file\"",
+                "volume.path",
+                "missing",
+                ".vol",
+            ),
+            (
+                "[crust]\nthickness = 0.7",
+                "crust.thickness",
+                "0.7",
+                "[0, 0.5]",
+            ),
+            (
+                "[light]\ndirection = [0, 0, 0]",
+                "light.direction",
+                "[0, 0, 0]",
+                "non-zero",
+            ),
+            (
+                "[crumb]\nrandomness = 1.5",
+                "crumb.randomness",
+                "1.5",
+                "[0, 1]",
+            ),
+            (
+                "[[cut]]\nnormal = [0, 0, 0]",
+                "cut[0].normal",
+                "[0, 0, 0]",
+                "non-zero",
+            ),
         ];
         for (text, key, value, allowed) in cases {
             let err = parse(text).unwrap_err().to_string();

@@ -92,10 +92,17 @@ impl Volume {
             return Err(bad("missing the \"VOL\" magic at the start".into()));
         }
         if bytes[3] != 3 {
-            return Err(bad(format!("version {} (only version 3 is supported)", bytes[3])));
+            return Err(bad(format!(
+                "version {} (only version 3 is supported)",
+                bytes[3]
+            )));
         }
-        let int = |at: usize| i32::from_le_bytes([bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]]);
-        let float = |at: usize| f32::from_le_bytes([bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]]);
+        let int = |at: usize| {
+            i32::from_le_bytes([bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]])
+        };
+        let float = |at: usize| {
+            f32::from_le_bytes([bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]])
+        };
         let encoding = int(4);
         if encoding != 1 {
             return Err(bad(format!(
@@ -106,7 +113,11 @@ impl Volume {
         for (i, d) in dims.iter_mut().enumerate() {
             let v = int(8 + 4 * i);
             if v <= 0 {
-                return Err(bad(format!("resolution {} along {} must be positive", v, ["x", "y", "z"][i])));
+                return Err(bad(format!(
+                    "resolution {} along {} must be positive",
+                    v,
+                    ["x", "y", "z"][i]
+                )));
             }
             *d = v as usize;
         }
@@ -163,7 +174,11 @@ impl Volume {
 }
 
 /// Checks (or clamps) that every density is finite and in [0, 1].
-fn sanitize_densities(data: &mut [f32], dims: [usize; 3], policy: DensityPolicy) -> Result<(), String> {
+fn sanitize_densities(
+    data: &mut [f32],
+    dims: [usize; 3],
+    policy: DensityPolicy,
+) -> Result<(), String> {
     for (i, v) in data.iter_mut().enumerate() {
         if v.is_finite() && (0.0..=1.0).contains(v) {
             continue;
@@ -171,7 +186,11 @@ fn sanitize_densities(data: &mut [f32], dims: [usize; 3], policy: DensityPolicy)
         match policy {
             DensityPolicy::Clamp => *v = if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) },
             DensityPolicy::Reject => {
-                let (x, y, z) = (i % dims[0], (i / dims[0]) % dims[1], i / (dims[0] * dims[1]));
+                let (x, y, z) = (
+                    i % dims[0],
+                    (i / dims[0]) % dims[1],
+                    i / (dims[0] * dims[1]),
+                );
                 return Err(format!(
                     "density {v} at voxel ({x}, {y}, {z}) is outside [0, 1]; \
                      fix the file or pass --clamp-density to clamp it"
@@ -191,7 +210,11 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let file_name = path
         .file_name()
         .ok_or_else(|| io(std::io::Error::other("not a file path")))?;
-    let tmp = path.with_file_name(format!(".{}.tmp{}", file_name.to_string_lossy(), std::process::id()));
+    let tmp = path.with_file_name(format!(
+        ".{}.tmp{}",
+        file_name.to_string_lossy(),
+        std::process::id()
+    ));
     std::fs::write(&tmp, bytes).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
         io(e)
@@ -235,23 +258,71 @@ mod tests {
         let cases: Vec<(Vec<u8>, &str)> = vec![
             (good[..20].to_vec(), "shorter than the 48-byte header"),
             ([b"VOX".as_slice(), &good[3..]].concat(), "magic"),
-            ({ let mut b = good.clone(); b[3] = 2; b }, "version 2"),
-            ({ let mut b = good.clone(); b[4] = 2; b }, "encoding 2"),
-            ({ let mut b = good.clone(); b[20] = 3; b }, "3 channels"),
-            ({ let mut b = good.clone(); b[8..12].copy_from_slice(&(-4i32).to_le_bytes()); b }, "must be positive"),
+            (
+                {
+                    let mut b = good.clone();
+                    b[3] = 2;
+                    b
+                },
+                "version 2",
+            ),
+            (
+                {
+                    let mut b = good.clone();
+                    b[4] = 2;
+                    b
+                },
+                "encoding 2",
+            ),
+            (
+                {
+                    let mut b = good.clone();
+                    b[20] = 3;
+                    b
+                },
+                "3 channels",
+            ),
+            (
+                {
+                    let mut b = good.clone();
+                    b[8..12].copy_from_slice(&(-4i32).to_le_bytes());
+                    b
+                },
+                "must be positive",
+            ),
             (good[..good.len() - 4].to_vec(), "truncated"),
-            ({ let mut b = good.clone(); b.push(0); b }, "trailing"),
+            (
+                {
+                    let mut b = good.clone();
+                    b.push(0);
+                    b
+                },
+                "trailing",
+            ),
         ];
         for (bytes, needle) in cases {
-            let err = Volume::from_bytes(&bytes, p, DensityPolicy::Reject).unwrap_err().to_string();
-            assert!(err.contains(needle), "error `{err}` should mention `{needle}`");
-            assert!(err.contains("bad.vol"), "error `{err}` should name the file");
+            let err = Volume::from_bytes(&bytes, p, DensityPolicy::Reject)
+                .unwrap_err()
+                .to_string();
+            assert!(
+                err.contains(needle),
+                "error `{err}` should mention `{needle}`"
+            );
+            assert!(
+                err.contains("bad.vol"),
+                "error `{err}` should name the file"
+            );
         }
     }
 
     #[test]
     fn bad_densities_are_rejected_with_the_voxel_or_clamped() {
-        for (value, clamped) in [(f32::NAN, 0.0), (f32::INFINITY, 1.0), (-0.5, 0.0), (1.5, 1.0)] {
+        for (value, clamped) in [
+            (f32::NAN, 0.0),
+            (f32::INFINITY, 1.0),
+            (-0.5, 0.0),
+            (1.5, 1.0),
+        ] {
             let mut v = Volume::filled([3, 3, 3], 0.5);
             let i = v.index(1, 2, 0);
             v.data[i] = value;
@@ -273,7 +344,10 @@ mod tests {
         assert!(Volume::filled([1, 1, 1], 0.0).write(&missing).is_err());
         let ok = dir.join("x.vol");
         Volume::filled([1, 1, 1], 0.0).write(&ok).unwrap();
-        let names: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+        let names: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
         assert_eq!(names, vec![std::ffi::OsString::from("x.vol")]);
         std::fs::remove_dir_all(&dir).unwrap();
     }

@@ -1,10 +1,104 @@
-//! `miga render`.
+//! `miga render`: one frame of a scene to PNG (and EXR), with per-pass GPU timings.
+
+use super::common::{load_volume, open_context, SceneArgs};
+use miga::output;
+use miga::renderer::Renderer;
+use miga::scene::{LightFormat, ShadowMode};
+use serde_json::json;
+use std::path::PathBuf;
 
 /// Arguments of `miga render`.
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// PNG output (8-bit sRGB).
+    #[arg(short, long, default_value = "bread.png")]
+    pub output: PathBuf,
+    /// Also write linear float RGBA OpenEXR here (alpha = 1 − camera transmittance).
+    #[arg(long)]
+    pub exr: Option<PathBuf>,
+    #[arg(long)]
+    pub width: Option<u32>,
+    #[arg(long)]
+    pub height: Option<u32>,
+    /// Primary steps across the volume box's diagonal.
+    #[arg(long)]
+    pub steps: Option<u32>,
+    #[arg(long, value_enum)]
+    pub shadows: Option<ShadowMode>,
+    /// Shadow steps across the box's diagonal (light pass and naive rays alike).
+    #[arg(long)]
+    pub shadow_steps: Option<u32>,
+    /// Light-volume resolution per axis.
+    #[arg(long)]
+    pub light_res: Option<u32>,
+    #[arg(long, value_enum)]
+    pub light_format: Option<LightFormat>,
+    /// Print GPU time per pass on stderr.
+    #[arg(long)]
+    pub timings: bool,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
 
 /// Runs `miga render`.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("not yet")
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let mut scene = args.scene.load()?;
+    let r = &mut scene.render;
+    r.steps = args.steps.unwrap_or(r.steps);
+    r.shadows = args.shadows.unwrap_or(r.shadows);
+    r.shadow_steps = args.shadow_steps.unwrap_or(r.shadow_steps);
+    r.light_res = args.light_res.unwrap_or(r.light_res);
+    r.light_format = args.light_format.unwrap_or(r.light_format);
+    scene.image.width = args.width.unwrap_or(scene.image.width);
+    scene.image.height = args.height.unwrap_or(scene.image.height);
+    scene.validate()?;
+    let volume = load_volume(&scene, &args.scene)?;
+    let ctx = open_context(&args.scene)?;
+    let debug = ctx.debug_state();
+    let mut renderer = Renderer::new(&ctx, &volume)?;
+    eprintln!(
+        "miga: rendering {}x{} on {} ({} steps, shadows {})",
+        scene.image.width,
+        scene.image.height,
+        ctx.device_name,
+        scene.render.steps,
+        scene.render.shadows.name()
+    );
+    let frame = renderer.render(&scene)?;
+    drop(renderer);
+    drop(ctx);
+    if debug.errors() > 0 {
+        return Err(miga::Error::Validation(debug.errors()).into());
+    }
+    output::write_png(&frame, &args.output)?;
+    if let Some(exr) = &args.exr {
+        output::write_exr(&frame, exr)?;
+    }
+    if args.timings || !args.json {
+        for t in &frame.timings {
+            eprintln!("  {:<14} {:>10.3} ms", t.name, t.gpu_ms);
+        }
+        eprintln!("  {:<14} {:>10.3} ms", "total", frame.total_gpu_ms());
+    }
+    eprintln!("miga: wrote {}", args.output.display());
+    if args.json {
+        let r = &scene.render;
+        let value = json!({
+            "width": frame.width,
+            "height": frame.height,
+            "shadows": r.shadows.name(),
+            "steps": r.steps,
+            "shadow_steps": r.shadow_steps,
+            "light_res": r.light_res,
+            "passes": frame.timings,
+            "total_gpu_ms": frame.total_gpu_ms(),
+            "output": args.output,
+            "exr": args.exr,
+        });
+        println!("{value}");
+    }
+    Ok(())
 }

@@ -30,3 +30,36 @@ impl Default for CrumbParams {
         }
     }
 }
+
+/// Placeholder (random spherical holes) until the particle generator of the crumb issue lands.
+pub fn generate(
+    _p: &CrumbParams,
+    size: usize,
+    seed: u64,
+    _progress: &mut dyn FnMut(f32),
+) -> crate::Result<crate::vol::Volume> {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut v = crate::vol::Volume::filled([size; 3], 1.0);
+    for _ in 0..400 {
+        let c: [f32; 3] = [rng.random(), rng.random(), rng.random()];
+        let r: f32 = rng.random_range(0.01..0.06);
+        for z in 0..size {
+            for y in 0..size {
+                for x in 0..size {
+                    let p = [
+                        (x as f32 + 0.5) / size as f32,
+                        (y as f32 + 0.5) / size as f32,
+                        (z as f32 + 0.5) / size as f32,
+                    ];
+                    let d2: f32 = (0..3).map(|i| (p[i] - c[i]).powi(2)).sum();
+                    if d2 < r * r {
+                        let i = v.index(x, y, z);
+                        v.data[i] = 0.0;
+                    }
+                }
+            }
+        }
+    }
+    Ok(v)
+}

@@ -1,0 +1,138 @@
+// The render model shared by the light pass and the march: density with crust and cuts,
+// ray-box clipping, and the optical depth of a ray toward the light.
+// Needs: params.glsl and `layout(binding = 1) uniform sampler3D density_tex;`.
+
+// Is p (volume space) inside the material's outline, and is it crust?
+// Returns the density at p: 0 outside the outline or cut away, crust density in the crust.
+float material_density(vec3 p, out float crust) {
+    crust = 0.0;
+    for (uint i = 0u; i < NUM_CUTS; ++i) {
+        if (dot(P.cuts[i].xyz, p) > P.cuts[i].w) {
+            return 0.0;
+        }
+    }
+    float rho = texture(density_tex, p).r;
+    float thickness = P.light_pos.w;
+    if (CRUST_SHAPE == CRUST_CYLINDER) {
+        float r = length(p.xy - vec2(0.5));
+        if (r > 0.5) {
+            return 0.0;
+        }
+        if (r > 0.5 - thickness) {
+            crust = 1.0;
+        }
+    } else if (CRUST_SHAPE == CRUST_BOX) {
+        vec3 d = min(p, vec3(1.0) - p);
+        if (min(d.x, min(d.y, d.z)) < thickness) {
+            crust = 1.0;
+        }
+    }
+    return crust > 0.0 ? max(rho, P.light_color.w) : rho;
+}
+
+float extinction_at(vec3 p) {
+    float crust;
+    return P.vol_min.w * material_density(p, crust);
+}
+
+// Parametric interval [t0, t1] where o + t d lies in the unit cube; t0 > t1 when it misses.
+// Components of d that are exactly zero are handled without dividing by zero.
+vec2 unit_box_interval(vec3 o, vec3 d) {
+    float t0 = -3.0e38;
+    float t1 = 3.0e38;
+    for (int a = 0; a < 3; ++a) {
+        if (d[a] == 0.0) {
+            if (o[a] < 0.0 || o[a] > 1.0) {
+                return vec2(1.0, 0.0);
+            }
+        } else {
+            float inv = 1.0 / d[a];
+            float ta = (0.0 - o[a]) * inv;
+            float tb = (1.0 - o[a]) * inv;
+            t0 = max(t0, min(ta, tb));
+            t1 = min(t1, max(ta, tb));
+        }
+    }
+    return vec2(t0, t1);
+}
+
+// Narrows [t0, t1] on o + t d to where the material can be non-zero: inside the unit cube,
+// every cut's half-space and, with a cylinder crust, the cylinder. All are convex, so the
+// result is one interval (empty when t0 > t1). Starting the march exactly on a cut face
+// removes the banding a fixed step grid would leave there.
+vec2 material_interval(vec3 o, vec3 d) {
+    vec2 span = unit_box_interval(o, d);
+    for (uint i = 0u; i < NUM_CUTS; ++i) {
+        vec3 n = P.cuts[i].xyz;
+        float dn = dot(n, d);
+        float s0 = P.cuts[i].w - dot(n, o);
+        if (dn == 0.0) {
+            if (s0 < 0.0) {
+                return vec2(1.0, 0.0);
+            }
+        } else if (dn > 0.0) {
+            span.y = min(span.y, s0 / dn);
+        } else {
+            span.x = max(span.x, s0 / dn);
+        }
+    }
+    if (CRUST_SHAPE == CRUST_CYLINDER) {
+        vec2 q = o.xy - vec2(0.5);
+        float a = dot(d.xy, d.xy);
+        float c = dot(q, q) - 0.25;
+        if (a == 0.0) {
+            if (c > 0.0) {
+                return vec2(1.0, 0.0);
+            }
+        } else {
+            float b = dot(q, d.xy);
+            float disc = b * b - a * c;
+            if (disc < 0.0) {
+                return vec2(1.0, 0.0);
+            }
+            float root = sqrt(disc);
+            span.x = max(span.x, (-b - root) / a);
+            span.y = min(span.y, (-b + root) / a);
+        }
+    }
+    return span;
+}
+
+vec3 to_world(vec3 p) {
+    return P.vol_min.xyz + p * P.vol_size.xyz;
+}
+
+// Direction toward the light (world, unit) and the distance to it from volume point p.
+vec3 toward_light(vec3 p, out float dist) {
+    if (LIGHT_KIND == LIGHT_POINT) {
+        vec3 d = P.light_pos.xyz - to_world(p);
+        dist = length(d);
+        return dist > 0.0 ? d / dist : vec3(0.0, 0.0, 1.0);
+    }
+    dist = 3.0e38;
+    return P.light_dir.xyz;
+}
+
+// Optical depth from volume point p to the light (or to the box exit), by the midpoint rule
+// with the shadow step, the last step clipped to the exit. Used by the light pass at every
+// light voxel and by naive shadows at every primary sample, so both march the same way.
+float optical_depth_to_light(vec3 p) {
+    float dist;
+    vec3 w = toward_light(p, dist);
+    vec3 dv = w / P.vol_size.xyz;
+    vec2 span = material_interval(p, dv);
+    float t_start = max(span.x, 0.0);
+    float t_end = min(span.y, dist);
+    float h = P.shadow.x;
+    float tau = 0.0;
+    uint n = t_end > t_start ? uint(ceil((t_end - t_start) / h)) : 0u;
+    for (uint i = 0u; i < n; ++i) {
+        float ta = t_start + float(i) * h;
+        float seg = min(h, t_end - ta);
+        tau += extinction_at(p + dv * (ta + 0.5 * seg)) * seg;
+        if (tau > P.shadow.y) {
+            return P.shadow.y;
+        }
+    }
+    return tau;
+}

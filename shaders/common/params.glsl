@@ -1,0 +1,39 @@
+// Scene parameters shared by every pass (std140; mirrors `GpuParams` in src/passes/params.rs)
+// and the feature switches compiled in as specialization constants.
+
+layout(constant_id = 0) const uint SHADOW_MODE = 0u; // 0 none, 1 precomputed, 2 naive
+layout(constant_id = 1) const uint LIGHT_KIND = 0u;  // 0 none, 1 directional, 2 point
+layout(constant_id = 2) const uint CRUST_SHAPE = 0u; // 0 none, 1 cylinder, 2 box
+layout(constant_id = 3) const uint NUM_CUTS = 0u;
+layout(constant_id = 4) const bool SPECULAR = false;
+
+const uint SHADOWS_NONE = 0u;
+const uint SHADOWS_PRECOMPUTED = 1u;
+const uint SHADOWS_NAIVE = 2u;
+const uint LIGHT_NONE = 0u;
+const uint LIGHT_DIRECTIONAL = 1u;
+const uint LIGHT_POINT = 2u;
+const uint CRUST_NONE = 0u;
+const uint CRUST_CYLINDER = 1u;
+const uint CRUST_BOX = 2u;
+const uint MAX_CUTS = 8u;
+// Largest finite half float: optical depth saturates here (exp(-65504) is 0 in any format).
+const float TAU_MAX_R16F = 65504.0;
+
+layout(std140, set = 0, binding = 0) uniform Params {
+    vec4 cam_pos;      // xyz world position, w = tan(fov_y / 2)
+    vec4 cam_right;    // xyz unit right, w = aspect (width / height)
+    vec4 cam_up;       // xyz unit up
+    vec4 cam_fwd;      // xyz unit forward
+    vec4 vol_min;      // xyz world min corner of the volume's box, w = extinction k
+    vec4 vol_size;     // xyz world extent, w = primary step h (world units)
+    vec4 background;   // rgb, w = min_transmittance
+    vec4 crumb_color;  // rgb albedo, w = ambient
+    vec4 crust_color;  // rgb albedo, w = diffuse
+    vec4 light_dir;    // xyz unit vector toward a directional light, w = specular
+    vec4 light_pos;    // xyz world position of a point light, w = crust thickness
+    vec4 light_color;  // rgb colour * intensity, w = crust density
+    vec4 shadow;       // x = shadow step (world units), y = tau cap of the light format
+    uvec4 dims;        // x = width, y = height, z = light-volume resolution
+    vec4 cuts[MAX_CUTS]; // xyz normal (volume space), w = offset: keep dot(n, p) <= w
+} P;

@@ -1,0 +1,89 @@
+#version 460
+// Pass 2: primary rays through the volume's box, emission–absorption with shadows, into a
+// linear RGBA storage image (alpha = 1 - camera transmittance).
+
+layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
+
+#include "params.glsl"
+
+layout(set = 0, binding = 1) uniform sampler3D density_tex;
+layout(set = 0, binding = 2) uniform sampler3D light_tex;
+layout(set = 0, binding = 3, rgba32f) uniform writeonly image2D out_img;
+
+#include "model.glsl"
+
+// Light transmittance T_L at volume point p, by the mode compiled in.
+float light_transmittance(vec3 p) {
+    if (LIGHT_KIND == LIGHT_NONE || SHADOW_MODE == SHADOWS_NONE) {
+        return 1.0;
+    }
+    if (SHADOW_MODE == SHADOWS_PRECOMPUTED) {
+        return exp(-texture(light_tex, p).r);
+    }
+    return exp(-optical_depth_to_light(p));
+}
+
+// Faint specular from the density gradient (the surface normal of the crumb's walls).
+vec3 specular_term(vec3 p, vec3 view_dir, float tl) {
+    vec3 e = 0.5 / vec3(textureSize(density_tex, 0));
+    vec3 g = vec3(
+        texture(density_tex, p + vec3(e.x, 0, 0)).r - texture(density_tex, p - vec3(e.x, 0, 0)).r,
+        texture(density_tex, p + vec3(0, e.y, 0)).r - texture(density_tex, p - vec3(0, e.y, 0)).r,
+        texture(density_tex, p + vec3(0, 0, e.z)).r - texture(density_tex, p - vec3(0, 0, e.z)).r);
+    float len = length(g);
+    if (len < 1e-4) {
+        return vec3(0.0);
+    }
+    float dist;
+    vec3 l = toward_light(p, dist);
+    vec3 h = normalize(l - view_dir);
+    float s = pow(max(dot(-g / len, h), 0.0), 32.0);
+    return P.light_dir.w * s * tl * P.light_color.rgb;
+}
+
+void main() {
+    uvec2 px = gl_GlobalInvocationID.xy;
+    if (px.x >= P.dims.x || px.y >= P.dims.y) {
+        return;
+    }
+    vec2 ndc = (vec2(px) + 0.5) / vec2(P.dims.xy) * 2.0 - 1.0;
+    float tan_half = P.cam_pos.w;
+    vec3 dir = normalize(P.cam_fwd.xyz + ndc.x * tan_half * P.cam_right.w * P.cam_right.xyz
+                         - ndc.y * tan_half * P.cam_up.xyz);
+    vec3 o = (P.cam_pos.xyz - P.vol_min.xyz) / P.vol_size.xyz;
+    vec3 d = dir / P.vol_size.xyz;
+    vec2 span = material_interval(o, d);
+    float t0 = max(span.x, 0.0);
+    float t1 = span.y;
+    float h = P.vol_size.w;
+    float min_t = P.background.w;
+    float k = P.vol_min.w;
+    float tau = 0.0;
+    vec3 radiance = vec3(0.0);
+    uint n = t1 > t0 ? uint(ceil((t1 - t0) / h)) : 0u;
+    for (uint i = 0u; i < n; ++i) {
+        float ta = t0 + float(i) * h;
+        float seg = min(h, t1 - ta);
+        vec3 p = o + d * (ta + 0.5 * seg);
+        float crust;
+        float sigma = k * material_density(p, crust);
+        if (sigma <= 0.0) {
+            continue;
+        }
+        float alpha = 1.0 - exp(-sigma * seg);
+        float tl = light_transmittance(p);
+        vec3 albedo = mix(P.crumb_color.rgb, P.crust_color.rgb, crust);
+        vec3 c = albedo * (P.crumb_color.w + P.crust_color.w * tl * P.light_color.rgb);
+        if (SPECULAR && LIGHT_KIND != LIGHT_NONE) {
+            c += specular_term(p, dir, tl);
+        }
+        radiance += exp(-tau) * alpha * c;
+        tau += sigma * seg;
+        if (exp(-tau) < min_t) {
+            break;
+        }
+    }
+    float t_cam = exp(-tau);
+    radiance += t_cam * P.background.rgb;
+    imageStore(out_img, ivec2(px), vec4(radiance, 1.0 - t_cam));
+}

@@ -1,0 +1,86 @@
+//! Arguments and steps shared by the subcommands that load a scene and a volume.
+
+use miga::scene::{Scene, VolumeSource};
+use miga::vk::{Context, ContextOptions};
+use miga::vol::{DensityPolicy, Volume};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// The scene, the volume that replaces its own, and the device.
+#[derive(clap::Args)]
+pub struct SceneArgs {
+    /// Scene file (TOML); the built-in bread slice when omitted.
+    pub scene: Option<PathBuf>,
+    /// Render this Mitsuba .vol file instead of the scene's volume.
+    #[arg(long)]
+    pub volume: Option<PathBuf>,
+    /// Clamp densities of a loaded .vol into [0, 1] (NaN to 0) instead of rejecting the file.
+    #[arg(long)]
+    pub clamp_density: bool,
+    /// Seed of the generated crumb (overrides [volume] seed).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Resolution of the generated crumb (overrides [volume] size).
+    #[arg(long)]
+    pub size: Option<u32>,
+    /// Use the first Vulkan device whose name contains this.
+    #[arg(long)]
+    pub device: Option<String>,
+}
+
+impl SceneArgs {
+    /// Loads the scene and applies the volume overrides.
+    pub fn load(&self) -> miga::Result<Scene> {
+        let mut scene = Scene::load(self.scene.as_deref())?;
+        if let Some(path) = &self.volume {
+            scene.volume.source = VolumeSource::File;
+            scene.volume.path = Some(path.clone());
+        }
+        scene.volume.seed = self.seed.unwrap_or(scene.volume.seed);
+        scene.volume.size = self.size.unwrap_or(scene.volume.size);
+        scene.validate()?;
+        Ok(scene)
+    }
+}
+
+/// Reads or grows the scene's volume.
+pub fn load_volume(scene: &Scene, args: &SceneArgs) -> miga::Result<Volume> {
+    let policy = if args.clamp_density {
+        DensityPolicy::Clamp
+    } else {
+        DensityPolicy::Reject
+    };
+    match (&scene.volume.source, &scene.volume.path) {
+        (VolumeSource::File, Some(path)) => {
+            let path = match &args.scene {
+                Some(s) if path.is_relative() && args.volume.is_none() => {
+                    s.parent().map_or(path.clone(), |dir| dir.join(path))
+                }
+                _ => path.clone(),
+            };
+            Volume::read(&path, policy)
+        }
+        _ => {
+            let size = scene.volume.size as usize;
+            let started = std::time::Instant::now();
+            let mut progress = super::progress::Bar::new("growing crumb");
+            let volume = miga::crumb::generate(&scene.crumb, size, scene.volume.seed, &mut |f| {
+                progress.set(f)
+            })?;
+            progress.finish();
+            eprintln!(
+                "miga: grew a {size}^3 crumb in {:.2} s",
+                started.elapsed().as_secs_f64()
+            );
+            Ok(volume)
+        }
+    }
+}
+
+/// Opens the Vulkan context with the chosen device.
+pub fn open_context(args: &SceneArgs) -> miga::Result<Arc<Context>> {
+    Context::new(&ContextOptions {
+        device: args.device.clone(),
+        ..Default::default()
+    })
+}

@@ -1,0 +1,92 @@
+//! Writing frames: 8-bit sRGB PNG and linear float RGBA EXR, each written atomically.
+
+use crate::error::{Error, Result};
+use crate::renderer::Frame;
+use crate::vol::write_atomic;
+use std::io::Cursor;
+use std::path::Path;
+
+/// The sRGB transfer function applied to a linear value clamped to [0, 1].
+pub fn linear_to_srgb(v: f32) -> f32 {
+    let v = if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) };
+    if v <= 0.003_130_8 {
+        12.92 * v
+    } else {
+        1.055 * v.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// 8-bit sRGB RGB bytes of a frame (alpha is dropped: the background is already composited).
+pub fn srgb8(frame: &Frame) -> Vec<u8> {
+    frame
+        .rgba
+        .chunks_exact(4)
+        .flat_map(|p| [p[0], p[1], p[2]])
+        .map(|v| (linear_to_srgb(v) * 255.0 + 0.5) as u8)
+        .collect()
+}
+
+/// Encodes a frame as an 8-bit sRGB PNG.
+pub fn png_bytes(frame: &Frame, path: &Path) -> Result<Vec<u8>> {
+    let img = image::RgbImage::from_raw(frame.width, frame.height, srgb8(frame))
+        .ok_or_else(|| image_error(path, "frame size does not match its pixels"))?;
+    let mut out = Cursor::new(Vec::new());
+    img.write_to(&mut out, image::ImageFormat::Png)
+        .map_err(|e| image_error(path, &e.to_string()))?;
+    Ok(out.into_inner())
+}
+
+/// Encodes a frame as linear float RGBA OpenEXR (alpha = 1 − camera transmittance).
+pub fn exr_bytes(frame: &Frame, path: &Path) -> Result<Vec<u8>> {
+    let img = image::Rgba32FImage::from_raw(frame.width, frame.height, frame.rgba.clone())
+        .ok_or_else(|| image_error(path, "frame size does not match its pixels"))?;
+    let mut out = Cursor::new(Vec::new());
+    img.write_to(&mut out, image::ImageFormat::OpenExr)
+        .map_err(|e| image_error(path, &e.to_string()))?;
+    Ok(out.into_inner())
+}
+
+/// Writes a PNG atomically.
+pub fn write_png(frame: &Frame, path: &Path) -> Result<()> {
+    write_atomic(path, &png_bytes(frame, path)?)
+}
+
+/// Writes an EXR atomically.
+pub fn write_exr(frame: &Frame, path: &Path) -> Result<()> {
+    write_atomic(path, &exr_bytes(frame, path)?)
+}
+
+fn image_error(path: &Path, message: &str) -> Error {
+    Error::Image {
+        path: path.to_path_buf(),
+        message: message.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn srgb_curve_hits_known_points() {
+        assert_eq!(linear_to_srgb(0.0), 0.0);
+        assert!((linear_to_srgb(1.0) - 1.0).abs() < 1e-6);
+        assert!((linear_to_srgb(0.18) - 0.4613).abs() < 1e-3);
+        assert_eq!(linear_to_srgb(f32::NAN), 0.0);
+        assert_eq!(linear_to_srgb(7.0), linear_to_srgb(1.0));
+    }
+
+    #[test]
+    fn png_and_exr_round_trip_through_the_image_crate() {
+        let frame = Frame {
+            width: 2,
+            height: 1,
+            rgba: vec![0.25, 0.5, 1.0, 1.0, 0.0, 0.0, 0.0, 0.5],
+            timings: vec![],
+        };
+        let png = image::load_from_memory(&png_bytes(&frame, Path::new("a.png")).unwrap()).unwrap();
+        assert_eq!(png.to_rgb8().get_pixel(0, 0).0, [137, 188, 255]);
+        let exr = image::load_from_memory(&exr_bytes(&frame, Path::new("a.exr")).unwrap()).unwrap();
+        assert_eq!(exr.to_rgba32f().into_raw(), frame.rgba);
+    }
+}

@@ -1,0 +1,71 @@
+//! Pass 1 (`shaders/light_volume.comp`): the light-transmittance volume, storing the optical
+//! depth toward the light at every voxel centre.
+
+use super::params::Features;
+use crate::error::Result;
+use crate::vk::commands::{barrier, Access};
+use crate::vk::memory::{Image, Sampler};
+use crate::vk::pipeline::ComputePipeline;
+use crate::vk::Context;
+use ash::vk;
+use std::sync::Arc;
+
+static SPIRV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/light_volume.spv"));
+
+/// The light pass for one set of shader features.
+pub struct LightVolumePass {
+    pipeline: ComputePipeline,
+}
+
+impl LightVolumePass {
+    /// Compiles the pass with `features` as specialization constants.
+    pub fn new(ctx: &Arc<Context>, features: &Features) -> Result<Self> {
+        let bindings = [
+            vk::DescriptorType::UNIFORM_BUFFER,
+            vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
+            vk::DescriptorType::STORAGE_IMAGE,
+        ];
+        let pipeline = ComputePipeline::new(
+            ctx,
+            "light_volume",
+            SPIRV,
+            &bindings,
+            &features.constants(),
+            [8, 8, 1],
+        )?;
+        Ok(LightVolumePass { pipeline })
+    }
+
+    /// Records the pass: `light` is written whole and left ready for sampling.
+    pub fn record(
+        &self,
+        ctx: &Context,
+        cmd: vk::CommandBuffer,
+        params: vk::Buffer,
+        density: (&Image, &Sampler),
+        light: &Image,
+    ) {
+        self.pipeline.bind_uniform(0, params);
+        self.pipeline
+            .bind_image(1, density.0.view, Some(density.1.handle));
+        self.pipeline.bind_image(2, light.view, None);
+        // The light volume is rewritten whole: discard old contents, make it writable.
+        barrier(
+            ctx,
+            cmd,
+            Some(light.handle),
+            Access::UNDEFINED,
+            Access::COMPUTE_WRITE,
+        );
+        let e = light.extent;
+        self.pipeline.dispatch(cmd, [e.width, e.height, e.depth]);
+        // The march samples what this pass wrote.
+        barrier(
+            ctx,
+            cmd,
+            Some(light.handle),
+            Access::COMPUTE_WRITE,
+            Access::COMPUTE_SAMPLE,
+        );
+    }
+}

@@ -1,0 +1,5 @@
+//! The compute passes, one file each, named after what they produce.
+
+pub mod light_volume;
+pub mod march;
+pub mod params;

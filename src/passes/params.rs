@@ -1,0 +1,213 @@
+//! The uniform block every pass reads (`Params` in shaders/common/params.glsl) and the
+//! specialization constants, derived from a scene. Pure conversion, no device calls.
+
+use crate::scene::{CrustShape, LightFormat, LightKind, Scene, ShadowMode, MAX_CUTS};
+use glam::Vec3;
+
+/// std140 mirror of `Params`: every member a 16-byte vector.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GpuParams {
+    pub cam_pos: [f32; 4],
+    pub cam_right: [f32; 4],
+    pub cam_up: [f32; 4],
+    pub cam_fwd: [f32; 4],
+    pub vol_min: [f32; 4],
+    pub vol_size: [f32; 4],
+    pub background: [f32; 4],
+    pub crumb_color: [f32; 4],
+    pub crust_color: [f32; 4],
+    pub light_dir: [f32; 4],
+    pub light_pos: [f32; 4],
+    pub light_color: [f32; 4],
+    pub shadow: [f32; 4],
+    pub dims: [u32; 4],
+    pub cuts: [[f32; 4]; MAX_CUTS],
+}
+
+impl GpuParams {
+    /// The block's bytes as the shader reads them.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut out = Vec::with_capacity(std::mem::size_of::<Self>());
+        let vecs = [
+            self.cam_pos,
+            self.cam_right,
+            self.cam_up,
+            self.cam_fwd,
+            self.vol_min,
+            self.vol_size,
+            self.background,
+            self.crumb_color,
+            self.crust_color,
+            self.light_dir,
+            self.light_pos,
+            self.light_color,
+            self.shadow,
+        ];
+        for v in vecs {
+            v.iter()
+                .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
+        }
+        self.dims
+            .iter()
+            .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
+        for c in &self.cuts {
+            c.iter()
+                .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
+        }
+        out
+    }
+}
+
+/// Feature switches compiled into the shaders (specialization constants 0..=4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Features {
+    pub shadow_mode: u32,
+    pub light_kind: u32,
+    pub crust_shape: u32,
+    pub num_cuts: u32,
+    pub specular: bool,
+}
+
+impl Features {
+    /// What `scene` needs compiled in.
+    pub fn of(scene: &Scene) -> Self {
+        let light_kind = match scene.light.kind {
+            LightKind::None => 0,
+            LightKind::Directional => 1,
+            LightKind::Point => 2,
+        };
+        let shadow_mode = match (scene.light.kind, scene.render.shadows) {
+            (LightKind::None, _) | (_, ShadowMode::None) => 0,
+            (_, ShadowMode::Precomputed) => 1,
+            (_, ShadowMode::Naive) => 2,
+        };
+        Features {
+            shadow_mode,
+            light_kind,
+            crust_shape: match scene.crust.shape {
+                CrustShape::None => 0,
+                CrustShape::Cylinder => 1,
+                CrustShape::Box => 2,
+            },
+            num_cuts: scene.cut.len() as u32,
+            specular: scene.material.specular > 0.0 && light_kind != 0,
+        }
+    }
+
+    /// The values of specialization constants 0..=4.
+    pub fn constants(&self) -> [u32; 5] {
+        [
+            self.shadow_mode,
+            self.light_kind,
+            self.crust_shape,
+            self.num_cuts,
+            self.specular as u32,
+        ]
+    }
+
+    /// True when a light pass must fill a light volume.
+    pub fn needs_light_volume(&self) -> bool {
+        self.shadow_mode == 1
+    }
+}
+
+/// Unit camera basis (right, up, forward) for a scene's camera.
+pub fn camera_basis(scene: &Scene) -> (Vec3, Vec3, Vec3) {
+    let c = &scene.camera;
+    let fwd = (Vec3::from(c.target) - Vec3::from(c.position)).normalize();
+    let right = fwd.cross(Vec3::from(c.up)).normalize();
+    let up = right.cross(fwd);
+    (right, up, fwd)
+}
+
+/// World length of the volume box's diagonal, which `steps` and `shadow_steps` divide.
+pub fn box_diagonal(scene: &Scene) -> f32 {
+    Vec3::from(scene.volume.extent).length()
+}
+
+/// Builds the uniform block for `scene`.
+pub fn gpu_params(scene: &Scene) -> GpuParams {
+    let (right, up, fwd) = camera_basis(scene);
+    let v4 = |v: Vec3, w: f32| [v.x, v.y, v.z, w];
+    let c3 = |c: [f32; 3], w: f32| [c[0], c[1], c[2], w];
+    let extent = Vec3::from(scene.volume.extent);
+    let vol_min = Vec3::from(scene.volume.center) - 0.5 * extent;
+    let diag = box_diagonal(scene);
+    let r = &scene.render;
+    let m = &scene.material;
+    let l = &scene.light;
+    let light_rgb = if l.kind == LightKind::None {
+        [0.0; 3]
+    } else {
+        l.color.map(|c| c * l.intensity)
+    };
+    let toward_light = -Vec3::from(l.direction).normalize_or_zero();
+    let tau_cap = match r.light_format {
+        LightFormat::R16f => 65504.0,
+        LightFormat::R32f => 1.0e30,
+    };
+    let mut cuts = [[0.0; 4]; MAX_CUTS];
+    for (dst, cut) in cuts.iter_mut().zip(&scene.cut) {
+        *dst = c3(cut.normal, cut.offset);
+    }
+    let aspect = scene.image.width as f32 / scene.image.height as f32;
+    GpuParams {
+        cam_pos: c3(
+            scene.camera.position,
+            (0.5 * scene.camera.fov_deg.to_radians()).tan(),
+        ),
+        cam_right: v4(right, aspect),
+        cam_up: v4(up, 0.0),
+        cam_fwd: v4(fwd, 0.0),
+        vol_min: v4(vol_min, m.extinction),
+        vol_size: v4(extent, diag / r.steps as f32),
+        background: c3(scene.image.background, r.min_transmittance),
+        crumb_color: c3(m.crumb_color, m.ambient),
+        crust_color: c3(m.crust_color, m.diffuse),
+        light_dir: v4(toward_light, m.specular),
+        light_pos: c3(l.position, scene.crust.thickness),
+        light_color: c3(light_rgb, scene.crust.density),
+        shadow: [diag / r.shadow_steps as f32, tau_cap, 0.0, 0.0],
+        dims: [scene.image.width, scene.image.height, r.light_res, 0],
+        cuts,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn block_size_matches_std140() {
+        // 13 vec4 + 1 uvec4 + 8 vec4 cuts, 16 bytes each.
+        assert_eq!(
+            gpu_params(&Scene::default()).to_bytes().len(),
+            (13 + 1 + MAX_CUTS) * 16
+        );
+        assert_eq!(std::mem::size_of::<GpuParams>(), (13 + 1 + MAX_CUTS) * 16);
+    }
+
+    #[test]
+    fn camera_basis_is_orthonormal_and_right_handed() {
+        let (r, u, f) = camera_basis(&Scene::default());
+        for v in [r, u, f] {
+            assert!((v.length() - 1.0).abs() < 1e-6);
+        }
+        assert!(r.dot(u).abs() < 1e-6 && r.dot(f).abs() < 1e-6 && u.dot(f).abs() < 1e-6);
+        assert!((r.cross(u) - (-f)).length() < 1e-5);
+    }
+
+    #[test]
+    fn features_leave_out_what_the_scene_lacks() {
+        let mut s = Scene::default();
+        s.light.kind = LightKind::None;
+        s.crust.shape = CrustShape::None;
+        let f = Features::of(&s);
+        assert_eq!(f.constants(), [0, 0, 0, 0, 0]);
+        assert!(!f.needs_light_volume());
+        let f = Features::of(&Scene::builtin_default());
+        assert_eq!(f.constants(), [1, 1, 1, 1, 1]);
+        assert!(f.needs_light_volume());
+    }
+}

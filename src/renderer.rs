@@ -1,0 +1,463 @@
+//! The renderer: uploads a volume once, then per frame runs the passes a scene needs (light
+//! volume, march), reads the image back and keeps the GPU time of every pass.
+
+use crate::error::{Error, Result};
+use crate::passes::light_volume::LightVolumePass;
+use crate::passes::march::{MarchInputs, MarchPass};
+use crate::passes::params::{gpu_params, Features};
+use crate::scene::{LightFormat, Scene};
+use crate::vk::commands::{barrier, one_shot, Access};
+use crate::vk::memory::{Buffer, Image, Sampler};
+use crate::vk::profiler::{PassTiming, Profiler};
+use crate::vk::Context;
+use crate::vol::Volume;
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+use std::collections::HashMap;
+use std::sync::Arc;
+
+/// A rendered frame: linear RGBA, row 0 at the top, and the GPU time of each pass.
+#[derive(Clone, Debug)]
+pub struct Frame {
+    pub width: u32,
+    pub height: u32,
+    /// `width * height * 4` floats: linear RGB and alpha = 1 − camera transmittance.
+    pub rgba: Vec<f32>,
+    pub timings: Vec<PassTiming>,
+}
+
+impl Frame {
+    /// Sum of the passes' GPU times.
+    pub fn total_gpu_ms(&self) -> f64 {
+        self.timings.iter().map(|t| t.gpu_ms).sum()
+    }
+
+    /// Linear RGB of pixel (x, y).
+    pub fn rgb(&self, x: u32, y: u32) -> [f32; 3] {
+        let i = 4 * (y as usize * self.width as usize + x as usize);
+        [self.rgba[i], self.rgba[i + 1], self.rgba[i + 2]]
+    }
+}
+
+/// What the cached light volume was computed from: if a frame's key equals it, the light
+/// pass is skipped.
+#[derive(Clone, Debug, PartialEq)]
+struct LightKey {
+    params: Vec<u8>,
+    res: u32,
+    format: LightFormat,
+}
+
+/// Owns the uploaded density, the cached light volume and the compiled passes.
+pub struct Renderer {
+    ctx: Arc<Context>,
+    sampler: Sampler,
+    density: Image,
+    placeholder_light: Image,
+    light: Option<(LightKey, Image)>,
+    light_passes: HashMap<Features, LightVolumePass>,
+    march_passes: HashMap<Features, MarchPass>,
+    profiler: Profiler,
+    light_passes_run: u32,
+}
+
+impl Renderer {
+    /// Uploads `volume` to the device; refuses volumes beyond the device's limits first.
+    pub fn new(ctx: &Arc<Context>, volume: &Volume) -> Result<Self> {
+        let limits = &ctx.properties.limits;
+        let max3 = limits.max_image_dimension3_d as usize;
+        if volume.dims.iter().any(|&d| d > max3) {
+            return Err(Error::DeviceLimit {
+                what: format!("volume of {:?} voxels", volume.dims),
+                detail: format!(
+                    "{} allows 3D images up to {max3} per axis; use a smaller --size or resample the .vol",
+                    ctx.device_name
+                ),
+            });
+        }
+        check_memory(ctx, "density volume", 4 * volume.len() as u64)?;
+        require_format(
+            ctx,
+            vk::Format::R32_SFLOAT,
+            vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR
+                | vk::FormatFeatureFlags::TRANSFER_DST,
+            "the density volume (R32_SFLOAT, linear filtering)",
+        )?;
+        let extent = vk::Extent3D {
+            width: volume.dims[0] as u32,
+            height: volume.dims[1] as u32,
+            depth: volume.dims[2] as u32,
+        };
+        let usage = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST;
+        let density = Image::new(ctx, "density", extent, vk::Format::R32_SFLOAT, true, usage)?;
+        let one = vk::Extent3D {
+            width: 1,
+            height: 1,
+            depth: 1,
+        };
+        let placeholder_light = Image::new(
+            ctx,
+            "light volume placeholder",
+            one,
+            vk::Format::R16_SFLOAT,
+            true,
+            usage,
+        )?;
+        let bytes: Vec<u8> = volume.data.iter().flat_map(|v| v.to_le_bytes()).collect();
+        let mut staging = Buffer::new(
+            ctx,
+            "density staging",
+            bytes.len() as u64,
+            vk::BufferUsageFlags::TRANSFER_SRC,
+            MemoryLocation::CpuToGpu,
+        )?;
+        staging.write(&bytes)?;
+        one_shot(ctx, |cmd| {
+            upload(ctx, cmd, &staging, &density);
+            clear(ctx, cmd, &placeholder_light);
+            Ok(())
+        })?;
+        Ok(Renderer {
+            ctx: Arc::clone(ctx),
+            sampler: Sampler::linear_clamp(ctx, "trilinear clamp")?,
+            density,
+            placeholder_light,
+            light: None,
+            light_passes: HashMap::new(),
+            march_passes: HashMap::new(),
+            profiler: Profiler::new(ctx, 4)?,
+            light_passes_run: 0,
+        })
+    }
+
+    /// How many times a light pass has run (a cached light volume is reused, not rerun).
+    pub fn light_passes_run(&self) -> u32 {
+        self.light_passes_run
+    }
+
+    /// Renders one frame of `scene` (which must be valid) with the uploaded volume.
+    pub fn render(&mut self, scene: &Scene) -> Result<Frame> {
+        scene.validate()?;
+        let (width, height) = (scene.image.width, scene.image.height);
+        let ctx = Arc::clone(&self.ctx);
+        let max2 = ctx.properties.limits.max_image_dimension2_d;
+        if width > max2 || height > max2 {
+            return Err(Error::DeviceLimit {
+                what: format!("image of {width}x{height} pixels"),
+                detail: format!("{} allows 2D images up to {max2} per side", ctx.device_name),
+            });
+        }
+        let features = Features::of(scene);
+        let params = gpu_params(scene);
+        let mut ubo = Buffer::new(
+            &ctx,
+            "params",
+            std::mem::size_of_val(&params) as u64,
+            vk::BufferUsageFlags::UNIFORM_BUFFER,
+            MemoryLocation::CpuToGpu,
+        )?;
+        ubo.write(&params.to_bytes())?;
+        let pixel_bytes = 16 * u64::from(width) * u64::from(height);
+        check_memory(&ctx, "output image", 2 * pixel_bytes)?;
+        let target = Image::new(
+            &ctx,
+            "frame",
+            vk::Extent3D {
+                width,
+                height,
+                depth: 1,
+            },
+            vk::Format::R32G32B32A32_SFLOAT,
+            false,
+            vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC,
+        )?;
+        let readback = Buffer::new(
+            &ctx,
+            "frame readback",
+            pixel_bytes,
+            vk::BufferUsageFlags::TRANSFER_DST,
+            MemoryLocation::GpuToCpu,
+        )?;
+        let run_light =
+            features.needs_light_volume() && self.prepare_light(scene, &params.to_bytes())?;
+        self.ensure_passes(&features)?;
+        one_shot(&ctx, |cmd| {
+            self.profiler.reset(cmd);
+            if run_light {
+                self.record_light(cmd, &features, ubo.handle);
+            }
+            self.record_march(cmd, &features, ubo.handle, &target, &readback);
+            Ok(())
+        })?;
+        if run_light {
+            self.light_passes_run += 1;
+        }
+        let bytes = readback.read()?;
+        let rgba = bytes
+            .chunks_exact(4)
+            .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+            .collect();
+        Ok(Frame {
+            width,
+            height,
+            rgba,
+            timings: self.profiler.results()?,
+        })
+    }
+
+    /// Makes sure a light volume for `scene` exists; true when the light pass must run.
+    fn prepare_light(&mut self, scene: &Scene, params: &[u8]) -> Result<bool> {
+        let r = &scene.render;
+        let key = LightKey {
+            params: light_relevant(params),
+            res: r.light_res,
+            format: r.light_format,
+        };
+        if self.light.as_ref().is_some_and(|(k, _)| *k == key) {
+            return Ok(false);
+        }
+        self.light = None;
+        let (format, texel) = match r.light_format {
+            LightFormat::R16f => (vk::Format::R16_SFLOAT, 2),
+            LightFormat::R32f => (vk::Format::R32_SFLOAT, 4),
+        };
+        let n = r.light_res;
+        let max3 = self.ctx.properties.limits.max_image_dimension3_d;
+        if n > max3 {
+            return Err(Error::DeviceLimit {
+                what: format!("light volume of {n}^3"),
+                detail: format!(
+                    "{} allows 3D images up to {max3} per axis; lower --light-res",
+                    self.ctx.device_name
+                ),
+            });
+        }
+        check_memory(&self.ctx, "light volume", texel * u64::from(n).pow(3))?;
+        require_format(
+            &self.ctx,
+            format,
+            vk::FormatFeatureFlags::STORAGE_IMAGE
+                | vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR,
+            "the light volume (storage and linear filtering)",
+        )?;
+        let extent = vk::Extent3D {
+            width: n,
+            height: n,
+            depth: n,
+        };
+        let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
+        let image = Image::new(&self.ctx, "light volume", extent, format, true, usage)?;
+        self.light = Some((key, image));
+        Ok(true)
+    }
+
+    fn ensure_passes(&mut self, features: &Features) -> Result<()> {
+        if features.needs_light_volume() && !self.light_passes.contains_key(features) {
+            self.light_passes
+                .insert(*features, LightVolumePass::new(&self.ctx, features)?);
+        }
+        if !self.march_passes.contains_key(features) {
+            self.march_passes
+                .insert(*features, MarchPass::new(&self.ctx, features)?);
+        }
+        Ok(())
+    }
+
+    fn record_light(&mut self, cmd: vk::CommandBuffer, features: &Features, ubo: vk::Buffer) {
+        let (Some(pass), Some((_, light))) = (self.light_passes.get(features), &self.light) else {
+            return;
+        };
+        let (ctx, density, sampler) = (&self.ctx, &self.density, &self.sampler);
+        self.profiler.pass(cmd, "light_volume", |cmd| {
+            pass.record(ctx, cmd, ubo, (density, sampler), light)
+        });
+    }
+
+    fn record_march(
+        &mut self,
+        cmd: vk::CommandBuffer,
+        features: &Features,
+        ubo: vk::Buffer,
+        target: &Image,
+        readback: &Buffer,
+    ) {
+        let Some(pass) = self.march_passes.get(features) else {
+            return;
+        };
+        let light = match (&self.light, features.needs_light_volume()) {
+            (Some((_, image)), true) => image,
+            _ => &self.placeholder_light,
+        };
+        let (ctx, density, sampler) = (&self.ctx, &self.density, &self.sampler);
+        let inputs = MarchInputs {
+            params: ubo,
+            sampler,
+            density,
+            light,
+            target,
+        };
+        self.profiler
+            .pass(cmd, "march", |cmd| pass.record(ctx, cmd, &inputs));
+        copy_to_buffer(ctx, cmd, target, readback);
+    }
+}
+
+impl Drop for Renderer {
+    fn drop(&mut self) {
+        // Every submission was waited on; make sure before the resources go.
+        let _ = self.ctx.wait_idle();
+    }
+}
+
+/// The part of the uniform block the light pass depends on: everything but the camera,
+/// image size and colours (bytes of members 4..=6 and 9..=12, and the cuts).
+fn light_relevant(params: &[u8]) -> Vec<u8> {
+    let vec = |i: usize| &params[16 * i..16 * (i + 1)];
+    let mut key = Vec::new();
+    for i in [4, 5, 9, 10, 12] {
+        key.extend_from_slice(vec(i));
+    }
+    key.extend_from_slice(&vec(11)[12..16]); // crust density, not the light colour
+    key.extend_from_slice(&params[16 * 14..]);
+    key
+}
+
+fn upload(ctx: &Context, cmd: vk::CommandBuffer, staging: &Buffer, image: &Image) {
+    // The copy overwrites the whole image: discard, then make it a transfer target.
+    barrier(
+        ctx,
+        cmd,
+        Some(image.handle),
+        Access::UNDEFINED,
+        Access::TRANSFER_WRITE,
+    );
+    let region = vk::BufferImageCopy::default()
+        .image_subresource(
+            vk::ImageSubresourceLayers::default()
+                .aspect_mask(vk::ImageAspectFlags::COLOR)
+                .layer_count(1),
+        )
+        .image_extent(image.extent);
+    // SAFETY: `cmd` is recording; the buffer holds exactly the image's texels.
+    unsafe {
+        ctx.device.cmd_copy_buffer_to_image(
+            cmd,
+            staging.handle,
+            image.handle,
+            vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+            &[region],
+        )
+    };
+    // Compute passes sample the uploaded density.
+    barrier(
+        ctx,
+        cmd,
+        Some(image.handle),
+        Access::TRANSFER_WRITE,
+        Access::COMPUTE_SAMPLE,
+    );
+}
+
+fn clear(ctx: &Context, cmd: vk::CommandBuffer, image: &Image) {
+    // The clear writes the whole image.
+    barrier(
+        ctx,
+        cmd,
+        Some(image.handle),
+        Access::UNDEFINED,
+        Access::TRANSFER_WRITE,
+    );
+    let zero = vk::ClearColorValue { float32: [0.0; 4] };
+    let ranges = [crate::vk::memory::color_range()];
+    // SAFETY: `cmd` is recording; the image is in TRANSFER_DST_OPTIMAL.
+    unsafe {
+        ctx.device.cmd_clear_color_image(
+            cmd,
+            image.handle,
+            vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+            &zero,
+            &ranges,
+        )
+    };
+    // Sampled (never meaningfully) by passes compiled without a light volume.
+    barrier(
+        ctx,
+        cmd,
+        Some(image.handle),
+        Access::TRANSFER_WRITE,
+        Access::COMPUTE_SAMPLE,
+    );
+}
+
+fn copy_to_buffer(ctx: &Context, cmd: vk::CommandBuffer, image: &Image, buffer: &Buffer) {
+    let region = vk::BufferImageCopy::default()
+        .image_subresource(
+            vk::ImageSubresourceLayers::default()
+                .aspect_mask(vk::ImageAspectFlags::COLOR)
+                .layer_count(1),
+        )
+        .image_extent(image.extent);
+    // SAFETY: `cmd` is recording; the image was moved to TRANSFER_SRC_OPTIMAL by the march.
+    unsafe {
+        ctx.device.cmd_copy_image_to_buffer(
+            cmd,
+            image.handle,
+            vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            buffer.handle,
+            &[region],
+        )
+    };
+    // The host reads the buffer after the fence.
+    let from = Access {
+        stage: vk::PipelineStageFlags::TRANSFER,
+        access: vk::AccessFlags::TRANSFER_WRITE,
+        layout: vk::ImageLayout::UNDEFINED,
+    };
+    barrier(ctx, cmd, None, from, Access::HOST_READ);
+}
+
+/// Refuses an allocation larger than the largest device-local heap, before allocating.
+fn check_memory(ctx: &Context, what: &str, bytes: u64) -> Result<()> {
+    let mp = &ctx.memory_properties;
+    let heap = mp.memory_heaps[..mp.memory_heap_count as usize]
+        .iter()
+        .filter(|h| h.flags.contains(vk::MemoryHeapFlags::DEVICE_LOCAL))
+        .map(|h| h.size)
+        .max()
+        .unwrap_or(0);
+    if bytes > heap {
+        return Err(Error::DeviceLimit {
+            what: format!("{what} of {:.1} MiB", bytes as f64 / (1 << 20) as f64),
+            detail: format!(
+                "{} has {:.1} MiB of device memory; use a smaller size or resolution",
+                ctx.device_name,
+                heap as f64 / (1 << 20) as f64
+            ),
+        });
+    }
+    Ok(())
+}
+
+fn require_format(
+    ctx: &Context,
+    format: vk::Format,
+    needed: vk::FormatFeatureFlags,
+    what: &str,
+) -> Result<()> {
+    // SAFETY: the physical device belongs to the instance.
+    let props = unsafe {
+        ctx.instance
+            .get_physical_device_format_properties(ctx.physical, format)
+    };
+    if props.optimal_tiling_features.contains(needed) {
+        Ok(())
+    } else {
+        Err(Error::DeviceLimit {
+            what: what.to_string(),
+            detail: format!(
+                "{} does not support {format:?} with {needed:?}",
+                ctx.device_name
+            ),
+        })
+    }
+}

@@ -1,0 +1,10 @@
+//! The thin Vulkan layer: one file per concern.
+
+pub mod commands;
+pub mod context;
+pub mod debug;
+pub mod memory;
+pub mod pipeline;
+pub mod profiler;
+
+pub use context::{Context, ContextOptions, Validation};

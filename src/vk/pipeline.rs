@@ -1,0 +1,201 @@
+//! Compute pipelines with one descriptor set and specialization constants.
+
+use super::context::Context;
+use crate::error::{Error, Result, VkContext};
+use ash::vk;
+use std::sync::Arc;
+
+/// A compute pipeline, its layout and its one descriptor set.
+pub struct ComputePipeline {
+    ctx: Arc<Context>,
+    set_layout: vk::DescriptorSetLayout,
+    layout: vk::PipelineLayout,
+    pool: vk::DescriptorPool,
+    pub pipeline: vk::Pipeline,
+    pub set: vk::DescriptorSet,
+    pub local_size: [u32; 3],
+}
+
+impl ComputePipeline {
+    /// Builds a pipeline from SPIR-V, with `bindings[i]` the type of binding i and `spec[i]`
+    /// the value of specialization constant i.
+    pub fn new(
+        ctx: &Arc<Context>,
+        name: &str,
+        spirv: &[u8],
+        bindings: &[vk::DescriptorType],
+        spec: &[u32],
+        local_size: [u32; 3],
+    ) -> Result<Self> {
+        let mut p = ComputePipeline {
+            ctx: Arc::clone(ctx),
+            set_layout: vk::DescriptorSetLayout::null(),
+            layout: vk::PipelineLayout::null(),
+            pool: vk::DescriptorPool::null(),
+            pipeline: vk::Pipeline::null(),
+            set: vk::DescriptorSet::null(),
+            local_size,
+        };
+        // Partially built pipelines are cleaned up by Drop, which skips null handles.
+        p.build(name, spirv, bindings, spec)?;
+        Ok(p)
+    }
+
+    fn build(
+        &mut self,
+        name: &str,
+        spirv: &[u8],
+        bindings: &[vk::DescriptorType],
+        spec: &[u32],
+    ) -> Result<()> {
+        let device = &self.ctx.device;
+        let layout_bindings: Vec<_> = bindings
+            .iter()
+            .enumerate()
+            .map(|(i, &t)| {
+                vk::DescriptorSetLayoutBinding::default()
+                    .binding(i as u32)
+                    .descriptor_type(t)
+                    .descriptor_count(1)
+                    .stage_flags(vk::ShaderStageFlags::COMPUTE)
+            })
+            .collect();
+        let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&layout_bindings);
+        // SAFETY: valid device and create infos throughout.
+        unsafe {
+            self.set_layout = device
+                .create_descriptor_set_layout(&info, None)
+                .vk("vkCreateDescriptorSetLayout")?;
+            let set_layouts = [self.set_layout];
+            let info = vk::PipelineLayoutCreateInfo::default().set_layouts(&set_layouts);
+            self.layout = device
+                .create_pipeline_layout(&info, None)
+                .vk("vkCreatePipelineLayout")?;
+            let sizes: Vec<_> = bindings
+                .iter()
+                .map(|&t| vk::DescriptorPoolSize {
+                    ty: t,
+                    descriptor_count: 1,
+                })
+                .collect();
+            let info = vk::DescriptorPoolCreateInfo::default()
+                .max_sets(1)
+                .pool_sizes(&sizes);
+            self.pool = device
+                .create_descriptor_pool(&info, None)
+                .vk("vkCreateDescriptorPool")?;
+            let info = vk::DescriptorSetAllocateInfo::default()
+                .descriptor_pool(self.pool)
+                .set_layouts(&set_layouts);
+            self.set = device
+                .allocate_descriptor_sets(&info)
+                .vk("vkAllocateDescriptorSets")?[0];
+            let code = ash::util::read_spv(&mut std::io::Cursor::new(spirv)).map_err(|e| {
+                Error::NoDevice(format!("embedded SPIR-V for {name} is invalid: {e}"))
+            })?;
+            let module_info = vk::ShaderModuleCreateInfo::default().code(&code);
+            let module = device
+                .create_shader_module(&module_info, None)
+                .vk("vkCreateShaderModule")?;
+            let entries: Vec<_> = (0..spec.len())
+                .map(|i| vk::SpecializationMapEntry {
+                    constant_id: i as u32,
+                    offset: 4 * i as u32,
+                    size: 4,
+                })
+                .collect();
+            let data: Vec<u8> = spec.iter().flat_map(|v| v.to_le_bytes()).collect();
+            let spec_info = vk::SpecializationInfo::default()
+                .map_entries(&entries)
+                .data(&data);
+            let stage = vk::PipelineShaderStageCreateInfo::default()
+                .stage(vk::ShaderStageFlags::COMPUTE)
+                .module(module)
+                .name(c"main")
+                .specialization_info(&spec_info);
+            let info = [vk::ComputePipelineCreateInfo::default()
+                .stage(stage)
+                .layout(self.layout)];
+            let created = device.create_compute_pipelines(vk::PipelineCache::null(), &info, None);
+            device.destroy_shader_module(module, None);
+            self.pipeline = created.map_err(|(_, r)| Error::Vulkan {
+                call: "vkCreateComputePipelines",
+                result: r,
+            })?[0];
+        }
+        self.ctx.labels.name(self.pipeline, name);
+        self.ctx.labels.name(self.set, &format!("{name} set"));
+        Ok(())
+    }
+
+    /// Points binding `binding` at a uniform buffer.
+    pub fn bind_uniform(&self, binding: u32, buffer: vk::Buffer) {
+        let info = [vk::DescriptorBufferInfo {
+            buffer,
+            offset: 0,
+            range: vk::WHOLE_SIZE,
+        }];
+        let w = vk::WriteDescriptorSet::default()
+            .dst_set(self.set)
+            .dst_binding(binding)
+            .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
+            .buffer_info(&info);
+        // SAFETY: the set is not in use by a pending command buffer.
+        unsafe { self.ctx.device.update_descriptor_sets(&[w], &[]) };
+    }
+
+    /// Points binding `binding` at an image view: sampled (with `sampler`) or storage.
+    pub fn bind_image(&self, binding: u32, view: vk::ImageView, sampler: Option<vk::Sampler>) {
+        let (ty, layout) = match sampler {
+            Some(_) => (
+                vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
+                vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+            ),
+            None => (vk::DescriptorType::STORAGE_IMAGE, vk::ImageLayout::GENERAL),
+        };
+        let info = [vk::DescriptorImageInfo {
+            sampler: sampler.unwrap_or_default(),
+            image_view: view,
+            image_layout: layout,
+        }];
+        let w = vk::WriteDescriptorSet::default()
+            .dst_set(self.set)
+            .dst_binding(binding)
+            .descriptor_type(ty)
+            .image_info(&info);
+        // SAFETY: the set is not in use by a pending command buffer.
+        unsafe { self.ctx.device.update_descriptor_sets(&[w], &[]) };
+    }
+
+    /// Binds the pipeline and its set and dispatches enough groups to cover `size` threads.
+    pub fn dispatch(&self, cmd: vk::CommandBuffer, size: [u32; 3]) {
+        let groups = [0, 1, 2].map(|i| size[i].div_ceil(self.local_size[i]));
+        let device = &self.ctx.device;
+        // SAFETY: `cmd` is recording; the set's bindings were written before recording.
+        unsafe {
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline);
+            device.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::COMPUTE,
+                self.layout,
+                0,
+                &[self.set],
+                &[],
+            );
+            device.cmd_dispatch(cmd, groups[0], groups[1], groups[2]);
+        }
+    }
+}
+
+impl Drop for ComputePipeline {
+    fn drop(&mut self) {
+        let device = &self.ctx.device;
+        // SAFETY: no pending command buffer uses these; null handles are ignored by Vulkan.
+        unsafe {
+            device.destroy_pipeline(self.pipeline, None);
+            device.destroy_descriptor_pool(self.pool, None);
+            device.destroy_pipeline_layout(self.layout, None);
+            device.destroy_descriptor_set_layout(self.set_layout, None);
+        }
+    }
+}

@@ -1,0 +1,62 @@
+//! Shared helpers for the GPU tests: a validated context and scene builders.
+#![allow(dead_code)] // each test binary uses a different subset of these helpers
+
+use miga::renderer::{Frame, Renderer};
+use miga::scene::{CrustShape, LightKind, Scene};
+use miga::vk::{Context, ContextOptions, Validation};
+use miga::vol::Volume;
+
+/// Renders `scene` with `volume` on a context with validation (synchronization included)
+/// required, and asserts that validation reported nothing, leaks at shutdown included.
+pub fn render_validated(volume: &Volume, scenes: &[Scene]) -> Vec<Frame> {
+    let ctx = Context::new(&ContextOptions { device: None, validation: Validation::On })
+        .expect("a Vulkan device with validation layers (apt-get install mesa-vulkan-drivers vulkan-validationlayers)");
+    assert!(ctx.validation_enabled());
+    let debug = ctx.debug_state();
+    let frames = {
+        let mut renderer = Renderer::new(&ctx, volume).expect("renderer");
+        scenes
+            .iter()
+            .map(|s| renderer.render(s).expect("render"))
+            .collect()
+    };
+    drop(ctx);
+    assert_eq!(
+        debug.errors(),
+        0,
+        "validation errors: {:#?}",
+        debug.messages()
+    );
+    frames
+}
+
+/// A scene that sees only absorption: no light, no emission, white background.
+pub fn absorption_scene(width: u32, height: u32, extinction: f32) -> Scene {
+    let mut s = Scene::default();
+    s.image.width = width;
+    s.image.height = height;
+    s.image.background = [1.0, 1.0, 1.0];
+    s.light.kind = LightKind::None;
+    s.crust.shape = CrustShape::None;
+    s.cut.clear();
+    s.material.extinction = extinction;
+    s.material.ambient = 0.0;
+    s.material.diffuse = 0.0;
+    s.material.specular = 0.0;
+    s.render.min_transmittance = 0.0;
+    s
+}
+
+/// Root-mean-square difference of the RGB channels of two frames.
+pub fn rmse(a: &Frame, b: &Frame) -> f64 {
+    assert_eq!((a.width, a.height), (b.width, b.height));
+    let mut sum = 0.0;
+    let mut n = 0usize;
+    for (pa, pb) in a.rgba.chunks_exact(4).zip(b.rgba.chunks_exact(4)) {
+        for c in 0..3 {
+            sum += f64::from(pa[c] - pb[c]).powi(2);
+            n += 1;
+        }
+    }
+    (sum / n as f64).sqrt()
+}

@@ -1,0 +1,170 @@
+//! GPU tests of the render path on the default device (lavapipe in CI), each with validation
+//! on and asserting zero validation errors.
+
+mod common;
+
+use common::{absorption_scene, render_validated, rmse};
+use miga::scene::{LightKind, Scene, ShadowMode};
+use miga::vol::Volume;
+
+/// Camera ray through pixel (x, y) in f64, written independently of the shader.
+fn camera_ray(s: &Scene, x: u32, y: u32) -> ([f64; 3], [f64; 3]) {
+    let v = |a: [f32; 3]| a.map(f64::from);
+    let (pos, target, up) = (v(s.camera.position), v(s.camera.target), v(s.camera.up));
+    let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    let norm = |a: [f64; 3]| {
+        let l = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+        a.map(|c| c / l)
+    };
+    let cross = |a: [f64; 3], b: [f64; 3]| {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    };
+    let f = norm(sub(target, pos));
+    let r = norm(cross(f, up));
+    let u = cross(r, f);
+    let tan = (0.5 * f64::from(s.camera.fov_deg).to_radians()).tan();
+    let aspect = f64::from(s.image.width) / f64::from(s.image.height);
+    let nx = (f64::from(x) + 0.5) / f64::from(s.image.width) * 2.0 - 1.0;
+    let ny = (f64::from(y) + 0.5) / f64::from(s.image.height) * 2.0 - 1.0;
+    let d: [f64; 3] = std::array::from_fn(|i| f[i] + nx * tan * aspect * r[i] - ny * tan * u[i]);
+    (pos, norm(d))
+}
+
+/// Length of the ray's chord through the axis-aligned box (0 when it misses).
+fn chord(o: [f64; 3], d: [f64; 3], lo: [f64; 3], hi: [f64; 3]) -> f64 {
+    let (mut t0, mut t1) = (0.0f64, f64::INFINITY);
+    for a in 0..3 {
+        if d[a] == 0.0 {
+            if o[a] < lo[a] || o[a] > hi[a] {
+                return 0.0;
+            }
+        } else {
+            let (ta, tb) = ((lo[a] - o[a]) / d[a], (hi[a] - o[a]) / d[a]);
+            t0 = t0.max(ta.min(tb));
+            t1 = t1.min(ta.max(tb));
+        }
+    }
+    (t1 - t0).max(0.0)
+}
+
+#[test]
+fn constant_box_from_a_vol_file_matches_beer_lambert() {
+    let dir = std::env::temp_dir().join(format!("miga-analytic-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("box.vol");
+    let rho = 0.6f32;
+    Volume::filled([8, 8, 8], rho).write(&path).unwrap();
+    let volume = Volume::read(&path, miga::vol::DensityPolicy::Reject).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    let mut scene = absorption_scene(96, 64, 4.0);
+    scene.volume.extent = [1.2, 0.8, 1.0];
+    scene.volume.center = [0.1, 0.0, -0.1];
+    scene.render.steps = 7; // few steps: the clipped last step must keep the result exact
+    let frame = &render_validated(&volume, &[scene.clone()])[0];
+    let c = scene.volume.center.map(f64::from);
+    let e = scene.volume.extent.map(f64::from);
+    let lo: [f64; 3] = std::array::from_fn(|i| c[i] - 0.5 * e[i]);
+    let hi: [f64; 3] = std::array::from_fn(|i| c[i] + 0.5 * e[i]);
+    let (mut crossed, mut worst) = (0, 0.0f64);
+    for y in 0..frame.height {
+        for x in 0..frame.width {
+            let (o, d) = camera_ray(&scene, x, y);
+            let len = chord(o, d, lo, hi);
+            let expected = (-4.0 * f64::from(rho) * len).exp();
+            for got in frame.rgb(x, y) {
+                worst = worst.max((f64::from(got) - expected).abs());
+            }
+            crossed += usize::from(len > 0.0);
+        }
+    }
+    assert!(
+        crossed > 1000,
+        "the box should cover much of the image, {crossed} pixels"
+    );
+    assert!(worst < 1e-3, "max |pixel − exp(−kρ·chord)| = {worst}");
+}
+
+fn small_crumb_volume() -> Volume {
+    miga::crumb::generate(&Default::default(), 48, 7, &mut |_| {}).unwrap()
+}
+
+#[test]
+fn precomputed_shadows_agree_with_naive_shadow_rays() {
+    let volume = small_crumb_volume();
+    let mut scene = Scene::builtin_default();
+    scene.image.width = 120;
+    scene.image.height = 84;
+    scene.render.shadow_steps = 48;
+    scene.render.light_res = 96;
+    let mut naive = scene.clone();
+    naive.render.shadows = ShadowMode::Naive;
+    let mut none = scene.clone();
+    none.render.shadows = ShadowMode::None;
+    let frames = render_validated(&volume, &[scene, naive, none]);
+    let e = rmse(&frames[0], &frames[1]);
+    assert!(e < 2e-3, "RMSE precomputed vs naive = {e}");
+    // Shadows matter in this scene: turning them off changes the image far more.
+    let off = rmse(&frames[0], &frames[2]);
+    assert!(
+        off > 10.0 * e.max(1e-4),
+        "shadows off differs by only {off}"
+    );
+}
+
+#[test]
+fn camera_move_reuses_the_cached_light_volume() {
+    let volume = small_crumb_volume();
+    let ctx = miga::vk::Context::new(&Default::default()).unwrap();
+    let mut renderer = miga::renderer::Renderer::new(&ctx, &volume).unwrap();
+    let mut scene = Scene::builtin_default();
+    scene.image.width = 32;
+    scene.image.height = 24;
+    scene.render.light_res = 32;
+    let first = renderer.render(&scene).unwrap();
+    assert_eq!(
+        first
+            .timings
+            .iter()
+            .map(|t| t.name.as_str())
+            .collect::<Vec<_>>(),
+        ["light_volume", "march"]
+    );
+    scene.camera.position[0] += 0.3;
+    scene.material.crumb_color = [0.5, 0.5, 0.5];
+    let moved = renderer.render(&scene).unwrap();
+    assert_eq!(
+        moved.timings.len(),
+        1,
+        "a camera move must not rerun the light pass"
+    );
+    assert_eq!(renderer.light_passes_run(), 1);
+    scene.light.direction = [0.0, -1.0, 0.0];
+    renderer.render(&scene).unwrap();
+    assert_eq!(
+        renderer.light_passes_run(),
+        2,
+        "a light change must recompute the light volume"
+    );
+}
+
+#[test]
+fn no_light_runs_no_light_pass_and_stays_within_the_emission_bound() {
+    let volume = small_crumb_volume();
+    let mut scene = Scene::builtin_default();
+    scene.image.width = 40;
+    scene.image.height = 30;
+    scene.light.kind = LightKind::None;
+    scene.image.background = [0.0; 3];
+    let frame = &render_validated(&volume, &[scene.clone()])[0];
+    assert_eq!(frame.timings.len(), 1);
+    // Without light each sample emits at most albedo × ambient.
+    let bound = scene.material.ambient * 0.93 + 1e-5;
+    for p in frame.rgba.chunks_exact(4) {
+        assert!(p.iter().all(|v| v.is_finite()));
+        assert!(p[0] <= bound && p[3] >= 0.0 && p[3] <= 1.0, "{p:?}");
+    }
+}
