@@ -55,8 +55,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     scene.image.width = args.width.unwrap_or(scene.image.width);
     scene.image.height = args.height.unwrap_or(scene.image.height);
     scene.validate()?;
-    let volume = load_volume(&scene, &args.scene)?;
     let ctx = open_context(&args.scene)?;
+    let volume = load_volume(&scene, &args.scene)?;
     let debug = ctx.debug_state();
     let mut renderer = Renderer::new(&ctx, &volume)?;
     eprintln!(

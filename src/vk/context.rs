@@ -78,7 +78,17 @@ impl Context {
             None
         };
         // From here on, a failure must destroy the instance: build the rest in a helper.
-        match Self::with_instance(entry, instance, messenger, debug_state, validation, options) {
+        // The messenger's user data must outlive it, also on the failure path below.
+        let keep_alive = Arc::clone(&debug_state);
+        // So is the loaded library, which `entry` keeps open.
+        match Self::with_instance(
+            entry.clone(),
+            instance,
+            messenger,
+            debug_state,
+            validation,
+            options,
+        ) {
             Ok(ctx) => Ok(Arc::new(ctx)),
             Err(failed) => {
                 let (err, instance, messenger) = *failed;
@@ -89,6 +99,8 @@ impl Context {
                     }
                     instance.destroy_instance(None);
                 }
+                drop(keep_alive);
+                drop(entry);
                 Err(err)
             }
         }

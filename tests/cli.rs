@@ -1,0 +1,316 @@
+//! The `miga` binary as a user runs it: exit codes, errors, nothing half-written, determinism.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn miga(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_miga"))
+        .args(args)
+        .env("MIGA_VALIDATION", "1")
+        .output()
+        .expect("the miga binary runs")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("miga-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn files_in(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn render_with_no_arguments_writes_the_default_bread_slice() {
+    let dir = temp_dir("default");
+    let out = Command::new(env!("CARGO_BIN_EXE_miga"))
+        .arg("render")
+        .env("MIGA_VALIDATION", "1")
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", stderr(&out));
+    let img = image::open(dir.join("bread.png")).unwrap().to_rgb8();
+    assert_eq!(img.dimensions(), (1440, 990));
+    // Non-trivial: background corners, a lit crumb face, and a darker crust.
+    let corner = img.get_pixel(0, 0).0;
+    let distinct: std::collections::HashSet<[u8; 3]> = img.pixels().map(|p| p.0).collect();
+    assert!(
+        distinct.len() > 1000,
+        "only {} distinct colours",
+        distinct.len()
+    );
+    let differ = img.pixels().filter(|p| p.0 != corner).count();
+    assert!(
+        differ > 1440 * 990 / 5,
+        "the bread covers only {differ} pixels"
+    );
+    assert!(
+        !stderr(&out).contains("validation error"),
+        "{}",
+        stderr(&out)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn same_scene_and_seed_give_identical_png_bytes() {
+    let dir = temp_dir("determinism");
+    let mut pngs = Vec::new();
+    for name in ["a.png", "b.png"] {
+        let path = dir.join(name);
+        let out = miga(&[
+            "render",
+            "--width",
+            "96",
+            "--height",
+            "64",
+            "--size",
+            "40",
+            "--seed",
+            "5",
+            "-o",
+            path.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{}", stderr(&out));
+        pngs.push(std::fs::read(&path).unwrap());
+    }
+    assert_eq!(pngs[0], pngs[1]);
+    let other = dir.join("c.png");
+    let out = miga(&[
+        "render",
+        "--width",
+        "96",
+        "--height",
+        "64",
+        "--size",
+        "40",
+        "--seed",
+        "6",
+        "-o",
+        other.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_ne!(
+        std::fs::read(&other).unwrap(),
+        pngs[0],
+        "another seed should give another crumb"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn json_output_is_one_object_with_the_documented_fields() {
+    let dir = temp_dir("json");
+    let png = dir.join("j.png");
+    let exr = dir.join("j.exr");
+    let out = miga(&[
+        "render",
+        "--width",
+        "48",
+        "--height",
+        "32",
+        "--size",
+        "24",
+        "--steps",
+        "50",
+        "--shadows",
+        "naive",
+        "--shadow-steps",
+        "20",
+        "--light-res",
+        "16",
+        "-o",
+        png.to_str().unwrap(),
+        "--exr",
+        exr.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v: serde_json::Value =
+        serde_json::from_slice(&out.stdout).expect("stdout is one JSON object");
+    assert_eq!(v["width"], 48);
+    assert_eq!(v["height"], 32);
+    assert_eq!(v["shadows"], "naive");
+    assert_eq!(v["steps"], 50);
+    assert_eq!(v["shadow_steps"], 20);
+    assert_eq!(v["light_res"], 16);
+    assert_eq!(v["output"], png.to_str().unwrap());
+    let passes = v["passes"].as_array().unwrap();
+    assert_eq!(
+        passes.len(),
+        1,
+        "naive shadows run no light pass: {passes:?}"
+    );
+    assert_eq!(passes[0]["name"], "march");
+    let total: f64 = passes.iter().map(|p| p["gpu_ms"].as_f64().unwrap()).sum();
+    assert!((v["total_gpu_ms"].as_f64().unwrap() - total).abs() < 1e-9 && total > 0.0);
+    let exr_img = image::open(&exr).unwrap().to_rgba32f();
+    assert_eq!(exr_img.dimensions(), (48, 32));
+    assert!(exr_img
+        .pixels()
+        .all(|p| p.0.iter().all(|c| c.is_finite()) && (0.0..=1.0).contains(&p.0[3])));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn bad_scenes_exit_2_name_the_problem_and_write_nothing() {
+    let dir = temp_dir("bad");
+    let cases = [
+        ("syntax.toml", "[image\nwidth = 3\n", "syntax.toml:1:"),
+        ("unknown.toml", "[image]\nwidht = 3\n", "widht"),
+        (
+            "range.toml",
+            "[render]\nsteps = 0\n",
+            "`render.steps` = 0: allowed an integer in [1, 100000]",
+        ),
+        ("enum.toml", "[light]\nkind = \"spot\"\n", "spot"),
+        (
+            "nofile.toml",
+            "[volume]\nsource = \"file\"\npath = \"missing.vol\"\n",
+            "missing.vol",
+        ),
+    ];
+    for (name, text, needle) in cases {
+        let scene = dir.join(name);
+        std::fs::write(&scene, text).unwrap();
+        let png = dir.join("out.png");
+        let out = miga(&[
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            png.to_str().unwrap(),
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{name}: {}", stderr(&out));
+        assert!(stderr(&out).contains(needle), "{name}: {}", stderr(&out));
+        std::fs::remove_file(&scene).unwrap();
+        assert!(
+            files_in(&dir).is_empty(),
+            "{name} left {:?}",
+            files_in(&dir)
+        );
+    }
+    let out = miga(&["render", dir.join("absent.toml").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("absent.toml"));
+    let out = miga(&[
+        "render",
+        "--width",
+        "0",
+        "-o",
+        dir.join("x.png").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("image.width"), "{}", stderr(&out));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn corrupt_vol_files_are_refused_with_the_reason() {
+    let dir = temp_dir("vol");
+    let vol = dir.join("bad.vol");
+    let mut bytes = miga::vol::Volume::filled([4, 4, 4], 0.5).to_bytes();
+    bytes.truncate(100);
+    std::fs::write(&vol, &bytes).unwrap();
+    let png = dir.join("o.png");
+    let out = miga(&[
+        "render",
+        "--volume",
+        vol.to_str().unwrap(),
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("bad.vol") && stderr(&out).contains("truncated"),
+        "{}",
+        stderr(&out)
+    );
+    let mut v = miga::vol::Volume::filled([4, 4, 4], 0.5);
+    v.data[5] = f32::NAN;
+    v.write(&vol).unwrap();
+    let out = miga(&[
+        "render",
+        "--volume",
+        vol.to_str().unwrap(),
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("voxel (1, 1, 0)") && stderr(&out).contains("--clamp-density"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(!png.exists());
+    let out = miga(&[
+        "render",
+        "--volume",
+        vol.to_str().unwrap(),
+        "--clamp-density",
+        "--width",
+        "16",
+        "--height",
+        "16",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(png.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn no_vulkan_driver_is_a_clear_error_with_exit_code_2() {
+    let dir = temp_dir("nodriver");
+    let png = dir.join("o.png");
+    let out = Command::new(env!("CARGO_BIN_EXE_miga"))
+        .args([
+            "render",
+            "--width",
+            "8",
+            "--height",
+            "8",
+            "--size",
+            "8",
+            "-o",
+            png.to_str().unwrap(),
+        ])
+        .env("VK_ICD_FILENAMES", dir.join("no_such_icd.json"))
+        .env("VK_DRIVER_FILES", dir.join("no_such_icd.json"))
+        .env("MIGA_VALIDATION", "0")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("mesa-vulkan-drivers"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(!png.exists());
+    let out = miga(&[
+        "render",
+        "--device",
+        "no-such-gpu-xyz",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("no-such-gpu-xyz") && stderr(&out).contains("available"),
+        "{}",
+        stderr(&out)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
