@@ -30,3 +30,5 @@ impl Default for CrumbParams {
         }
     }
 }
+
+pub mod ode;

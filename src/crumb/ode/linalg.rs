@@ -1,0 +1,79 @@
+//! 3×3 linear algebra for the Rosenbrock method: LU with partial pivoting.
+
+use super::{M3, V3};
+
+/// An LU factorisation of a 3×3 matrix with row permutation.
+pub struct Lu {
+    lu: M3,
+    perm: [usize; 3],
+}
+
+impl Lu {
+    /// Factorises `a`; None when it is singular to working precision.
+    pub fn new(a: &M3) -> Option<Lu> {
+        let mut lu = *a;
+        let mut perm = [0, 1, 2];
+        let scale = a
+            .iter()
+            .flatten()
+            .fold(0.0f64, |m, x| m.max(x.abs()))
+            .max(1e-300);
+        for k in 0..3 {
+            let p = (k..3)
+                .max_by(|&i, &j| lu[i][k].abs().total_cmp(&lu[j][k].abs()))
+                .unwrap_or(k);
+            if lu[p][k].abs() <= 1e-14 * scale {
+                return None;
+            }
+            lu.swap(k, p);
+            perm.swap(k, p);
+            for i in k + 1..3 {
+                let m = lu[i][k] / lu[k][k];
+                lu[i][k] = m;
+                for j in k + 1..3 {
+                    lu[i][j] -= m * lu[k][j];
+                }
+            }
+        }
+        Some(Lu { lu, perm })
+    }
+
+    /// Solves A x = b.
+    pub fn solve(&self, b: &V3) -> V3 {
+        let mut x = [b[self.perm[0]], b[self.perm[1]], b[self.perm[2]]];
+        for i in 0..3 {
+            for j in 0..i {
+                x[i] -= self.lu[i][j] * x[j];
+            }
+        }
+        for i in (0..3).rev() {
+            for j in i + 1..3 {
+                x[i] -= self.lu[i][j] * x[j];
+            }
+            x[i] /= self.lu[i][i];
+        }
+        x
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn crumb_lu_solves_a_permuted_system() {
+        let a = [[0.0, 2.0, 1.0], [1.0, 1.0, 0.0], [3.0, 0.0, 1.0]];
+        let x = [1.0, -2.0, 0.5];
+        let b = [
+            a[0][0] * x[0] + a[0][1] * x[1] + a[0][2] * x[2],
+            a[1][0] * x[0] + a[1][1] * x[1] + a[1][2] * x[2],
+            a[2][0] * x[0] + a[2][1] * x[1] + a[2][2] * x[2],
+        ];
+        let got = Lu::new(&a).map(|lu| lu.solve(&b));
+        let got = got.unwrap_or([f64::NAN; 3]);
+        for i in 0..3 {
+            assert!((got[i] - x[i]).abs() < 1e-12, "{got:?}");
+        }
+        assert!(Lu::new(&[[1.0, 2.0, 3.0], [2.0, 4.0, 6.0], [0.0, 0.0, 1.0]]).is_none());
+    }
+}
