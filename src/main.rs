@@ -17,12 +17,21 @@ struct Cli {
 enum Command {
     /// Render a scene (the built-in bread slice by default) to PNG and optionally EXR.
     Render(cli::render::Args),
+    /// Grow a bread crumb (the scene's `[crumb]`) and write it as a Mitsuba .vol file.
+    Generate(cli::generate::Args),
+    /// Measure a crumb volume: porosity, cell sizes, walls, fractal dimension, anisotropy.
+    Stats(cli::stats::Args),
+    /// Work–precision table of the ODE solvers on stiff and classic test problems.
+    OdeBench(cli::ode_bench::Args),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Render(args) => cli::render::run(args),
+        Command::Generate(args) => cli::generate::run(args),
+        Command::Stats(args) => cli::stats::run(args),
+        Command::OdeBench(args) => cli::ode_bench::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

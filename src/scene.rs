@@ -394,8 +394,7 @@ impl Scene {
     }
 
     fn crumb_validate(&self) -> Result<()> {
-        let c = &self.crumb;
-        range_f32("crumb.randomness", c.randomness as f32, 0.0, 1.0)
+        self.crumb.validate()
     }
 }
 

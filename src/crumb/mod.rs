@@ -1,34 +1,228 @@
 //! The crumb generator: particles whose growth follows an ODE flow (the paper's Algorithms 1
 //! and 2). Plain Rust, no Vulkan.
+//!
+//! Sizes are given for a grid of `reference_size`³ voxels (128 by default) and scaled to the
+//! grid being generated, so a 256³ crumb shows the same bread as a 128³ one at twice the
+//! resolution: lifetimes and the iteration limit scale with the cell count (N/ref)³, the
+//! separation with N/ref; the particle count stays.
 
-use serde::{Deserialize, Serialize};
+pub mod flows;
+pub mod grow;
+pub mod ode;
+mod params;
+pub mod stats;
 
-/// `[crumb]` parameters of a scene.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct CrumbParams {
-    /// Number of particles (bubble seeds).
-    pub particles: u32,
-    /// Radius of the full cube around a cell that must be free of other particles.
-    pub separation: u32,
-    /// Probability that a neighbour off the flow direction joins the contour.
-    pub randomness: f64,
-    /// Name of the flow guiding growth.
+pub use params::CrumbParams;
+
+use crate::error::{Error, Result};
+use crate::vol::Volume;
+use flows::{Flow, FlowMap};
+use grow::{GrowConfig, GrowReport};
+use ode::{Failure, Method, System};
+use serde::Serialize;
+
+/// Largest grid edge `generate` accepts.
+pub const MAX_SIZE: usize = 1024;
+/// Bytes per cell while growing (zone u32 + tag u16); the density reuses the zone's memory.
+const BYTES_PER_CELL: u64 = 6;
+
+/// What `generate_with_report` did, for `miga generate --json`.
+#[derive(Clone, Debug, Serialize)]
+pub struct GenerateReport {
+    pub size: usize,
+    pub seed: u64,
     pub flow: String,
-    /// Iteration limit.
-    pub max_iterations: u32,
+    /// The solver requested in `[crumb] solver`.
+    pub solver_requested: String,
+    /// The solver used ("auto" resolved).
+    pub solver: String,
+    /// Why "auto" chose what it chose, or empty.
+    pub solver_note: String,
+    /// Separation, lifetimes and iteration limit after scaling to the grid.
+    pub separation: u32,
+    pub lifetimes: Vec<u64>,
+    pub max_iterations: u64,
+    pub growth: GrowReport,
 }
 
-impl Default for CrumbParams {
-    fn default() -> Self {
-        CrumbParams {
-            particles: 600,
-            separation: 1,
-            randomness: 0.3,
-            flow: "paper".into(),
-            max_iterations: 400,
+/// Grows a size³ crumb: density 1 for dough, 0 for air, in the unit cube.
+pub fn generate(
+    params: &CrumbParams,
+    size: usize,
+    seed: u64,
+    progress: &mut dyn FnMut(f32),
+) -> Result<Volume> {
+    generate_with_report(params, size, seed, progress).map(|(v, _)| v)
+}
+
+/// [`generate`], also returning what the run did.
+pub fn generate_with_report(
+    params: &CrumbParams,
+    size: usize,
+    seed: u64,
+    progress: &mut dyn FnMut(f32),
+) -> Result<(Volume, GenerateReport)> {
+    params.validate()?;
+    check_size(size)?;
+    let flow = Flow::from_name(&params.flow)
+        .ok_or_else(|| Error::invalid("crumb.flow", &params.flow, "a known flow"))?;
+    let (center, scale) = flow.natural_frame();
+    let map = FlowMap {
+        center: params.flow_center.unwrap_or(center),
+        scale: params.flow_scale.unwrap_or(scale),
+        n: size,
+    };
+    let (method, note) = choose_solver(params, flow, &map);
+    let cfg = scaled_config(params, size, seed, flow);
+    let solver_name = method.name();
+    let dt = params.dt;
+    let mut dir = |v: [usize; 3]| -> Result<Option<[f64; 3]>> {
+        let p = map.to_flow(v);
+        let (q, _) = ode::integrate(&flow, method, p, dt, Some(dt), 100_000)
+            .map_err(|f| ode_error(flow, solver_name, dt, v, &f))?;
+        let d = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
+        Ok(Some(map.to_voxels(&d)))
+    };
+    let grown = grow::grow(&cfg, &mut dir, progress)?;
+    // Same size and alignment: this collect reuses the zone grid's allocation.
+    let data: Vec<f32> = grown
+        .zone
+        .into_iter()
+        .map(|z| if z & grow::OCCUPIED != 0 { 0.0 } else { 1.0 })
+        .collect();
+    let volume = Volume {
+        dims: [size; 3],
+        data,
+        bbox: [0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
+    };
+    let report = GenerateReport {
+        size,
+        seed,
+        flow: flow.name().into(),
+        solver_requested: params.solver.clone(),
+        solver: solver_name.into(),
+        solver_note: note,
+        separation: cfg.separation,
+        lifetimes: cfg.lifetimes.iter().map(|c| c.0).collect(),
+        max_iterations: cfg.max_iterations,
+        growth: grown.report,
+    };
+    Ok((volume, report))
+}
+
+/// Rejects grid sizes of 0, above [`MAX_SIZE`], or beyond the memory available.
+pub fn check_size(size: usize) -> Result<()> {
+    if !(1..=MAX_SIZE).contains(&size) {
+        return Err(Error::invalid(
+            "volume.size",
+            size,
+            &format!("an integer in [1, {MAX_SIZE}]"),
+        ));
+    }
+    let need = (size as u64).pow(3) * BYTES_PER_CELL;
+    if let Some(avail) = available_memory() {
+        if need > avail {
+            return Err(Error::invalid(
+                "volume.size",
+                size,
+                &format!(
+                    "a size whose grids fit in the available memory ({:.2} GiB needed, {:.2} GiB available)",
+                    need as f64 / (1u64 << 30) as f64,
+                    avail as f64 / (1u64 << 30) as f64
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// MemAvailable from /proc/meminfo, in bytes, where the system reports it.
+fn available_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
+}
+
+/// The growth configuration for a size³ grid.
+fn scaled_config(params: &CrumbParams, size: usize, seed: u64, flow: Flow) -> GrowConfig {
+    let (lin, cube) = if params.reference_size == 0 {
+        (1.0, 1.0)
+    } else {
+        let r = size as f64 / f64::from(params.reference_size);
+        (r, r * r * r)
+    };
+    let separation = if params.separation == 0 {
+        0
+    } else {
+        ((f64::from(params.separation) * lin).round() as u32).max(1)
+    };
+    let lifetimes = params
+        .lifetimes
+        .iter()
+        .zip(&params.lifetime_weights)
+        .map(|(&l, &w)| (((f64::from(l) * cube).round() as u64).max(1), w))
+        .collect();
+    GrowConfig {
+        n: size,
+        particles: params.particles,
+        separation,
+        randomness: params.randomness,
+        lifetimes,
+        max_iterations: ((f64::from(params.max_iterations) * cube).round() as u64).max(1),
+        seed,
+        all_neighbours: flow == Flow::None,
+        neighbours: params.neighbours as usize,
+    }
+}
+
+/// Resolves `[crumb] solver`. "auto" bounds the flow's stiffness on a lattice over the
+/// volume: RK4 (the paper's) where dt · ρ(J) stays well inside its stability interval,
+/// the L-stable Rosenbrock method otherwise.
+fn choose_solver(params: &CrumbParams, flow: Flow, map: &FlowMap) -> (Method, String) {
+    let (dt, rtol, atol) = (params.dt, params.rtol, params.atol);
+    match params.solver.as_str() {
+        "rk4" => (Method::Rk4 { dt }, String::new()),
+        "adaptive" => (Method::Adaptive { rtol, atol }, String::new()),
+        "implicit" => (Method::Implicit { rtol, atol }, String::new()),
+        _ => {
+            let lattice = FlowMap { n: 9, ..*map };
+            let mut rho: f64 = 0.0;
+            for i in 0..729 {
+                let p = lattice.to_flow([i % 9, (i / 9) % 9, i / 81]);
+                rho = rho.max(ode::spectral_bound(&flow.jacobian(&p)));
+            }
+            let z = dt * rho;
+            if z.is_finite() && z <= 2.0 {
+                (
+                    Method::Rk4 { dt },
+                    format!("auto chose rk4: max dt·ρ(J) = {z:.3} ≤ 2 over the volume"),
+                )
+            } else {
+                (
+                    Method::Implicit { rtol, atol },
+                    format!("auto chose implicit: max dt·ρ(J) = {z:.3e} > 2 (stiff for rk4)"),
+                )
+            }
         }
     }
 }
 
-pub mod ode;
+/// The error for a flow step that could not be taken honestly, with the stable choice.
+fn ode_error(flow: Flow, solver: &str, dt: f64, v: [usize; 3], f: &Failure) -> Error {
+    let hint = match f {
+        Failure::Unstable { rho, limit, .. } => format!(
+            "use solver = \"implicit\" (L-stable) or \"auto\", or dt below {:.3e}",
+            limit / rho
+        ),
+        Failure::TooManySteps { .. } => "the flow is stiff here: use solver = \"implicit\"".into(),
+        _ => "use solver = \"implicit\", or a smaller dt or flow_scale".into(),
+    };
+    Error::Ode(format!(
+        "flow `{}` with solver `{solver}` (crumb.dt = {dt}) failed at voxel {v:?}: {f}; {hint}",
+        flow.name()
+    ))
+}
+
+#[cfg(test)]
+mod tests;

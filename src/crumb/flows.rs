@@ -1,0 +1,187 @@
+//! Built-in flows that guide growth, and the map from voxels to flow coordinates.
+//!
+//! Planar fields ("paper", "pendulum", "cycles") act in the volume's x–y plane, the plane of
+//! the default cut face, and are carried to 3D with z' = 0: bubbles follow the field in every
+//! x–y slice and grow along z only through `randomness`.
+
+use super::ode::{problems, System, M3, V3};
+
+/// A built-in flow.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Flow {
+    /// No flow: every neighbour joins the contour (the paper's Algorithm 1).
+    None,
+    /// The paper's Eq. 4: x' = x² − y² + 1, y' = 2xy + 1 (z' = 0); a spiral sink and source.
+    Paper,
+    /// The pendulum (y, −sin x, 0).
+    Pendulum,
+    /// Rössler (a = b = 0.2, c = 5.7).
+    Rossler,
+    /// Lorenz (σ = 10, ρ = 28, β = 8/3).
+    Lorenz,
+    /// Circular limit cycles around the z axis (the paper's Fig. 3, right): r' = ε sin(πr),
+    /// θ' = 1, z' = 0, stable cycles at odd r, unstable at even r.
+    Cycles,
+}
+
+/// Every flow name, as written in scene files.
+pub const FLOW_NAMES: [&str; 6] = ["none", "paper", "pendulum", "rossler", "lorenz", "cycles"];
+
+/// Radial speed of the "cycles" flow relative to its angular speed.
+const CYCLES_EPS: f64 = 0.25;
+
+impl Flow {
+    /// The flow called `name`, if any.
+    pub fn from_name(name: &str) -> Option<Flow> {
+        Some(match name {
+            "none" => Flow::None,
+            "paper" => Flow::Paper,
+            "pendulum" => Flow::Pendulum,
+            "rossler" => Flow::Rossler,
+            "lorenz" => Flow::Lorenz,
+            "cycles" => Flow::Cycles,
+            _ => return None,
+        })
+    }
+
+    /// The scene-file name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Flow::None => "none",
+            Flow::Paper => "paper",
+            Flow::Pendulum => "pendulum",
+            Flow::Rossler => "rossler",
+            Flow::Lorenz => "lorenz",
+            Flow::Cycles => "cycles",
+        }
+    }
+
+    /// The flow's own frame: flow coordinates of the volume centre, and the flow-space
+    /// length of the unit cube's edge along x, y, z. Chosen so the volume shows the flow's
+    /// characteristic structure: both fixed points of "paper", a swing of the pendulum, the
+    /// attractors of Rössler and Lorenz, and for "cycles" the stable cycle r = 1 on the
+    /// default crust (radius 0.5 in volume space), so bubbles near it stretch along it.
+    pub fn natural_frame(self) -> (V3, V3) {
+        match self {
+            Flow::None => ([0.0; 3], [1.0; 3]),
+            Flow::Paper => ([0.0; 3], [4.0, 4.0, 4.0]),
+            Flow::Pendulum => ([0.0; 3], [8.0, 6.0, 6.0]),
+            Flow::Rossler => ([0.0, 0.0, 8.0], [28.0, 28.0, 28.0]),
+            Flow::Lorenz => ([0.0, 0.0, 25.0], [50.0, 50.0, 50.0]),
+            Flow::Cycles => ([0.0; 3], [2.0, 2.0, 2.0]),
+        }
+    }
+}
+
+impl System for Flow {
+    fn eval(&self, p: &V3) -> V3 {
+        let [x, y, z] = *p;
+        match self {
+            Flow::None => [0.0; 3],
+            Flow::Paper => [x * x - y * y + 1.0, 2.0 * x * y + 1.0, 0.0],
+            Flow::Pendulum => [y, -x.sin(), 0.0],
+            Flow::Rossler => [-y - z, x + 0.2 * y, 0.2 + z * (x - 5.7)],
+            Flow::Lorenz => problems::Lorenz.eval(p),
+            Flow::Cycles => {
+                let r = (x * x + y * y).sqrt();
+                let g = if r < 1e-9 {
+                    std::f64::consts::PI
+                } else {
+                    (std::f64::consts::PI * r).sin() / r
+                };
+                [-y + CYCLES_EPS * g * x, x + CYCLES_EPS * g * y, 0.0]
+            }
+        }
+    }
+
+    fn jacobian(&self, p: &V3) -> M3 {
+        let [x, y, z] = *p;
+        match self {
+            Flow::None => [[0.0; 3]; 3],
+            Flow::Paper => [[2.0 * x, -2.0 * y, 0.0], [2.0 * y, 2.0 * x, 0.0], [0.0; 3]],
+            Flow::Pendulum => [[0.0, 1.0, 0.0], [-x.cos(), 0.0, 0.0], [0.0; 3]],
+            Flow::Rossler => [[0.0, -1.0, -1.0], [1.0, 0.2, 0.0], [z, 0.0, x - 5.7]],
+            Flow::Lorenz => problems::Lorenz.jacobian(p),
+            Flow::Cycles => super::ode::numeric_jacobian(self, p),
+        }
+    }
+}
+
+/// The affine map from voxel indices of an N³ grid to flow coordinates: the voxel centre
+/// u = (i + ½)/N in the unit cube goes to center + scale ⊙ (u − ½), each axis with its own
+/// scale (the authors' code mapped z with the x scale).
+#[derive(Clone, Copy, Debug)]
+pub struct FlowMap {
+    pub center: V3,
+    pub scale: V3,
+    pub n: usize,
+}
+
+impl FlowMap {
+    /// Flow coordinates of voxel (x, y, z).
+    pub fn to_flow(&self, v: [usize; 3]) -> V3 {
+        let mut p = [0.0; 3];
+        for k in 0..3 {
+            let u = (v[k] as f64 + 0.5) / self.n as f64;
+            p[k] = self.center[k] + self.scale[k] * (u - 0.5);
+        }
+        p
+    }
+
+    /// A flow-space displacement expressed in voxels.
+    pub fn to_voxels(&self, d: &V3) -> V3 {
+        let n = self.n as f64;
+        [
+            d[0] / self.scale[0] * n,
+            d[1] / self.scale[1] * n,
+            d[2] / self.scale[2] * n,
+        ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn crumb_flow_names_round_trip_and_jacobians_match_differences() {
+        for name in FLOW_NAMES {
+            let f = Flow::from_name(name).map(Flow::name);
+            assert_eq!(f, Some(name));
+        }
+        assert_eq!(Flow::from_name("spiral"), None);
+        for name in FLOW_NAMES {
+            let Some(f) = Flow::from_name(name) else {
+                continue;
+            };
+            let p = [0.3, -0.7, 1.1];
+            let (a, b) = (f.jacobian(&p), super::super::ode::numeric_jacobian(&f, &p));
+            for r in 0..3 {
+                for c in 0..3 {
+                    assert!((a[r][c] - b[r][c]).abs() < 1e-5, "{name} {a:?} {b:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn crumb_flow_cycles_circulate_and_map_keeps_axes_apart() {
+        // Tangential motion dominates everywhere; on r = 1 it is purely tangential.
+        let v = Flow::Cycles.eval(&[1.0, 0.0, 0.0]);
+        assert!(
+            v[0].abs() < 1e-12 && (v[1] - 1.0).abs() < 1e-12 && v[2] == 0.0,
+            "{v:?}"
+        );
+        let m = FlowMap {
+            center: [0.0, 0.0, 5.0],
+            scale: [2.0, 4.0, 8.0],
+            n: 10,
+        };
+        let p = m.to_flow([9, 0, 5]);
+        assert!(
+            (p[0] - 0.9).abs() < 1e-12 && (p[1] + 1.8).abs() < 1e-12 && (p[2] - 5.4).abs() < 1e-12
+        );
+        let d = m.to_voxels(&[0.2, 0.4, 0.8]);
+        assert!(d.iter().all(|x| (x - 1.0).abs() < 1e-12), "{d:?}");
+    }
+}

@@ -1,0 +1,91 @@
+//! Statistics of hand-built volumes with known answers.
+
+use super::*;
+
+/// A dough volume with void ellipsoids of semi-axes `r` at `centres`.
+fn carve(n: usize, centres: &[[f64; 3]], r: [f64; 3]) -> Volume {
+    let mut v = Volume::filled([n; 3], 1.0);
+    for z in 0..n {
+        for y in 0..n {
+            for x in 0..n {
+                let p = [x as f64 + 0.5, y as f64 + 0.5, z as f64 + 0.5];
+                let inside = centres
+                    .iter()
+                    .any(|c| (0..3).map(|k| ((p[k] - c[k]) / r[k]).powi(2)).sum::<f64>() <= 1.0);
+                if inside {
+                    let i = v.index(x, y, z);
+                    v.data[i] = 0.0;
+                }
+            }
+        }
+    }
+    v
+}
+
+fn eight_centres() -> Vec<[f64; 3]> {
+    let mut c = Vec::new();
+    for z in [16.0, 48.0] {
+        for y in [16.0, 48.0] {
+            for x in [16.0, 48.0] {
+                c.push([x, y, z]);
+            }
+        }
+    }
+    c
+}
+
+#[test]
+fn crumb_stats_of_known_spheres() {
+    let r = 6.0;
+    let s = measure(&carve(64, &eight_centres(), [r; 3]));
+    let expected_porosity = 8.0 * 4.0 / 3.0 * std::f64::consts::PI * r * r * r / 64f64.powi(3);
+    assert!((s.porosity / expected_porosity - 1.0).abs() < 0.05, "{s:?}");
+    assert_eq!(s.cells_3d.count, 8);
+    assert!((s.cells_3d.mean - 2.0 * r).abs() < 0.3, "{s:?}");
+    // Slices z = 16 and 48 cut four discs of radius 6 each; z = 32 misses every sphere.
+    assert_eq!(s.cells_2d.count, 8);
+    assert!((s.cells_2d.mean - 2.0 * r).abs() < 0.5, "{s:?}");
+    assert!((s.anisotropy - 1.0).abs() < 0.05, "{s:?}");
+    // Along a line through two spheres the wall between them is 32 − 2·(half chord) long,
+    // between 20 (through the centres) and 32.
+    assert!(s.wall_thickness > 20.0 && s.wall_thickness < 32.0, "{s:?}");
+    // The interior box [16, 48)³ holds one octant of each sphere.
+    let interior = expected_porosity * 64f64.powi(3) / 32f64.powi(3);
+    assert!((s.porosity_interior / interior - 1.0).abs() < 0.1, "{s:?}");
+}
+
+#[test]
+fn crumb_stats_anisotropy_finds_the_long_axis() {
+    let s = measure(&carve(64, &eight_centres(), [4.0, 9.0, 4.0]));
+    assert_eq!(s.elongated_axis, "y");
+    assert!(s.anisotropy > 1.8 && s.anisotropy < 2.6, "{s:?}");
+    assert_eq!(s.cells_3d.count, 8);
+}
+
+#[test]
+fn crumb_stats_box_dimension_of_a_line_is_one() {
+    // Void below the plane y = 20: the boundary on every slice is a straight line.
+    let mut v = Volume::filled([64; 3], 1.0);
+    for z in 0..64 {
+        for y in 0..20 {
+            for x in 0..64 {
+                let i = v.index(x, y, z);
+                v.data[i] = 0.0;
+            }
+        }
+    }
+    let s = measure(&v);
+    assert!((s.box_dimension - 1.0).abs() < 0.05, "{s:?}");
+    assert_eq!(s.cells_3d.count, 1);
+}
+
+#[test]
+fn crumb_stats_right_skew_of_sizes() {
+    let d = SizeDist::from_diameters(vec![1.0, 1.0, 1.0, 2.0, 2.0, 3.0, 10.0]);
+    assert!(
+        d.skewness > 1.0 && d.median == 2.0 && d.max == 10.0,
+        "{d:?}"
+    );
+    let sym = SizeDist::from_diameters(vec![1.0, 2.0, 3.0]);
+    assert!(sym.skewness.abs() < 1e-12);
+}
