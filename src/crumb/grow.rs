@@ -15,6 +15,7 @@ use crate::error::Result;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
+use std::collections::VecDeque;
 
 /// Zone bit of an occupied cell.
 pub const OCCUPIED: u32 = 1 << 31;
@@ -93,7 +94,7 @@ pub type Director<'a> = dyn FnMut([usize; 3]) -> Result<Option<[f64; 3]>> + 'a;
 
 struct Particle {
     id: u32,
-    contour: Vec<u32>,
+    contour: VecDeque<u32>,
     left: u64,
 }
 
@@ -185,28 +186,26 @@ impl Grower<'_> {
             let w = ((w[2] * n + w[1]) * n + w[0]) as u32;
             if self.free(w, p.id) && self.tag[w as usize] != tag_of(p.id) {
                 self.tag[w as usize] = tag_of(p.id);
-                p.contour.push(w);
+                p.contour.push_back(w);
             }
         }
         Ok(())
     }
 
-    /// One turn of `p`: takes candidates from its contour in random order (Eden growth,
-    /// which keeps bubbles round where the flow does not stretch them) until one is free,
-    /// and occupies it. False if p died.
+    /// One turn of `p`: takes candidates from its contour oldest first until one is free,
+    /// and occupies it. With neighbours joining at random this is first-passage growth on a
+    /// random graph, which keeps bubbles round where the flow does not stretch them.
+    /// False if p died.
     fn turn(&mut self, p: &mut Particle, dir: &mut Director) -> Result<bool> {
         if p.left > 0 {
-            while !p.contour.is_empty() {
-                let c = p
-                    .contour
-                    .swap_remove(self.rng.random_range(0..p.contour.len()));
+            while let Some(c) = p.contour.pop_front() {
                 if self.free(c, p.id) {
                     self.occupy(p, c, dir)?;
                     return Ok(true);
                 }
             }
         }
-        p.contour = Vec::new();
+        p.contour = VecDeque::new();
         Ok(false)
     }
 
@@ -233,7 +232,7 @@ impl Grower<'_> {
                 if self.zone[c as usize] == 0 {
                     let mut p = Particle {
                         id,
-                        contour: Vec::new(),
+                        contour: VecDeque::new(),
                         left,
                     };
                     self.occupy(&mut p, c, dir)?;

@@ -52,9 +52,9 @@ pub struct CrumbParams {
 impl Default for CrumbParams {
     fn default() -> Self {
         CrumbParams {
-            particles: 1200,
+            particles: 1600,
             separation: 1,
-            randomness: 0.35,
+            randomness: 0.5,
             flow: "cycles".into(),
             max_iterations: 100_000,
             solver: "auto".into(),
@@ -63,8 +63,8 @@ impl Default for CrumbParams {
             atol: 1e-7,
             flow_scale: None,
             flow_center: None,
-            lifetimes: vec![6000, 2000, 600, 150],
-            lifetime_weights: vec![0.04, 0.12, 0.34, 0.5],
+            lifetimes: vec![5000, 1500, 450, 120],
+            lifetime_weights: vec![0.03, 0.12, 0.35, 0.5],
             reference_size: 128,
             neighbours: 6,
         }
