@@ -194,10 +194,10 @@ impl Default for ImageCfg {
 impl Default for CameraCfg {
     fn default() -> Self {
         CameraCfg {
-            position: [0.55, 0.75, 1.75],
-            target: [0.0, -0.02, 0.05],
+            position: [0.62, 0.5, 1.55],
+            target: [0.0, -0.03, -0.15],
             up: [0.0, 1.0, 0.0],
-            fov_deg: 36.0,
+            fov_deg: 40.0,
         }
     }
 }
@@ -220,7 +220,7 @@ impl Default for Material {
         Material {
             extinction: 15.0,
             crumb_color: [0.93, 0.84, 0.64],
-            crust_color: [0.55, 0.30, 0.11],
+            crust_color: [0.42, 0.2, 0.06],
             ambient: 0.25,
             diffuse: 0.9,
             specular: 0.08,
@@ -251,7 +251,7 @@ impl Default for Light {
     fn default() -> Self {
         Light {
             kind: LightKind::Directional,
-            direction: [0.45, -0.6, -0.65],
+            direction: [0.75, -0.45, -0.5],
             position: [1.5, 1.5, 1.5],
             color: [1.0, 0.97, 0.9],
             intensity: 1.0,
@@ -394,8 +394,7 @@ impl Scene {
     }
 
     fn crumb_validate(&self) -> Result<()> {
-        let c = &self.crumb;
-        range_f32("crumb.randomness", c.randomness as f32, 0.0, 1.0)
+        self.crumb.validate()
     }
 }
 
