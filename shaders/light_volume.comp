@@ -9,6 +9,8 @@ layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 layout(set = 0, binding = 1) uniform sampler3D density_tex;
 layout(set = 0, binding = 2) uniform writeonly image3D light_img;
 
+#define OCCUPANCY_BINDING 3
+#define COUNTERS_BINDING 4
 #include "model.glsl"
 
 void main() {
@@ -19,4 +21,7 @@ void main() {
     }
     vec3 p = (vec3(id) + 0.5) / float(n);
     imageStore(light_img, ivec3(id), vec4(optical_depth_to_light(p)));
+    if (COUNT_SAMPLES) {
+        atomicAdd(counters.rows[id.z], g_shadow_samples);
+    }
 }

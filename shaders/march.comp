@@ -10,6 +10,8 @@ layout(set = 0, binding = 1) uniform sampler3D density_tex;
 layout(set = 0, binding = 2) uniform sampler3D light_tex;
 layout(set = 0, binding = 3, rgba32f) uniform writeonly image2D out_img;
 
+#define OCCUPANCY_BINDING 4
+#define COUNTERS_BINDING 5
 #include "model.glsl"
 
 // Light transmittance T_L at volume point p, by the mode compiled in.
@@ -60,11 +62,18 @@ void main() {
     float k = P.vol_min.w;
     float tau = 0.0;
     vec3 radiance = vec3(0.0);
+    uint primary = 0u;
     uint n = t1 > t0 ? uint(ceil((t1 - t0) / h)) : 0u;
     for (uint i = 0u; i < n; ++i) {
         float ta = t0 + float(i) * h;
         float seg = min(h, t1 - ta);
         vec3 p = o + d * (ta + 0.5 * seg);
+        float t_skip;
+        if (in_empty_brick(p, o, d, t_skip)) {
+            i = first_step_after(t_skip, t0, h, i) - 1u;
+            continue;
+        }
+        primary += 1u;
         float crust;
         float sigma = k * material_density(p, crust);
         if (sigma <= 0.0) {
@@ -84,6 +93,12 @@ void main() {
         }
     }
     float t_cam = exp(-tau);
-    radiance += t_cam * P.background.rgb;
+    if (BACKLIGHT) {
+        radiance += t_cam * P.background.rgb;
+    }
     imageStore(out_img, ivec2(px), vec4(radiance, 1.0 - t_cam));
+    if (COUNT_SAMPLES) {
+        atomicAdd(counters.rows[2u * px.y], primary);
+        atomicAdd(counters.rows[2u * px.y + 1u], g_shadow_samples);
+    }
 }

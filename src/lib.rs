@@ -6,8 +6,10 @@ pub mod error;
 pub mod vol;
 
 pub use error::{Error, Result};
+pub mod occupancy;
 pub mod output;
 pub mod passes;
+pub mod plan;
 pub mod renderer;
 pub mod scene;
 pub mod vk;

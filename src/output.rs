@@ -83,6 +83,7 @@ mod tests {
             height: 1,
             rgba: vec![0.25, 0.5, 1.0, 1.0, 0.0, 0.0, 0.0, 0.5],
             timings: vec![],
+            samples: None,
         };
         let png = image::load_from_memory(&png_bytes(&frame, Path::new("a.png")).unwrap()).unwrap();
         assert_eq!(png.to_rgb8().get_pixel(0, 0).0, [137, 188, 255]);

@@ -4,7 +4,7 @@
 use crate::error::{Error, Result};
 use crate::passes::light_volume::LightVolumePass;
 use crate::passes::march::{MarchInputs, MarchPass};
-use crate::passes::params::{gpu_params, Features};
+use crate::passes::params::{gpu_params, Features, LightKey};
 use crate::scene::{LightFormat, Scene};
 use crate::vk::commands::{barrier, one_shot, Access};
 use crate::vk::memory::{Buffer, Image, Sampler};
@@ -24,6 +24,19 @@ pub struct Frame {
     /// `width * height * 4` floats: linear RGB and alpha = 1 − camera transmittance.
     pub rgba: Vec<f32>,
     pub timings: Vec<PassTiming>,
+    /// Samples taken, when the renderer counts them (see [`Renderer::set_count_samples`]).
+    pub samples: Option<SampleCounts>,
+}
+
+/// Density samples taken by each kind of ray in one frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub struct SampleCounts {
+    /// Primary-ray samples (empty bricks skipped are not counted).
+    pub primary: u64,
+    /// Naive shadow-ray samples taken from primary samples.
+    pub shadow: u64,
+    /// Samples taken by the light pass while filling the light volume.
+    pub light_volume: u64,
 }
 
 impl Frame {
@@ -39,15 +52,6 @@ impl Frame {
     }
 }
 
-/// What the cached light volume was computed from: if a frame's key equals it, the light
-/// pass is skipped.
-#[derive(Clone, Debug, PartialEq)]
-struct LightKey {
-    params: Vec<u8>,
-    res: u32,
-    format: LightFormat,
-}
-
 /// Owns the uploaded density, the cached light volume and the compiled passes.
 pub struct Renderer {
     ctx: Arc<Context>,
@@ -59,6 +63,9 @@ pub struct Renderer {
     march_passes: HashMap<Features, MarchPass>,
     profiler: Profiler,
     light_passes_run: u32,
+    volume: Volume,
+    occupancy: Option<(crate::scene::Crust, Buffer)>,
+    count_samples: bool,
 }
 
 impl Renderer {
@@ -127,7 +134,15 @@ impl Renderer {
             march_passes: HashMap::new(),
             profiler: Profiler::new(ctx, 4)?,
             light_passes_run: 0,
+            volume: volume.clone(),
+            occupancy: None,
+            count_samples: false,
         })
+    }
+
+    /// Count the samples every ray takes (a little extra work per pixel) into [`Frame::samples`].
+    pub fn set_count_samples(&mut self, on: bool) {
+        self.count_samples = on;
     }
 
     /// How many times a light pass has run (a cached light volume is reused, not rerun).
@@ -147,7 +162,8 @@ impl Renderer {
                 detail: format!("{} allows 2D images up to {max2} per side", ctx.device_name),
             });
         }
-        let features = Features::of(scene);
+        let mut features = Features::of(scene);
+        features.count_samples = self.count_samples;
         let params = gpu_params(scene);
         let mut ubo = Buffer::new(
             &ctx,
@@ -178,41 +194,81 @@ impl Renderer {
             vk::BufferUsageFlags::TRANSFER_DST,
             MemoryLocation::GpuToCpu,
         )?;
-        let run_light =
-            features.needs_light_volume() && self.prepare_light(scene, &params.to_bytes())?;
+        // Without counting, the shaders never touch the counters: one word fills the slot.
+        let rows = if self.count_samples {
+            2 * height as usize
+        } else {
+            1
+        };
+        let counters = counter_buffer(&ctx, "march sample counters", rows)?;
+        let out = FrameBuffers {
+            target,
+            readback,
+            counters,
+        };
+        let run_light = features.needs_light_volume() && self.prepare_light(scene)?;
+        self.prepare_occupancy(&scene.crust)?;
+        let light_counters = counter_buffer(
+            &ctx,
+            "light sample counters",
+            scene.render.light_res as usize,
+        )?;
         self.ensure_passes(&features)?;
         one_shot(&ctx, |cmd| {
             self.profiler.reset(cmd);
             if run_light {
-                self.record_light(cmd, &features, ubo.handle);
+                self.record_light(cmd, &features, ubo.handle, &light_counters);
             }
-            self.record_march(cmd, &features, ubo.handle, &target, &readback);
+            self.record_march(cmd, &features, ubo.handle, &out);
             Ok(())
         })?;
         if run_light {
             self.light_passes_run += 1;
         }
-        let bytes = readback.read()?;
-        let rgba = bytes
-            .chunks_exact(4)
-            .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
-            .collect();
+        let rgba = floats(&out.readback.read()?);
+        let samples = if self.count_samples {
+            let rows = words(&out.counters.read()?);
+            let slices = words(&light_counters.read()?);
+            Some(SampleCounts {
+                primary: rows.iter().step_by(2).sum(),
+                shadow: rows.iter().skip(1).step_by(2).sum(),
+                light_volume: if run_light { slices.iter().sum() } else { 0 },
+            })
+        } else {
+            None
+        };
         Ok(Frame {
             width,
             height,
             rgba,
             timings: self.profiler.results()?,
+            samples,
         })
     }
 
+    /// Builds (or reuses) the occupancy grid for the volume with `crust`.
+    fn prepare_occupancy(&mut self, crust: &crate::scene::Crust) -> Result<()> {
+        if self.occupancy.as_ref().is_some_and(|(c, _)| c == crust) {
+            return Ok(());
+        }
+        let grid = crate::occupancy::build(&self.volume, crust);
+        let bytes: Vec<u8> = grid.flags.iter().flat_map(|f| f.to_le_bytes()).collect();
+        let mut buffer = Buffer::new(
+            &self.ctx,
+            "occupancy bricks",
+            bytes.len() as u64,
+            vk::BufferUsageFlags::STORAGE_BUFFER,
+            MemoryLocation::CpuToGpu,
+        )?;
+        buffer.write(&bytes)?;
+        self.occupancy = Some((crust.clone(), buffer));
+        Ok(())
+    }
+
     /// Makes sure a light volume for `scene` exists; true when the light pass must run.
-    fn prepare_light(&mut self, scene: &Scene, params: &[u8]) -> Result<bool> {
+    fn prepare_light(&mut self, scene: &Scene) -> Result<bool> {
         let r = &scene.render;
-        let key = LightKey {
-            params: light_relevant(params),
-            res: r.light_res,
-            format: r.light_format,
-        };
+        let key = LightKey::of(scene);
         if self.light.as_ref().is_some_and(|(k, _)| *k == key) {
             return Ok(false);
         }
@@ -263,13 +319,30 @@ impl Renderer {
         Ok(())
     }
 
-    fn record_light(&mut self, cmd: vk::CommandBuffer, features: &Features, ubo: vk::Buffer) {
-        let (Some(pass), Some((_, light))) = (self.light_passes.get(features), &self.light) else {
+    fn record_light(
+        &mut self,
+        cmd: vk::CommandBuffer,
+        features: &Features,
+        ubo: vk::Buffer,
+        counters: &Buffer,
+    ) {
+        let (Some(pass), Some((_, light)), Some((_, occupancy))) = (
+            self.light_passes.get(features),
+            &self.light,
+            &self.occupancy,
+        ) else {
             return;
         };
         let (ctx, density, sampler) = (&self.ctx, &self.density, &self.sampler);
         self.profiler.pass(cmd, "light_volume", |cmd| {
-            pass.record(ctx, cmd, ubo, (density, sampler), light)
+            pass.record(
+                ctx,
+                cmd,
+                ubo,
+                (density, sampler),
+                light,
+                (occupancy, counters),
+            )
         });
     }
 
@@ -278,10 +351,10 @@ impl Renderer {
         cmd: vk::CommandBuffer,
         features: &Features,
         ubo: vk::Buffer,
-        target: &Image,
-        readback: &Buffer,
+        out: &FrameBuffers,
     ) {
-        let Some(pass) = self.march_passes.get(features) else {
+        let (Some(pass), Some((_, occupancy))) = (self.march_passes.get(features), &self.occupancy)
+        else {
             return;
         };
         let light = match (&self.light, features.needs_light_volume()) {
@@ -294,12 +367,56 @@ impl Renderer {
             sampler,
             density,
             light,
-            target,
+            target: &out.target,
+            occupancy,
+            counters: &out.counters,
         };
         self.profiler
             .pass(cmd, "march", |cmd| pass.record(ctx, cmd, &inputs));
-        copy_to_buffer(ctx, cmd, target, readback);
+        copy_to_buffer(ctx, cmd, &out.target, &out.readback);
+        // The host reads the sample counters after the fence.
+        let from = Access {
+            stage: vk::PipelineStageFlags::COMPUTE_SHADER,
+            access: vk::AccessFlags::SHADER_WRITE,
+            layout: vk::ImageLayout::UNDEFINED,
+        };
+        barrier(ctx, cmd, None, from, Access::HOST_READ);
     }
+}
+
+/// What one frame writes: the image, its readback buffer and the march's sample counters.
+struct FrameBuffers {
+    target: Image,
+    readback: Buffer,
+    counters: Buffer,
+}
+
+/// A zeroed host-visible buffer of `n` u32 counters.
+fn counter_buffer(ctx: &Arc<Context>, name: &str, n: usize) -> Result<Buffer> {
+    let bytes = 4 * n.max(1);
+    let mut b = Buffer::new(
+        ctx,
+        name,
+        bytes as u64,
+        vk::BufferUsageFlags::STORAGE_BUFFER,
+        MemoryLocation::GpuToCpu,
+    )?;
+    b.write(&vec![0u8; bytes])?;
+    Ok(b)
+}
+
+fn floats(bytes: &[u8]) -> Vec<f32> {
+    bytes
+        .chunks_exact(4)
+        .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+        .collect()
+}
+
+fn words(bytes: &[u8]) -> Vec<u64> {
+    bytes
+        .chunks_exact(4)
+        .map(|c| u64::from(u32::from_le_bytes([c[0], c[1], c[2], c[3]])))
+        .collect()
 }
 
 impl Drop for Renderer {
@@ -307,19 +424,6 @@ impl Drop for Renderer {
         // Every submission was waited on; make sure before the resources go.
         let _ = self.ctx.wait_idle();
     }
-}
-
-/// The part of the uniform block the light pass depends on: everything but the camera,
-/// image size and colours (bytes of members 4..=6 and 9..=12, and the cuts).
-fn light_relevant(params: &[u8]) -> Vec<u8> {
-    let vec = |i: usize| &params[16 * i..16 * (i + 1)];
-    let mut key = Vec::new();
-    for i in [4, 5, 9, 10, 12] {
-        key.extend_from_slice(vec(i));
-    }
-    key.extend_from_slice(&vec(11)[12..16]); // crust density, not the light colour
-    key.extend_from_slice(&params[16 * 14..]);
-    key
 }
 
 fn upload(ctx: &Context, cmd: vk::CommandBuffer, staging: &Buffer, image: &Image) {

@@ -179,6 +179,8 @@ pub struct RenderCfg {
     pub light_format: LightFormat,
     /// The march stops once camera transmittance falls below this.
     pub min_transmittance: f32,
+    /// Jump over bricks of the volume that hold no material (the image is unchanged).
+    pub empty_space_skipping: bool,
 }
 
 impl Default for ImageCfg {
@@ -268,6 +270,7 @@ impl Default for RenderCfg {
             light_res: 128,
             light_format: LightFormat::R16f,
             min_transmittance: 0.003,
+            empty_space_skipping: true,
         }
     }
 }

@@ -1,6 +1,21 @@
 // The render model shared by the light pass and the march: density with crust and cuts,
 // ray-box clipping, and the optical depth of a ray toward the light.
-// Needs: params.glsl and `layout(binding = 1) uniform sampler3D density_tex;`.
+// Needs: params.glsl, `layout(binding = 1) uniform sampler3D density_tex;`, and
+// OCCUPANCY_BINDING / COUNTERS_BINDING defined to free binding numbers.
+
+// One flag per brick of dims.w³ voxels: 0 where density is certainly 0 (src/occupancy.rs).
+layout(std430, set = 0, binding = OCCUPANCY_BINDING) readonly buffer Occupancy {
+    uint occupied[];
+};
+
+// Samples taken, for measuring work (only touched when COUNT_SAMPLES): per image row
+// (march: primary then shadow samples) or per light-volume slice (light pass), so that no
+// 32-bit counter can overflow at the sizes miga allows.
+layout(std430, set = 0, binding = COUNTERS_BINDING) buffer Counters {
+    uint rows[];
+} counters;
+
+uint g_shadow_samples = 0u;
 
 // Is p (volume space) inside the material's outline, and is it crust?
 // Returns the density at p: 0 outside the outline or cut away, crust density in the crust.
@@ -98,6 +113,40 @@ vec2 material_interval(vec3 o, vec3 d) {
     return span;
 }
 
+// If p lies in a brick marked empty, returns true and the ray parameter where o + t d leaves
+// that brick.
+bool in_empty_brick(vec3 p, vec3 o, vec3 d, out float t_exit) {
+    t_exit = 0.0;
+    if (!SKIP_EMPTY) {
+        return false;
+    }
+    ivec3 n = textureSize(density_tex, 0);
+    int edge = int(P.dims.w);
+    ivec3 grid = (n + edge - 1) / edge;
+    ivec3 b = clamp(ivec3(floor(p * vec3(n) / float(edge))), ivec3(0), grid - 1);
+    if (occupied[b.x + grid.x * (b.y + grid.y * b.z)] != 0u) {
+        return false;
+    }
+    vec3 lo = vec3(b * edge) / vec3(n);
+    vec3 hi = min(vec3((b + 1) * edge) / vec3(n), vec3(1.0));
+    t_exit = 3.0e38;
+    for (int a = 0; a < 3; ++a) {
+        if (d[a] > 0.0) {
+            t_exit = min(t_exit, (hi[a] - o[a]) / d[a]);
+        } else if (d[a] < 0.0) {
+            t_exit = min(t_exit, (lo[a] - o[a]) / d[a]);
+        }
+    }
+    return true;
+}
+
+// The index of the first step (of size h from t0) whose midpoint lies at or beyond t, and
+// at least i + 1 so that a march always advances.
+uint first_step_after(float t, float t0, float h, uint i) {
+    float j = ceil((t - t0) / h - 0.5);
+    return max(uint(max(j, 0.0)), i + 1u);
+}
+
 vec3 to_world(vec3 p) {
     return P.vol_min.xyz + p * P.vol_size.xyz;
 }
@@ -129,7 +178,14 @@ float optical_depth_to_light(vec3 p) {
     for (uint i = 0u; i < n; ++i) {
         float ta = t_start + float(i) * h;
         float seg = min(h, t_end - ta);
-        tau += extinction_at(p + dv * (ta + 0.5 * seg)) * seg;
+        vec3 q = p + dv * (ta + 0.5 * seg);
+        float t_skip;
+        if (in_empty_brick(q, p, dv, t_skip)) {
+            i = first_step_after(t_skip, t_start, h, i) - 1u;
+            continue;
+        }
+        g_shadow_samples += 1u;
+        tau += extinction_at(q) * seg;
         if (tau > P.shadow.y) {
             return P.shadow.y;
         }

@@ -6,6 +6,9 @@ layout(constant_id = 1) const uint LIGHT_KIND = 0u;  // 0 none, 1 directional, 2
 layout(constant_id = 2) const uint CRUST_SHAPE = 0u; // 0 none, 1 cylinder, 2 box
 layout(constant_id = 3) const uint NUM_CUTS = 0u;
 layout(constant_id = 4) const bool SPECULAR = false;
+layout(constant_id = 5) const bool SKIP_EMPTY = false; // jump over bricks the occupancy marks empty
+layout(constant_id = 6) const bool COUNT_SAMPLES = false;
+layout(constant_id = 7) const bool BACKLIGHT = false;   // a non-black background to add
 
 const uint SHADOWS_NONE = 0u;
 const uint SHADOWS_PRECOMPUTED = 1u;
@@ -34,6 +37,6 @@ layout(std140, set = 0, binding = 0) uniform Params {
     vec4 light_pos;    // xyz world position of a point light, w = crust thickness
     vec4 light_color;  // rgb colour * intensity, w = crust density
     vec4 shadow;       // x = shadow step (world units), y = tau cap of the light format
-    uvec4 dims;        // x = width, y = height, z = light-volume resolution
+    uvec4 dims;        // x = width, y = height, z = light-volume resolution, w = brick edge
     vec4 cuts[MAX_CUTS]; // xyz normal (volume space), w = offset: keep dot(n, p) <= w
 } P;

@@ -41,6 +41,9 @@ pub struct Args {
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Print the plan derived from the scene (passes, features, resources, what was left out).
+    #[arg(long)]
+    pub explain: bool,
 }
 
 /// Runs `miga render`.
@@ -57,6 +60,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     scene.validate()?;
     let ctx = open_context(&args.scene)?;
     let volume = load_volume(&scene, &args.scene)?;
+    let plan = miga::plan::Plan::of(&scene, volume.dims);
+    if args.explain {
+        eprint!("{}", plan.to_text());
+    }
     let debug = ctx.debug_state();
     let mut renderer = Renderer::new(&ctx, &volume)?;
     eprintln!(
@@ -97,6 +104,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "total_gpu_ms": frame.total_gpu_ms(),
             "output": args.output,
             "exr": args.exr,
+            "plan": plan,
         });
         println!("{value}");
     }

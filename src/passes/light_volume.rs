@@ -4,7 +4,7 @@
 use super::params::Features;
 use crate::error::Result;
 use crate::vk::commands::{barrier, Access};
-use crate::vk::memory::{Image, Sampler};
+use crate::vk::memory::{Buffer, Image, Sampler};
 use crate::vk::pipeline::ComputePipeline;
 use crate::vk::Context;
 use ash::vk;
@@ -24,6 +24,8 @@ impl LightVolumePass {
             vk::DescriptorType::UNIFORM_BUFFER,
             vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
             vk::DescriptorType::STORAGE_IMAGE,
+            vk::DescriptorType::STORAGE_BUFFER,
+            vk::DescriptorType::STORAGE_BUFFER,
         ];
         let pipeline = ComputePipeline::new(
             ctx,
@@ -36,7 +38,8 @@ impl LightVolumePass {
         Ok(LightVolumePass { pipeline })
     }
 
-    /// Records the pass: `light` is written whole and left ready for sampling.
+    /// Records the pass: `light` is written whole and left ready for sampling; `buffers` are
+    /// the occupancy grid and the per-slice sample counters.
     pub fn record(
         &self,
         ctx: &Context,
@@ -44,11 +47,14 @@ impl LightVolumePass {
         params: vk::Buffer,
         density: (&Image, &Sampler),
         light: &Image,
+        buffers: (&Buffer, &Buffer),
     ) {
         self.pipeline.bind_uniform(0, params);
         self.pipeline
             .bind_image(1, density.0.view, Some(density.1.handle));
         self.pipeline.bind_image(2, light.view, None);
+        self.pipeline.bind_storage(3, buffers.0.handle);
+        self.pipeline.bind_storage(4, buffers.1.handle);
         // The light volume is rewritten whole: discard old contents, make it writable.
         barrier(
             ctx,

@@ -3,7 +3,7 @@
 use super::params::Features;
 use crate::error::Result;
 use crate::vk::commands::{barrier, Access};
-use crate::vk::memory::{Image, Sampler};
+use crate::vk::memory::{Buffer, Image, Sampler};
 use crate::vk::pipeline::ComputePipeline;
 use crate::vk::Context;
 use ash::vk;
@@ -20,6 +20,10 @@ pub struct MarchInputs<'a> {
     /// The light volume, or a placeholder when the pipeline was compiled without one.
     pub light: &'a Image,
     pub target: &'a Image,
+    /// Brick flags for empty-space skipping.
+    pub occupancy: &'a Buffer,
+    /// Per-row sample counters.
+    pub counters: &'a Buffer,
 }
 
 /// The primary march for one set of shader features.
@@ -35,6 +39,8 @@ impl MarchPass {
             vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
             vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
             vk::DescriptorType::STORAGE_IMAGE,
+            vk::DescriptorType::STORAGE_BUFFER,
+            vk::DescriptorType::STORAGE_BUFFER,
         ];
         let pipeline = ComputePipeline::new(
             ctx,
@@ -55,6 +61,8 @@ impl MarchPass {
             density,
             light,
             target,
+            occupancy,
+            counters,
         } = *inputs;
         self.pipeline.bind_uniform(0, params);
         self.pipeline
@@ -62,6 +70,8 @@ impl MarchPass {
         self.pipeline
             .bind_image(2, light.view, Some(sampler.handle));
         self.pipeline.bind_image(3, target.view, None);
+        self.pipeline.bind_storage(4, occupancy.handle);
+        self.pipeline.bind_storage(5, counters.handle);
         // Every pixel is written: discard old contents, make the image writable.
         barrier(
             ctx,

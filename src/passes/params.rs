@@ -59,7 +59,7 @@ impl GpuParams {
     }
 }
 
-/// Feature switches compiled into the shaders (specialization constants 0..=4).
+/// Feature switches compiled into the shaders (specialization constants 0..=7).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Features {
     pub shadow_mode: u32,
@@ -67,6 +67,11 @@ pub struct Features {
     pub crust_shape: u32,
     pub num_cuts: u32,
     pub specular: bool,
+    pub skip_empty: bool,
+    /// A non-black background seen through the volume.
+    pub backlight: bool,
+    /// Count samples per row into a counters buffer (set by the renderer, not the scene).
+    pub count_samples: bool,
 }
 
 impl Features {
@@ -92,23 +97,80 @@ impl Features {
             },
             num_cuts: scene.cut.len() as u32,
             specular: scene.material.specular > 0.0 && light_kind != 0,
+            skip_empty: scene.render.empty_space_skipping,
+            backlight: scene.image.background.iter().any(|&c| c > 0.0),
+            count_samples: false,
         }
     }
 
-    /// The values of specialization constants 0..=4.
-    pub fn constants(&self) -> [u32; 5] {
+    /// The values of specialization constants 0..=7.
+    pub fn constants(&self) -> [u32; 8] {
         [
             self.shadow_mode,
             self.light_kind,
             self.crust_shape,
             self.num_cuts,
             self.specular as u32,
+            self.skip_empty as u32,
+            self.count_samples as u32,
+            self.backlight as u32,
         ]
     }
 
     /// True when a light pass must fill a light volume.
     pub fn needs_light_volume(&self) -> bool {
         self.shadow_mode == 1
+    }
+}
+
+/// Everything the light volume depends on. A render whose key equals the cached volume's
+/// key skips the light pass: camera, image size, colours, ambient/diffuse/specular, light
+/// colour and intensity, primary steps and empty-space skipping are not part of it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LightKey {
+    kind: LightKind,
+    /// Unit direction toward a directional light, or the position of a point light.
+    light: [f32; 3],
+    extinction: f32,
+    center: [f32; 3],
+    extent: [f32; 3],
+    crust: (CrustShape, f32, f32),
+    cuts: Vec<[f32; 4]>,
+    shadow_steps: u32,
+    light_res: u32,
+    light_format: LightFormat,
+}
+
+impl LightKey {
+    /// The key of `scene`'s light volume.
+    pub fn of(scene: &Scene) -> Self {
+        let l = &scene.light;
+        let light = match l.kind {
+            LightKind::Point => l.position,
+            LightKind::Directional => (-Vec3::from(l.direction).normalize_or_zero()).to_array(),
+            LightKind::None => [0.0; 3],
+        };
+        let r = &scene.render;
+        LightKey {
+            kind: l.kind,
+            light,
+            extinction: scene.material.extinction,
+            center: scene.volume.center,
+            extent: scene.volume.extent,
+            crust: (
+                scene.crust.shape,
+                scene.crust.thickness,
+                scene.crust.density,
+            ),
+            cuts: scene
+                .cut
+                .iter()
+                .map(|c| [c.normal[0], c.normal[1], c.normal[2], c.offset])
+                .collect(),
+            shadow_steps: r.shadow_steps,
+            light_res: r.light_res,
+            light_format: r.light_format,
+        }
     }
 }
 
@@ -169,7 +231,12 @@ pub fn gpu_params(scene: &Scene) -> GpuParams {
         light_pos: c3(l.position, scene.crust.thickness),
         light_color: c3(light_rgb, scene.crust.density),
         shadow: [diag / r.shadow_steps as f32, tau_cap, 0.0, 0.0],
-        dims: [scene.image.width, scene.image.height, r.light_res, 0],
+        dims: [
+            scene.image.width,
+            scene.image.height,
+            r.light_res,
+            crate::occupancy::BRICK as u32,
+        ],
         cuts,
     }
 }
@@ -199,15 +266,62 @@ mod tests {
     }
 
     #[test]
+    fn light_key_ignores_what_the_light_volume_does_not_depend_on() {
+        let base = Scene::builtin_default();
+        let key = LightKey::of(&base);
+        let same: Vec<fn(&mut Scene)> = vec![
+            |s| s.camera.position[0] += 0.5,
+            |s| s.camera.fov_deg = 20.0,
+            |s| s.image.width = 17,
+            |s| s.material.crumb_color = [0.1, 0.2, 0.3],
+            |s| s.material.specular = 0.0,
+            |s| s.material.ambient = 0.9,
+            |s| s.light.color = [1.0, 0.0, 0.0],
+            |s| s.light.intensity = 3.0,
+            |s| s.light.position = [9.0, 9.0, 9.0], // unused by a directional light
+            |s| s.light.direction = s.light.direction.map(|c| 2.0 * c), // same direction
+            |s| s.render.steps = 7,
+            |s| s.render.empty_space_skipping = false,
+        ];
+        for change in same {
+            let mut s = base.clone();
+            change(&mut s);
+            assert_eq!(LightKey::of(&s), key);
+        }
+        let different: Vec<fn(&mut Scene)> = vec![
+            |s| s.light.direction = [0.0, -1.0, 0.0],
+            |s| s.light.kind = LightKind::Point,
+            |s| s.material.extinction = 2.25,
+            |s| s.volume.extent = [1.0, 2.0, 1.0],
+            |s| s.volume.center = [0.0, 0.1, 0.0],
+            |s| s.crust.shape = CrustShape::Box,
+            |s| s.crust.thickness = 0.1,
+            |s| s.crust.density = 0.5,
+            |s| s.cut.clear(),
+            |s| s.cut[0].offset = 0.4,
+            |s| s.render.shadow_steps = 10,
+            |s| s.render.light_res = 64,
+            |s| s.render.light_format = LightFormat::R32f,
+        ];
+        for change in different {
+            let mut s = base.clone();
+            change(&mut s);
+            assert_ne!(LightKey::of(&s), key);
+        }
+    }
+
+    #[test]
     fn features_leave_out_what_the_scene_lacks() {
         let mut s = Scene::default();
         s.light.kind = LightKind::None;
         s.crust.shape = CrustShape::None;
+        s.render.empty_space_skipping = false;
+        s.image.background = [0.0; 3];
         let f = Features::of(&s);
-        assert_eq!(f.constants(), [0, 0, 0, 0, 0]);
+        assert_eq!(f.constants(), [0, 0, 0, 0, 0, 0, 0, 0]);
         assert!(!f.needs_light_volume());
         let f = Features::of(&Scene::builtin_default());
-        assert_eq!(f.constants(), [1, 1, 1, 1, 1]);
+        assert_eq!(f.constants(), [1, 1, 1, 1, 1, 1, 0, 1]);
         assert!(f.needs_light_volume());
     }
 }

@@ -144,6 +144,22 @@ impl ComputePipeline {
         unsafe { self.ctx.device.update_descriptor_sets(&[w], &[]) };
     }
 
+    /// Points binding `binding` at a whole storage buffer.
+    pub fn bind_storage(&self, binding: u32, buffer: vk::Buffer) {
+        let info = [vk::DescriptorBufferInfo {
+            buffer,
+            offset: 0,
+            range: vk::WHOLE_SIZE,
+        }];
+        let w = vk::WriteDescriptorSet::default()
+            .dst_set(self.set)
+            .dst_binding(binding)
+            .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+            .buffer_info(&info);
+        // SAFETY: the set is not in use by a pending command buffer.
+        unsafe { self.ctx.device.update_descriptor_sets(&[w], &[]) };
+    }
+
     /// Points binding `binding` at an image view: sampled (with `sampler`) or storage.
     pub fn bind_image(&self, binding: u32, view: vk::ImageView, sampler: Option<vk::Sampler>) {
         let (ty, layout) = match sampler {

@@ -1,0 +1,354 @@
+//! The plan derived from a scene: which passes run, which shader features are compiled in,
+//! which resources are allocated (and how large), and what was left out and why.
+//! Plain Rust, no Vulkan: `miga render --explain` prints it, `--json` includes it.
+
+use crate::occupancy::BRICK;
+use crate::passes::params::Features;
+use crate::scene::{LightFormat, LightKind, Scene, ShadowMode};
+use serde::Serialize;
+
+/// One pass and whether it runs.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PlannedPass {
+    pub name: &'static str,
+    pub runs: bool,
+    pub why: String,
+}
+
+/// One shader feature (a specialization constant) and its value.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PlannedFeature {
+    pub name: &'static str,
+    pub value: String,
+    pub compiled_in: bool,
+}
+
+/// One device resource.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PlannedResource {
+    pub name: &'static str,
+    pub size: String,
+    pub format: &'static str,
+    pub bytes: u64,
+}
+
+/// Everything a render of a scene does and does not do.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Plan {
+    pub passes: Vec<PlannedPass>,
+    pub features: Vec<PlannedFeature>,
+    pub resources: Vec<PlannedResource>,
+    pub left_out: Vec<String>,
+}
+
+impl Plan {
+    /// The plan for rendering `scene` with a volume of `dims` voxels.
+    pub fn of(scene: &Scene, dims: [usize; 3]) -> Plan {
+        let f = Features::of(scene);
+        let mut left_out = Vec::new();
+        let light_why = match (scene.light.kind, scene.render.shadows) {
+            (LightKind::None, _) => {
+                left_out.push(
+                    "light pass and light volume: the scene has no light ([light] kind = \"none\")"
+                        .into(),
+                );
+                "no light".to_string()
+            }
+            (_, ShadowMode::None) => {
+                left_out.push("light pass and light volume: shadows = \"none\" (T_L = 1)".into());
+                "shadows = none".to_string()
+            }
+            (_, ShadowMode::Naive) => {
+                left_out.push(
+                    "light pass and light volume: naive shadows march toward the light per sample"
+                        .into(),
+                );
+                "naive shadow rays instead".to_string()
+            }
+            (_, ShadowMode::Precomputed) => {
+                "precomputed shadows (skipped when the cached light volume still matches)"
+                    .to_string()
+            }
+        };
+        let passes = vec![
+            PlannedPass {
+                name: "light_volume",
+                runs: f.needs_light_volume(),
+                why: light_why,
+            },
+            PlannedPass {
+                name: "march",
+                runs: true,
+                why: "primary rays into the frame".into(),
+            },
+        ];
+        let features = features(scene, &f, &mut left_out);
+        let resources = resources(scene, dims, &f);
+        Plan {
+            passes,
+            features,
+            resources,
+            left_out,
+        }
+    }
+
+    /// The plan as a few aligned lines for a person.
+    pub fn to_text(&self) -> String {
+        let mut out = String::from("passes:\n");
+        for p in &self.passes {
+            let state = if p.runs { "runs" } else { "left out" };
+            out += &format!("  {:<18} {:<9} {}\n", p.name, state, p.why);
+        }
+        out += "shader features (specialization constants):\n";
+        for f in &self.features {
+            let state = if f.compiled_in {
+                "compiled in"
+            } else {
+                "compiled out"
+            };
+            out += &format!("  {:<18} {:<13} {}\n", f.name, state, f.value);
+        }
+        out += "resources:\n";
+        for r in &self.resources {
+            out += &format!(
+                "  {:<18} {:<16} {:<8} {:>10}\n",
+                r.name,
+                r.size,
+                r.format,
+                human_bytes(r.bytes)
+            );
+        }
+        let total: u64 = self.resources.iter().map(|r| r.bytes).sum();
+        out += &format!(
+            "  {:<18} {:<16} {:<8} {:>10}\n",
+            "total",
+            "",
+            "",
+            human_bytes(total)
+        );
+        if !self.left_out.is_empty() {
+            out += "left out:\n";
+            for l in &self.left_out {
+                out += &format!("  - {l}\n");
+            }
+        }
+        out
+    }
+}
+
+fn features(scene: &Scene, f: &Features, left_out: &mut Vec<String>) -> Vec<PlannedFeature> {
+    let feature = |name, compiled_in, value: String| PlannedFeature {
+        name,
+        value,
+        compiled_in,
+    };
+    let shadows = ["none", "precomputed", "naive"][f.shadow_mode as usize];
+    let light = ["none", "directional", "point"][f.light_kind as usize];
+    let crust = ["none", "cylinder", "box"][f.crust_shape as usize];
+    if f.crust_shape == 0 {
+        left_out.push("crust code: [crust] shape = \"none\"".into());
+    }
+    if f.num_cuts == 0 {
+        left_out.push("cut code and cut clipping: no [[cut]] tables".into());
+    }
+    if !f.specular {
+        left_out.push("specular term: material.specular = 0 or no light".into());
+    }
+    if !f.backlight {
+        left_out.push("backlight: the background is black".into());
+    }
+    if !f.skip_empty {
+        left_out.push("empty-space skipping: render.empty_space_skipping = false".into());
+    }
+    vec![
+        feature("shadows", f.shadow_mode != 0, shadows.into()),
+        feature("light", f.light_kind != 0, light.into()),
+        feature("crust", f.crust_shape != 0, crust.into()),
+        feature("cuts", f.num_cuts != 0, f.num_cuts.to_string()),
+        feature(
+            "specular",
+            f.specular,
+            format!("material.specular = {}", scene.material.specular),
+        ),
+        feature(
+            "backlight",
+            f.backlight,
+            format!("background = {:?}", scene.image.background),
+        ),
+        feature(
+            "empty skipping",
+            f.skip_empty,
+            format!("bricks of {BRICK}^3 voxels"),
+        ),
+    ]
+}
+
+fn resources(scene: &Scene, dims: [usize; 3], f: &Features) -> Vec<PlannedResource> {
+    let voxels = (dims[0] * dims[1] * dims[2]) as u64;
+    let bricks: u64 = dims.iter().map(|&d| d.div_ceil(BRICK) as u64).product();
+    let (w, h) = (u64::from(scene.image.width), u64::from(scene.image.height));
+    let mut out = vec![PlannedResource {
+        name: "density",
+        size: format!("{}x{}x{}", dims[0], dims[1], dims[2]),
+        format: "r32f",
+        bytes: 4 * voxels,
+    }];
+    if f.needs_light_volume() {
+        let n = u64::from(scene.render.light_res);
+        let (format, texel) = match scene.render.light_format {
+            LightFormat::R16f => ("r16f", 2),
+            LightFormat::R32f => ("r32f", 4),
+        };
+        out.push(PlannedResource {
+            name: "light volume",
+            size: format!("{n}^3"),
+            format,
+            bytes: texel * n * n * n,
+        });
+    } else {
+        // The march's descriptor layout has a light-volume slot; a 1-voxel image fills it.
+        out.push(PlannedResource {
+            name: "light placeholder",
+            size: "1^3".into(),
+            format: "r16f",
+            bytes: 2,
+        });
+    }
+    out.push(PlannedResource {
+        name: "occupancy",
+        size: format!("{bricks} bricks"),
+        format: "u32",
+        bytes: 4 * bricks,
+    });
+    out.push(PlannedResource {
+        name: "frame",
+        size: format!("{w}x{h}"),
+        format: "rgba32f",
+        bytes: 16 * w * h,
+    });
+    out.push(PlannedResource {
+        name: "frame readback",
+        size: format!("{w}x{h}"),
+        format: "rgba32f",
+        bytes: 16 * w * h,
+    });
+    out
+}
+
+fn human_bytes(b: u64) -> String {
+    if b >= 1 << 20 {
+        format!("{:.1} MiB", b as f64 / (1u64 << 20) as f64)
+    } else if b >= 1 << 10 {
+        format!("{:.1} KiB", b as f64 / 1024.0)
+    } else {
+        format!("{b} B")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{CrustShape, Cut};
+
+    fn runs(plan: &Plan, name: &str) -> bool {
+        plan.passes.iter().any(|p| p.name == name && p.runs)
+    }
+
+    fn compiled(plan: &Plan, name: &str) -> bool {
+        plan.features
+            .iter()
+            .any(|f| f.name == name && f.compiled_in)
+    }
+
+    fn has_resource(plan: &Plan, name: &str) -> bool {
+        plan.resources.iter().any(|r| r.name == name)
+    }
+
+    #[test]
+    fn the_default_slice_runs_everything() {
+        let plan = Plan::of(&Scene::builtin_default(), [128; 3]);
+        assert!(runs(&plan, "light_volume") && runs(&plan, "march"));
+        for f in [
+            "shadows",
+            "light",
+            "crust",
+            "cuts",
+            "specular",
+            "backlight",
+            "empty skipping",
+        ] {
+            assert!(compiled(&plan, f), "{f}");
+        }
+        let light = plan
+            .resources
+            .iter()
+            .find(|r| r.name == "light volume")
+            .unwrap();
+        assert_eq!(light.bytes, 2 * 128 * 128 * 128);
+        assert!(plan.left_out.is_empty(), "{:?}", plan.left_out);
+    }
+
+    #[test]
+    fn no_light_means_no_light_pass_no_light_volume_and_no_specular() {
+        let mut s = Scene::builtin_default();
+        s.light.kind = LightKind::None;
+        let plan = Plan::of(&s, [64; 3]);
+        assert!(!runs(&plan, "light_volume"));
+        assert!(!has_resource(&plan, "light volume"));
+        assert!(!compiled(&plan, "specular") && !compiled(&plan, "shadows"));
+        assert!(plan.left_out.iter().any(|l| l.contains("no light")));
+        assert!(plan.to_text().contains("left out"));
+    }
+
+    #[test]
+    fn naive_and_none_shadows_allocate_no_light_volume() {
+        for mode in [ShadowMode::Naive, ShadowMode::None] {
+            let mut s = Scene::builtin_default();
+            s.render.shadows = mode;
+            let plan = Plan::of(&s, [64; 3]);
+            assert!(!runs(&plan, "light_volume"));
+            assert!(!has_resource(&plan, "light volume"));
+            assert_eq!(compiled(&plan, "shadows"), mode == ShadowMode::Naive);
+        }
+    }
+
+    #[test]
+    fn crust_cuts_and_backlight_are_compiled_out_when_absent() {
+        let mut s = Scene::builtin_default();
+        s.crust.shape = CrustShape::None;
+        s.cut.clear();
+        s.image.background = [0.0; 3];
+        let plan = Plan::of(&s, [64; 3]);
+        assert!(
+            !compiled(&plan, "crust") && !compiled(&plan, "cuts") && !compiled(&plan, "backlight")
+        );
+        assert_eq!(plan.left_out.len(), 3, "{:?}", plan.left_out);
+        s.cut = vec![Cut::default(), Cut::default()];
+        s.image.background = [0.0, 0.0, 0.1];
+        let plan = Plan::of(&s, [64; 3]);
+        assert!(compiled(&plan, "cuts") && compiled(&plan, "backlight"));
+        assert_eq!(
+            plan.features
+                .iter()
+                .find(|f| f.name == "cuts")
+                .unwrap()
+                .value,
+            "2"
+        );
+    }
+
+    #[test]
+    fn resources_are_sized_to_the_plan() {
+        let mut s = Scene::builtin_default();
+        s.render.light_res = 40;
+        s.render.light_format = LightFormat::R32f;
+        s.image.width = 10;
+        s.image.height = 20;
+        let plan = Plan::of(&s, [16, 8, 4]);
+        let bytes = |n: &str| plan.resources.iter().find(|r| r.name == n).unwrap().bytes;
+        assert_eq!(bytes("density"), 4 * 16 * 8 * 4);
+        assert_eq!(bytes("light volume"), 4 * 40 * 40 * 40);
+        assert_eq!(bytes("frame"), 16 * 200);
+        assert_eq!(bytes("occupancy"), 4 * 2);
+    }
+}

@@ -1,0 +1,137 @@
+//! Empty-space skipping: the same image as marching every step, for measurably less work.
+
+mod common;
+
+use miga::renderer::{Frame, Renderer};
+use miga::scene::{CrustShape, Scene, ShadowMode};
+use miga::vk::{Context, ContextOptions, Validation};
+use miga::vol::Volume;
+
+/// A dense ball in a mostly empty 64³ box.
+fn ball() -> Volume {
+    let n = 64;
+    let mut v = Volume::filled([n; 3], 0.0);
+    for z in 0..n {
+        for y in 0..n {
+            for x in 0..n {
+                let p = [x, y, z].map(|c| (c as f32 + 0.5) / n as f32 - 0.5);
+                let r = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+                let i = v.index(x, y, z);
+                v.data[i] = if r < 0.22 { 0.8 } else { 0.0 };
+            }
+        }
+    }
+    v
+}
+
+fn render_pair(volume: &Volume, scene: &Scene) -> (Frame, Frame) {
+    let ctx = Context::new(&ContextOptions {
+        device: None,
+        validation: Validation::On,
+    })
+    .unwrap();
+    let debug = ctx.debug_state();
+    let frames = {
+        let mut r = Renderer::new(&ctx, volume).unwrap();
+        r.set_count_samples(true);
+        let mut off = scene.clone();
+        off.render.empty_space_skipping = false;
+        let mut on = scene.clone();
+        on.render.empty_space_skipping = true;
+        // The light volume does not depend on skipping, so the cache would reuse it: nudge
+        // the light so that the second frame's light pass runs (and is counted) too.
+        on.light.direction[0] += 1e-7;
+        (r.render(&off).unwrap(), r.render(&on).unwrap())
+    };
+    drop(ctx);
+    assert_eq!(debug.errors(), 0, "{:#?}", debug.messages());
+    frames
+}
+
+fn max_abs_diff(a: &Frame, b: &Frame) -> f32 {
+    a.rgba
+        .iter()
+        .zip(&b.rgba)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f32::max)
+}
+
+fn scene_for(shadows: ShadowMode) -> Scene {
+    let mut s = Scene::builtin_default();
+    s.image.width = 96;
+    s.image.height = 72;
+    s.crust.shape = CrustShape::None;
+    s.cut.clear();
+    s.render.shadows = shadows;
+    s.render.light_res = 48;
+    s.render.shadow_steps = 48;
+    s
+}
+
+#[test]
+fn skipping_empty_bricks_keeps_the_image_and_takes_fewer_samples() {
+    let volume = ball();
+    for mode in [ShadowMode::Precomputed, ShadowMode::Naive] {
+        let (off, on) = render_pair(&volume, &scene_for(mode));
+        let diff = max_abs_diff(&off, &on);
+        assert!(diff <= 1e-5, "{mode:?}: max |difference| = {diff}");
+        let (a, b) = (off.samples.unwrap(), on.samples.unwrap());
+        assert!(
+            b.primary * 2 < a.primary,
+            "{mode:?}: primary samples {} -> {}",
+            a.primary,
+            b.primary
+        );
+        match mode {
+            ShadowMode::Precomputed => {
+                assert!(
+                    b.light_volume * 2 < a.light_volume,
+                    "light samples {a:?} -> {b:?}"
+                );
+                assert_eq!((a.shadow, b.shadow), (0, 0));
+            }
+            _ => {
+                assert!(b.shadow < a.shadow, "shadow samples {a:?} -> {b:?}");
+                assert_eq!((a.light_volume, b.light_volume), (0, 0));
+            }
+        }
+    }
+}
+
+#[test]
+fn skipping_keeps_the_default_bread_slice_identical() {
+    let s = Scene::builtin_default();
+    let volume = miga::crumb::generate(&s.crumb, 48, 3, &mut |_| {}).unwrap();
+    let mut scene = s.clone();
+    scene.image.width = 80;
+    scene.image.height = 56;
+    scene.render.light_res = 48;
+    let (off, on) = render_pair(&volume, &scene);
+    let diff = max_abs_diff(&off, &on);
+    assert!(diff <= 1e-5, "max |difference| = {diff}");
+    assert!(on.samples.unwrap().primary <= off.samples.unwrap().primary);
+}
+
+#[test]
+fn sample_counts_match_the_geometry_of_a_simple_march() {
+    // A full box of constant density, no light, camera far away: every ray that hits the box
+    // takes ceil(chord / h) samples; with min_transmittance 0 none stops early.
+    let volume = Volume::filled([8, 8, 8], 0.1);
+    let mut s = common::absorption_scene(16, 16, 1.0);
+    s.camera.position = [0.0, 0.0, 40.0];
+    s.camera.target = [0.0, 0.0, 0.0];
+    s.camera.fov_deg = 0.5; // nearly parallel rays through the front face only
+    s.render.steps = 20;
+    let ctx = Context::new(&ContextOptions {
+        device: None,
+        validation: Validation::On,
+    })
+    .unwrap();
+    let mut r = Renderer::new(&ctx, &volume).unwrap();
+    r.set_count_samples(true);
+    let frame = r.render(&s).unwrap();
+    // Each ray crosses depth ≈ 1 along z; h = √3 / 20, so ceil(1 / h) = 12 samples per ray.
+    let h = 3f64.sqrt() / 20.0;
+    let per_ray = (1.0 / h).ceil() as u64;
+    assert_eq!(frame.samples.unwrap().primary, 16 * 16 * per_ray);
+}
