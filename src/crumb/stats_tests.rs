@@ -49,8 +49,9 @@ fn crumb_stats_of_known_spheres() {
     // Along a line through two spheres the wall between them is 32 − 2·(half chord) long,
     // between 20 (through the centres) and 32.
     assert!(s.wall_thickness > 20.0 && s.wall_thickness < 32.0, "{s:?}");
-    // The interior box [16, 48)³ holds one octant of each sphere.
-    let interior = expected_porosity * 64f64.powi(3) / 32f64.powi(3);
+    // The interior box [16, 48)³ holds one octant of each sphere: one sphere in an eighth
+    // of the volume, the same fraction as the whole grid.
+    let interior = expected_porosity;
     assert!((s.porosity_interior / interior - 1.0).abs() < 0.1, "{s:?}");
 }
 
