@@ -79,6 +79,7 @@ fn write_slice(v: &Volume, path: &std::path::Path) -> anyhow::Result<()> {
         let (x, y) = (x as usize / k, y as usize / k);
         image::Luma([(v.data[x + nx * (y + ny * z)].clamp(0.0, 1.0) * 255.0) as u8])
     });
-    img.save(path).with_context(|| format!("writing {}", path.display()))?;
+    img.save(path)
+        .with_context(|| format!("writing {}", path.display()))?;
     Ok(())
 }

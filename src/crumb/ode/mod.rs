@@ -3,6 +3,7 @@
 //! here has three components (lower-dimensional problems leave the rest at zero), so states are
 //! plain arrays and a step allocates nothing.
 
+pub mod bench;
 mod dopri;
 pub mod linalg;
 pub mod problems;
