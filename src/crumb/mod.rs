@@ -155,7 +155,7 @@ fn scaled_config(params: &CrumbParams, size: usize, seed: u64, flow: Flow) -> Gr
     let separation = if params.separation == 0 {
         0
     } else {
-        ((f64::from(params.separation) * lin).round() as u32).max(1)
+        ((params.separation as f64 * lin).round() as u32).max(1)
     };
     let lifetimes = params
         .lifetimes

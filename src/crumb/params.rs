@@ -15,8 +15,9 @@ pub struct CrumbParams {
     /// Number of particles (bubble seeds).
     pub particles: u32,
     /// Radius of the full cube around a cell that must hold no cell of another particle:
-    /// walls between bubbles are at least this many voxels thick.
-    pub separation: u32,
+    /// walls between bubbles are at least this many voxels thick. Signed so that a negative
+    /// value is reported as out of range rather than as a type error.
+    pub separation: i64,
     /// Probability that a neighbour off the flow direction joins the contour.
     pub randomness: f64,
     /// Name of the flow guiding growth: "none", "paper", "pendulum", "rossler", "lorenz",
@@ -119,7 +120,10 @@ impl CrumbParams {
     /// Checks every value against its allowed range; errors name the key `crumb.<field>`.
     pub fn validate(&self) -> Result<()> {
         int("crumb.particles", self.particles, 1, MAX_PARTICLES)?;
-        int("crumb.separation", self.separation, 0, 16)?;
+        if !(0..=16).contains(&self.separation) {
+            let allowed = "an integer in [0, 16]";
+            return Err(Error::invalid("crumb.separation", self.separation, allowed));
+        }
         num("crumb.randomness", self.randomness, 0.0, 1.0, true)?;
         one_of("crumb.flow", &self.flow, &FLOW_NAMES)?;
         int("crumb.max_iterations", self.max_iterations, 1, u32::MAX)?;

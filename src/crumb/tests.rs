@@ -130,7 +130,7 @@ fn crumb_randomness_zero_follows_a_planar_flow() {
 
 #[test]
 fn crumb_larger_separation_thickens_walls() {
-    let w = |sep: u32| {
+    let w = |sep: i64| {
         measure(&gen(
             &CrumbParams {
                 separation: sep,

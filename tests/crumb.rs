@@ -1,0 +1,103 @@
+//! CLI-level tests of `miga generate`, `miga stats` and `miga ode-bench`.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn miga() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_miga"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("miga-crumb-{}", std::process::id()));
+    let _ = std::fs::create_dir_all(&dir);
+    dir.join(name)
+}
+
+#[test]
+fn crumb_cli_generate_json_then_stats() {
+    let out = tmp("g.vol");
+    let r = miga()
+        .args(["generate", "--size", "32", "--seed", "5", "--json", "-o"])
+        .arg(&out)
+        .output();
+    let r = r.unwrap_or_else(|e| panic!("{e}"));
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let stdout = String::from_utf8_lossy(&r.stdout);
+    let v: serde_json::Value =
+        serde_json::from_str(stdout.trim()).unwrap_or_else(|e| panic!("{e}: {stdout}"));
+    assert_eq!(v["report"]["size"], 32);
+    assert_eq!(v["report"]["solver_requested"], "auto");
+    let vol = miga::vol::Volume::read(&out, miga::vol::DensityPolicy::Reject)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(vol.dims, [32; 3]);
+    let por = v["report"]["growth"]["porosity"].as_f64().unwrap_or(-1.0);
+    let s = miga()
+        .args(["stats", "--json"])
+        .arg(&out)
+        .output()
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(s.status.success(), "{}", String::from_utf8_lossy(&s.stderr));
+    let st: serde_json::Value = serde_json::from_slice(&s.stdout).unwrap_or_else(|e| panic!("{e}"));
+    let measured = st["porosity"].as_f64().unwrap_or(-2.0);
+    assert!((measured - por).abs() < 1e-9, "{measured} vs {por}");
+}
+
+#[test]
+fn crumb_cli_bad_inputs_exit_2_and_write_nothing() {
+    let scene = tmp("bad.toml");
+    let cases = [
+        ("[crumb]\nrandomness = 1.5\n", "crumb.randomness"),
+        ("[crumb]\nseparation = -1\n", "separation"),
+        ("[crumb]\nflow = \"spiral\"\n", "crumb.flow"),
+        ("[crumb]\nsolver = \"euler\"\n", "crumb.solver"),
+        ("[crumb]\ndt = 0\n", "crumb.dt"),
+        ("[crumb]\nrtol = 0\n", "crumb.rtol"),
+    ];
+    for (text, key) in cases {
+        std::fs::write(&scene, text).unwrap_or_else(|e| panic!("{e}"));
+        let out = tmp("never.vol");
+        let r = miga()
+            .arg("generate")
+            .arg(&scene)
+            .arg("-o")
+            .arg(&out)
+            .output();
+        let r = r.unwrap_or_else(|e| panic!("{e}"));
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{text}: {err}");
+        assert!(err.contains(key), "{text}: {err}");
+        assert!(!out.exists(), "{text}");
+    }
+    let out = tmp("never0.vol");
+    let r = miga()
+        .args(["generate", "--size", "0", "-o"])
+        .arg(&out)
+        .output()
+        .unwrap_or_else(|e| panic!("{e}"));
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("volume.size") && err.contains("[1, 1024]"),
+        "{err}"
+    );
+    assert!(!out.exists());
+}
+
+#[test]
+fn crumb_cli_ode_bench_quick_json_and_csv() {
+    let csv = tmp("bench.csv");
+    let r = miga()
+        .args(["ode-bench", "--quick", "--json", "--csv"])
+        .arg(&csv)
+        .output();
+    let r = r.unwrap_or_else(|e| panic!("{e}"));
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&r.stdout).unwrap_or_else(|e| panic!("{e}"));
+    let rows = v["rows"].as_array().map_or(0, Vec::len);
+    let text = std::fs::read_to_string(&csv).unwrap_or_default();
+    assert!(
+        rows >= 30 && text.lines().count() == rows + 1,
+        "{rows} {}",
+        text.lines().count()
+    );
+}
