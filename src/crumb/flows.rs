@@ -102,7 +102,24 @@ impl System for Flow {
             Flow::Pendulum => [[0.0, 1.0, 0.0], [-x.cos(), 0.0, 0.0], [0.0; 3]],
             Flow::Rossler => [[0.0, -1.0, -1.0], [1.0, 0.2, 0.0], [z, 0.0, x - 5.7]],
             Flow::Lorenz => problems::Lorenz.jacobian(p),
-            Flow::Cycles => super::ode::numeric_jacobian(self, p),
+            Flow::Cycles => {
+                // g(r) = sin(πr)/r and g'(r) = (πr cos(πr) − sin(πr))/r², 0 at r = 0.
+                let pi = std::f64::consts::PI;
+                let r = (x * x + y * y).sqrt();
+                let (g, dg_r) = if r < 1e-6 {
+                    (pi, 0.0)
+                } else {
+                    let (sn, cs) = (pi * r).sin_cos();
+                    (sn / r, (pi * r * cs - sn) / (r * r * r))
+                };
+                let (gx, gy) = (dg_r * x, dg_r * y);
+                let e = CYCLES_EPS;
+                [
+                    [e * (g + x * gx), -1.0 + e * x * gy, 0.0],
+                    [1.0 + e * y * gx, e * (g + y * gy), 0.0],
+                    [0.0; 3],
+                ]
+            }
         }
     }
 }

@@ -144,14 +144,31 @@ impl Grower<'_> {
     }
 
     /// Marks the cube of radius `separation` around `h` as reached by `id`, then occupies h.
+    /// Stamping is idempotent, so when a face neighbour h − e already belongs to `id` only
+    /// the slab of the cube beyond that neighbour's cube needs marking: (2s+1)² cells
+    /// instead of (2s+1)³.
     fn stamp(&mut self, h: u32, id: u32) {
         let n = self.cfg.n as i64;
         let s = i64::from(self.cfg.separation);
-        let [x, y, z] = self.coords(h).map(|v| v as i64);
-        for cz in (z - s).max(0)..=(z + s).min(n - 1) {
-            for cy in (y - s).max(0)..=(y + s).min(n - 1) {
+        let c = self.coords(h).map(|v| v as i64);
+        let mut lo = c.map(|v| (v - s).max(0));
+        let mut hi = c.map(|v| (v + s).min(n - 1));
+        if s > 0 {
+            if let Some((axis, sign)) = self.own_face_neighbour(c, id) {
+                let face = c[axis] + sign * s;
+                if !(0..n).contains(&face) {
+                    lo[axis] = 1;
+                    hi[axis] = 0;
+                } else {
+                    lo[axis] = face;
+                    hi[axis] = face;
+                }
+            }
+        }
+        for cz in lo[2]..=hi[2] {
+            for cy in lo[1]..=hi[1] {
                 let row = ((cz * n + cy) * n) as usize;
-                for cx in (x - s).max(0)..=(x + s).min(n - 1) {
+                for cx in lo[0]..=hi[0] {
                     let v = &mut self.zone[row + cx as usize];
                     if *v & OCCUPIED == 0 && *v != id {
                         *v = if *v == 0 { id } else { CROWDED };
@@ -161,6 +178,24 @@ impl Grower<'_> {
         }
         self.zone[h as usize] = OCCUPIED | id;
         self.occupied += 1;
+    }
+
+    /// A face neighbour of `c` occupied by `id`, as (axis, +1 if c lies on its + side).
+    fn own_face_neighbour(&self, c: [i64; 3], id: u32) -> Option<(usize, i64)> {
+        let n = self.cfg.n as i64;
+        for axis in 0..3 {
+            for sign in [1i64, -1] {
+                let mut q = c;
+                q[axis] -= sign;
+                if (0..n).contains(&q[axis]) {
+                    let i = ((q[2] * n + q[1]) * n + q[0]) as usize;
+                    if self.zone[i] == OCCUPIED | id {
+                        return Some((axis, sign));
+                    }
+                }
+            }
+        }
+        None
     }
 
     /// Occupies `h` for `p` and adds its neighbours to p's contour (Algorithm 2).
