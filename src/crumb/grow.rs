@@ -33,11 +33,7 @@ const OFFSETS: [[i32; 3]; 26] = {
     while pass <= 2 {
         let mut i = 0;
         while i < 27 {
-            let d = [
-                (i % 3) as i32 - 1,
-                ((i / 3) % 3) as i32 - 1,
-                (i / 9) as i32 - 1,
-            ];
+            let d = [i % 3 - 1, (i / 3) % 3 - 1, i / 9 - 1];
             let nonzero = (d[0] != 0) as i32 + (d[1] != 0) as i32 + (d[2] != 0) as i32;
             if (pass == 1 && nonzero == 1) || (pass == 2 && nonzero >= 2) {
                 o[k] = d;

@@ -78,6 +78,9 @@ pub struct CrumbStats {
 
 const AXES: [&str; 3] = ["x", "y", "z"];
 
+/// (sum of lengths, count) of runs along x, y, z.
+type RunSums = [(f64, f64); 3];
+
 /// Measures `v` (void where density < 0.5).
 pub fn measure(v: &Volume) -> CrumbStats {
     let void: Vec<bool> = v.data.iter().map(|&d| d < 0.5).collect();
@@ -175,7 +178,7 @@ impl Grid<'_> {
     }
 
     /// (sum, count) of bounded dough runs and bounded void runs along each axis.
-    fn chords(&self) -> ([(f64, f64); 3], [(f64, f64); 3]) {
+    fn chords(&self) -> (RunSums, RunSums) {
         let mut walls = [(0.0, 0.0); 3];
         let mut voids = [(0.0, 0.0); 3];
         let d = self.dims;

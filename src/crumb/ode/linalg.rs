@@ -10,6 +10,7 @@ pub struct Lu {
 
 impl Lu {
     /// Factorises `a`; None when it is singular to working precision.
+    #[allow(clippy::needless_range_loop)] // Row/column indices read as the textbook algorithm.
     pub fn new(a: &M3) -> Option<Lu> {
         let mut lu = *a;
         let mut perm = [0, 1, 2];
