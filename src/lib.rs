@@ -1,6 +1,7 @@
 //! miga grows the crumb of bread, cake and sponge as a 3D voxel field and renders it with
 //! emission–absorption direct volume rendering in Vulkan compute shaders.
 
+pub mod check;
 pub mod crumb;
 pub mod error;
 pub mod vol;

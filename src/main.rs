@@ -23,6 +23,8 @@ enum Command {
     Stats(cli::stats::Args),
     /// Work–precision table of the ODE solvers on stiff and classic test problems.
     OdeBench(cli::ode_bench::Args),
+    /// Check the renderer's invariants on a scene (finite, bounded, monotone, convergent).
+    Check(cli::check::Args),
 }
 
 fn main() -> ExitCode {
@@ -32,6 +34,7 @@ fn main() -> ExitCode {
         Command::Generate(args) => cli::generate::run(args),
         Command::Stats(args) => cli::stats::run(args),
         Command::OdeBench(args) => cli::ode_bench::run(args),
+        Command::Check(args) => cli::check::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

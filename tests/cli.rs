@@ -314,3 +314,40 @@ fn no_vulkan_driver_is_a_clear_error_with_exit_code_2() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn check_reports_every_invariant_on_a_stiff_scene() {
+    let dir = temp_dir("check");
+    let scene = dir.join("stiff.toml");
+    std::fs::write(&scene, "[material]\nextinction = 100000.0\n[render]\nsteps = 3\n[[cut]]\nnormal = [0, 0, 1]\noffset = 0.5\n").unwrap();
+    let out = miga(&[
+        "check",
+        scene.to_str().unwrap(),
+        "--size",
+        "24",
+        "--width",
+        "32",
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["passed"], true);
+    let names: Vec<&str> = v["checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "finite",
+            "bounded",
+            "alpha in [0, 1]",
+            "transmittance monotone",
+            "converges with steps",
+            "shadow modes agree"
+        ]
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -1,5 +1,6 @@
 //! Subcommands of the `miga` binary.
 
+pub mod check;
 pub mod common;
 pub mod generate;
 pub mod ode_bench;
