@@ -8,6 +8,7 @@ pub mod vol;
 pub use error::{Error, Result};
 pub mod output;
 pub mod passes;
+pub mod reference;
 pub mod renderer;
 pub mod scene;
 pub mod vk;

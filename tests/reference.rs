@@ -1,0 +1,234 @@
+//! The reference integrator against closed forms (CPU only), and the GPU image converging to
+//! it as the step shrinks (GPU, validation on, zero validation errors asserted).
+
+mod common;
+
+use common::{absorption_scene, render_validated};
+use miga::reference::{error_stats, stratified_pixels, Model};
+use miga::scene::{CrustShape, LightKind, Scene, ShadowMode};
+use miga::vol::Volume;
+
+/// A camera looking straight down −z at the box centre from far away, with a tiny field of
+/// view, so the centre pixel's ray is (almost) the z axis through (0.5, 0.5).
+fn axis_scene(n: u32) -> Scene {
+    let mut s = absorption_scene(n, n, 2.0);
+    s.camera.position = [0.0, 0.0, 3.0];
+    s.camera.target = [0.0, 0.0, 0.0];
+    s.camera.fov_deg = 20.0;
+    s.render.min_transmittance = 0.0;
+    s
+}
+
+fn ramp_volume(n: usize, axis: usize) -> Volume {
+    let mut v = Volume::filled([n; 3], 0.0);
+    for z in 0..n {
+        for y in 0..n {
+            for x in 0..n {
+                let i = [x, y, z][axis];
+                let idx = v.index(x, y, z);
+                v.data[idx] = (i as f32 + 0.5) / n as f32;
+            }
+        }
+    }
+    v
+}
+
+#[test]
+fn constant_box_matches_beer_lambert_with_emission() {
+    let v = Volume::filled([6, 5, 4], 0.7);
+    let mut s = axis_scene(9);
+    s.material.ambient = 0.4;
+    let m = Model::new(&s, &v);
+    for (x, y) in [(4, 4), (0, 0), (8, 3), (2, 7)] {
+        let (o, d) = ray(&s, x, y);
+        let (t0, t1) = m.interval(o, d).expect("the ray hits the box");
+        let chord = t1 - t0.max(0.0);
+        let tau = 2.0 * f64::from(0.7f32) * chord;
+        let got = m.optical_depth(o, d, t0.max(0.0), t1);
+        assert!((got - tau).abs() < 1e-9, "{got} vs {tau} at ({x}, {y})");
+        let t = (-tau).exp();
+        let expected: Vec<f64> = s
+            .material
+            .crumb_color
+            .iter()
+            .map(|&c| f64::from(c) * f64::from(0.4f32) * (1.0 - t) + t)
+            .collect();
+        let got = m.radiance(x, y);
+        for c in 0..3 {
+            assert!(
+                (got[c] - expected[c]).abs() < 1e-9,
+                "{got:?} vs {expected:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn linear_ramp_integrates_exactly_with_the_clamped_ends() {
+    // ρ = z inside the lattice of centres, clamped to the edge texels beyond it.
+    let n = 8;
+    let v = ramp_volume(n, 2);
+    let s = axis_scene(9);
+    let m = Model::new(&s, &v);
+    let (a, b) = (0.5 / n as f64, 1.0 - 0.5 / n as f64);
+    // ∫_0^1 clamp(z, a, b) dz, times k = 2 (the box is one world unit deep).
+    let exact = 2.0 * (a * a + 0.5 * (b * b - a * a) + (1.0 - b) * b);
+    let tau = m.optical_depth([0.3, 0.6, 0.0], [0.0, 0.0, 1.0], 0.0, 1.0);
+    assert!((tau - exact).abs() < 1e-12, "{tau} vs {exact}");
+    // Oblique, inside the lattice: ρ = z exactly, ∫ z along a segment in closed form.
+    let (o, d) = ([0.2, 0.3, 0.1], [0.35, 0.2, 0.7]);
+    let tau = m.optical_depth(o, d, 0.0, 1.0);
+    let exact = 2.0 * (0.1 + 0.5 * 0.7);
+    assert!((tau - exact).abs() < 1e-12, "{tau} vs {exact}");
+}
+
+#[test]
+fn trilinear_product_is_a_cubic_integrated_exactly() {
+    // ρ = x y z at the centres: trilinear reproduces it inside the lattice; along the
+    // diagonal it is s³, a cubic in every cell.
+    let n = 10;
+    let mut v = Volume::filled([n; 3], 0.0);
+    for z in 0..n {
+        for y in 0..n {
+            for x in 0..n {
+                let c = |i: usize| (i as f32 + 0.5) / n as f32;
+                let idx = v.index(x, y, z);
+                v.data[idx] = c(x) * c(y) * c(z);
+            }
+        }
+    }
+    let m = Model::new(&axis_scene(9), &v);
+    let (s0, s1) = (0.1f64, 0.9f64);
+    let tau = m.optical_depth([0.0; 3], [1.0; 3], s0, s1);
+    let exact = 2.0 * (s1.powi(4) - s0.powi(4)) / 4.0;
+    assert!((tau - exact).abs() < 1e-9, "{tau} vs {exact}");
+}
+
+#[test]
+fn cylinder_chord_and_spherical_point_light_match_closed_forms() {
+    // Constant density in the cylinder crust's outline (thickness 0): a ray across the
+    // cylinder at distance b from its axis has the chord 2 sqrt(r² − b²).
+    let v = Volume::filled([4, 4, 4], 0.5);
+    let mut s = axis_scene(9);
+    s.crust.shape = CrustShape::Cylinder;
+    s.crust.thickness = 0.0;
+    let m = Model::new(&s, &v);
+    let b = 0.3f64;
+    let (t0, t1) = m
+        .interval([0.0, 0.5 + b, 0.5], [1.0, 0.0, 0.0])
+        .expect("the line crosses the cylinder");
+    let chord = 2.0 * (0.25 - b * b).sqrt();
+    assert!((t1 - t0 - chord).abs() < 1e-12);
+    // A point light at the centre of a constant box: T_L = exp(−kρ |x − light|), spheres of
+    // equal shadow around it.
+    let mut s = axis_scene(9);
+    s.light.kind = LightKind::Point;
+    s.light.position = [0.0, 0.0, 0.0];
+    let m = Model::new(&s, &v);
+    for p in [[0.5, 0.5, 0.9], [0.2, 0.7, 0.4], [0.5, 0.5, 0.5]] {
+        let r: f64 = p.iter().map(|x| (x - 0.5f64).powi(2)).sum::<f64>().sqrt();
+        let tau = m.tau_to_light(p);
+        assert!((tau - 2.0 * 0.5 * r).abs() < 1e-9, "{tau} vs {}", r);
+    }
+    // The centre pixel's ray passes (almost) through the light: with ambient 0, diffuse 1,
+    // white albedo and light, L = ∫ k ρ exp(−kρ t) exp(−kρ |t − 0.5|) dt + bg exp(−kρ).
+    let mut s = s.clone();
+    s.material.diffuse = 1.0;
+    s.material.crumb_color = [1.0; 3];
+    s.light.color = [1.0; 3];
+    s.image.width = 1;
+    s.image.height = 1;
+    let m = Model::new(&s, &v);
+    let q = 2.0 * 0.5;
+    // ∫_0^½ q e^{−q t} e^{−q(½ − t)} dt + ∫_½^1 q e^{−q t} e^{−q(t − ½)} dt
+    let first = q * 0.5 * (-q * 0.5f64).exp();
+    let second = 0.5 * (-q * 0.5f64).exp() * (1.0 - (-q).exp());
+    let expected = first + second + (-q).exp();
+    let got = m.radiance(0, 0);
+    assert!((got[0] - expected).abs() < 1e-6, "{got:?} vs {expected}");
+}
+
+/// Volume-space origin and direction (per world length) of pixel (x, y), as the GPU builds it.
+fn ray(s: &Scene, x: u32, y: u32) -> ([f64; 3], [f64; 3]) {
+    let c = &s.camera;
+    let v = |a: [f32; 3]| a.map(f64::from);
+    let (pos, target, up) = (v(c.position), v(c.target), v(c.up));
+    let n = |a: [f64; 3]| {
+        let l = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+        a.map(|x| x / l)
+    };
+    let f = n([target[0] - pos[0], target[1] - pos[1], target[2] - pos[2]]);
+    let r = n([
+        f[1] * up[2] - f[2] * up[1],
+        f[2] * up[0] - f[0] * up[2],
+        f[0] * up[1] - f[1] * up[0],
+    ]);
+    let u = [
+        r[1] * f[2] - r[2] * f[1],
+        r[2] * f[0] - r[0] * f[2],
+        r[0] * f[1] - r[1] * f[0],
+    ];
+    let tan = (0.5 * f64::from(c.fov_deg).to_radians()).tan();
+    let (w, h) = (f64::from(s.image.width), f64::from(s.image.height));
+    let nx = (f64::from(x) + 0.5) / w * 2.0 - 1.0;
+    let ny = (f64::from(y) + 0.5) / h * 2.0 - 1.0;
+    let d = n(std::array::from_fn(|i| {
+        f[i] + nx * tan * w / h * r[i] - ny * tan * u[i]
+    }));
+    let vmin = [-0.5, -0.5, -0.5];
+    let o = std::array::from_fn(|i| pos[i] - vmin[i]);
+    (o, d)
+}
+
+/// A smooth field (no jumps: the midpoint rule's order is 2 only without them).
+fn smooth_volume(n: usize) -> Volume {
+    let mut v = Volume::filled([n; 3], 0.0);
+    for z in 0..n {
+        for y in 0..n {
+            for x in 0..n {
+                let c = |i: usize| (i as f32 + 0.5) / n as f32 * std::f32::consts::TAU;
+                let idx = v.index(x, y, z);
+                v.data[idx] = 0.5 + 0.3 * (c(x)).sin() * (1.3 * c(y)).cos() + 0.15 * c(z).cos();
+            }
+        }
+    }
+    v
+}
+
+#[test]
+fn gpu_converges_to_the_reference_at_second_order() {
+    let v = smooth_volume(12);
+    let mut s = Scene::default();
+    s.image.width = 24;
+    s.image.height = 16;
+    s.cut.clear();
+    s.crust.shape = CrustShape::None;
+    s.material.extinction = 4.0;
+    s.material.specular = 0.0;
+    s.render.min_transmittance = 0.0;
+    s.render.shadows = ShadowMode::Naive;
+    let steps = [6u32, 12, 24, 48];
+    let scenes: Vec<Scene> = steps
+        .iter()
+        .map(|&n| {
+            let mut s = s.clone();
+            s.render.steps = n;
+            s.render.shadow_steps = n;
+            s
+        })
+        .collect();
+    let frames = render_validated(&v, &scenes);
+    let m = Model::new(&s, &v);
+    let pixels = stratified_pixels(24, 16, 24 * 16, 1);
+    let reference = m.evaluate(&pixels);
+    let errs: Vec<f64> = frames
+        .iter()
+        .map(|f| error_stats(f, &pixels, &reference).rmse)
+        .collect();
+    for w in errs.windows(2) {
+        let order = (w[0] / w[1]).log2();
+        assert!(order > 1.6 && order < 2.6, "orders from {errs:?}");
+    }
+    eprintln!("RMSE against the reference at steps {steps:?}: {errs:?}");
+    assert!(errs[3] < 2e-3, "{errs:?}");
+}
