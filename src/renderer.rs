@@ -2,10 +2,11 @@
 //! volume, march), reads the image back and keeps the GPU time of every pass.
 
 use crate::error::{Error, Result};
+use crate::passes::light_sweep::LightSweepPass;
 use crate::passes::light_volume::LightVolumePass;
 use crate::passes::march::{MarchInputs, MarchPass};
 use crate::passes::params::{gpu_params, Features};
-use crate::scene::{LightFormat, Scene};
+use crate::scene::{LightFormat, LightMethod, Scene};
 use crate::vk::commands::{barrier, one_shot, Access};
 use crate::vk::memory::{Buffer, Image, Sampler};
 use crate::vk::profiler::{PassTiming, Profiler};
@@ -46,6 +47,7 @@ struct LightKey {
     params: Vec<u8>,
     res: u32,
     format: LightFormat,
+    method: LightMethod,
 }
 
 /// Owns the uploaded density, the cached light volume and the compiled passes.
@@ -56,6 +58,7 @@ pub struct Renderer {
     placeholder_light: Image,
     light: Option<(LightKey, Image)>,
     light_passes: HashMap<Features, LightVolumePass>,
+    sweep_passes: HashMap<Features, LightSweepPass>,
     march_passes: HashMap<Features, MarchPass>,
     profiler: Profiler,
     light_passes_run: u32,
@@ -124,10 +127,16 @@ impl Renderer {
             placeholder_light,
             light: None,
             light_passes: HashMap::new(),
+            sweep_passes: HashMap::new(),
             march_passes: HashMap::new(),
             profiler: Profiler::new(ctx, 4)?,
             light_passes_run: 0,
         })
+    }
+
+    /// Forgets the cached light volume, so that the next frame runs its light pass (to time it).
+    pub fn invalidate_light(&mut self) {
+        self.light = None;
     }
 
     /// How many times a light pass has run (a cached light volume is reused, not rerun).
@@ -181,6 +190,9 @@ impl Renderer {
         let run_light =
             features.needs_light_volume() && self.prepare_light(scene, &params.to_bytes())?;
         self.ensure_passes(&features)?;
+        if run_light && scene.render.light_method == LightMethod::Sweep {
+            self.ensure_sweep(&features, scene.render.light_res)?;
+        }
         one_shot(&ctx, |cmd| {
             self.profiler.reset(cmd);
             if run_light {
@@ -212,6 +224,7 @@ impl Renderer {
             params: light_relevant(params),
             res: r.light_res,
             format: r.light_format,
+            method: r.light_method,
         };
         if self.light.as_ref().is_some_and(|(k, _)| *k == key) {
             return Ok(false);
@@ -263,7 +276,30 @@ impl Renderer {
         Ok(())
     }
 
+    fn ensure_sweep(&mut self, features: &Features, n: u32) -> Result<()> {
+        if !self.sweep_passes.contains_key(features) {
+            self.sweep_passes
+                .insert(*features, LightSweepPass::new(&self.ctx, features)?);
+        }
+        match self.sweep_passes.get_mut(features) {
+            Some(pass) => pass.prepare(n),
+            None => Ok(()),
+        }
+    }
+
     fn record_light(&mut self, cmd: vk::CommandBuffer, features: &Features, ubo: vk::Buffer) {
+        if let Some((key, light)) = &self.light {
+            if key.method == LightMethod::Sweep {
+                let Some(pass) = self.sweep_passes.get(features) else {
+                    return;
+                };
+                let (ctx, density, sampler) = (&self.ctx, &self.density, &self.sampler);
+                self.profiler.pass(cmd, "light_sweep", |cmd| {
+                    pass.record(ctx, cmd, ubo, (density, sampler), light)
+                });
+                return;
+            }
+        }
         let (Some(pass), Some((_, light))) = (self.light_passes.get(features), &self.light) else {
             return;
         };

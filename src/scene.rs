@@ -165,6 +165,30 @@ pub enum LightFormat {
     R32f,
 }
 
+/// How the light pass fills the light volume (for `shadows = "precomputed"`).
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum LightMethod {
+    /// Every light voxel marches toward the light with the shadow step: O(N³·S).
+    #[default]
+    March,
+    /// One pass slice by slice along the light, resampling the previous slice: O(N³), with
+    /// diffusion at oblique light angles. Directional lights only.
+    Sweep,
+}
+
+impl LightMethod {
+    /// The name used in scene files, on the command line and in JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            LightMethod::March => "march",
+            LightMethod::Sweep => "sweep",
+        }
+    }
+}
+
 /// `[render]`: sampling of the march and of the shadows.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -177,6 +201,8 @@ pub struct RenderCfg {
     /// Light-volume resolution per axis.
     pub light_res: u32,
     pub light_format: LightFormat,
+    /// How the light volume is filled.
+    pub light_method: LightMethod,
     /// The march stops once camera transmittance falls below this.
     pub min_transmittance: f32,
 }
@@ -267,6 +293,7 @@ impl Default for RenderCfg {
             shadow_steps: 64,
             light_res: 128,
             light_format: LightFormat::R16f,
+            light_method: LightMethod::March,
             min_transmittance: 0.003,
         }
     }
@@ -390,6 +417,16 @@ impl Scene {
         range_u32("render.shadow_steps", r.shadow_steps, 1, 100_000)?;
         range_u32("render.light_res", r.light_res, 2, 2048)?;
         range_f32("render.min_transmittance", r.min_transmittance, 0.0, 1.0)?;
+        if r.light_method == LightMethod::Sweep
+            && r.shadows == ShadowMode::Precomputed
+            && l.kind == LightKind::Point
+        {
+            return Err(Error::invalid(
+                "render.light_method",
+                "\"sweep\"",
+                "\"march\" with a point light (the sweep needs a directional light)",
+            ));
+        }
         self.crumb_validate()
     }
 

@@ -5,7 +5,7 @@ mod common;
 
 use common::{absorption_scene, render_validated};
 use miga::reference::{error_stats, stratified_pixels, Model};
-use miga::scene::{CrustShape, LightKind, Scene, ShadowMode};
+use miga::scene::{CrustShape, LightKind, LightMethod, Scene, ShadowMode};
 use miga::vol::Volume;
 
 /// A camera looking straight down −z at the box centre from far away, with a tiny field of
@@ -231,4 +231,41 @@ fn gpu_converges_to_the_reference_at_second_order() {
     }
     eprintln!("RMSE against the reference at steps {steps:?}: {errs:?}");
     assert!(errs[3] < 2e-3, "{errs:?}");
+}
+
+#[test]
+fn sweep_light_volume_matches_the_reference_like_the_march() {
+    let v = smooth_volume(16);
+    let mut s = Scene::builtin_default();
+    s.image.width = 32;
+    s.image.height = 24;
+    s.material.specular = 0.0;
+    s.render.light_res = 16;
+    s.render.shadow_steps = 64;
+    s.render.steps = 96;
+    s.render.light_format = miga::scene::LightFormat::R32f;
+    let mut scenes = Vec::new();
+    for dir in [[0.0, 0.0, -1.0], [0.45, -0.6, -0.65]] {
+        for method in [LightMethod::March, LightMethod::Sweep] {
+            let mut s = s.clone();
+            s.light.direction = dir;
+            s.render.light_method = method;
+            scenes.push(s);
+        }
+    }
+    let frames = render_validated(&v, &scenes);
+    let pixels = stratified_pixels(32, 24, 32 * 24, 2);
+    let errs: Vec<f64> = scenes
+        .iter()
+        .zip(&frames)
+        .map(|(s, f)| {
+            let reference = Model::new(s, &v).evaluate(&pixels);
+            error_stats(f, &pixels, &reference).rmse
+        })
+        .collect();
+    eprintln!("RMSE march/sweep, axis light then oblique: {errs:?}");
+    // Along an axis the sweep resamples at voxel centres: as good as the march.
+    assert!(errs[1] < 1.5 * errs[0] + 1e-3, "{errs:?}");
+    // Oblique: diffusion costs accuracy, but the shadows are still there.
+    assert!(errs[3] < 0.03, "{errs:?}");
 }

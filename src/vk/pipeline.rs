@@ -14,6 +14,8 @@ pub struct ComputePipeline {
     pub pipeline: vk::Pipeline,
     pub set: vk::DescriptorSet,
     pub local_size: [u32; 3],
+    /// Bytes of push constants the layout declares (0: none).
+    push_bytes: u32,
 }
 
 impl ComputePipeline {
@@ -27,6 +29,19 @@ impl ComputePipeline {
         spec: &[u32],
         local_size: [u32; 3],
     ) -> Result<Self> {
+        Self::with_push_constants(ctx, name, spirv, bindings, spec, local_size, 0)
+    }
+
+    /// Like `new`, with a push-constant block of `push_bytes` bytes (set with `push`).
+    pub fn with_push_constants(
+        ctx: &Arc<Context>,
+        name: &str,
+        spirv: &[u8],
+        bindings: &[vk::DescriptorType],
+        spec: &[u32],
+        local_size: [u32; 3],
+        push_bytes: u32,
+    ) -> Result<Self> {
         let mut p = ComputePipeline {
             ctx: Arc::clone(ctx),
             set_layout: vk::DescriptorSetLayout::null(),
@@ -35,6 +50,7 @@ impl ComputePipeline {
             pipeline: vk::Pipeline::null(),
             set: vk::DescriptorSet::null(),
             local_size,
+            push_bytes,
         };
         // Partially built pipelines are cleaned up by Drop, which skips null handles.
         p.build(name, spirv, bindings, spec)?;
@@ -67,7 +83,19 @@ impl ComputePipeline {
                 .create_descriptor_set_layout(&info, None)
                 .vk("vkCreateDescriptorSetLayout")?;
             let set_layouts = [self.set_layout];
-            let info = vk::PipelineLayoutCreateInfo::default().set_layouts(&set_layouts);
+            let ranges = [vk::PushConstantRange {
+                stage_flags: vk::ShaderStageFlags::COMPUTE,
+                offset: 0,
+                size: self.push_bytes,
+            }];
+            let ranges = if self.push_bytes > 0 {
+                &ranges[..]
+            } else {
+                &[]
+            };
+            let info = vk::PipelineLayoutCreateInfo::default()
+                .set_layouts(&set_layouts)
+                .push_constant_ranges(ranges);
             self.layout = device
                 .create_pipeline_layout(&info, None)
                 .vk("vkCreatePipelineLayout")?;
@@ -142,6 +170,37 @@ impl ComputePipeline {
             .buffer_info(&info);
         // SAFETY: the set is not in use by a pending command buffer.
         unsafe { self.ctx.device.update_descriptor_sets(&[w], &[]) };
+    }
+
+    /// Points binding `binding` at a storage buffer.
+    pub fn bind_storage_buffer(&self, binding: u32, buffer: vk::Buffer) {
+        let info = [vk::DescriptorBufferInfo {
+            buffer,
+            offset: 0,
+            range: vk::WHOLE_SIZE,
+        }];
+        let w = vk::WriteDescriptorSet::default()
+            .dst_set(self.set)
+            .dst_binding(binding)
+            .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+            .buffer_info(&info);
+        // SAFETY: the set is not in use by a pending command buffer.
+        unsafe { self.ctx.device.update_descriptor_sets(&[w], &[]) };
+    }
+
+    /// Records push constants (at most the `push_bytes` the pipeline was built with).
+    pub fn push(&self, cmd: vk::CommandBuffer, bytes: &[u8]) {
+        debug_assert!(bytes.len() as u32 <= self.push_bytes);
+        // SAFETY: `cmd` is recording; the layout declares a compute range this large.
+        unsafe {
+            self.ctx.device.cmd_push_constants(
+                cmd,
+                self.layout,
+                vk::ShaderStageFlags::COMPUTE,
+                0,
+                bytes,
+            )
+        };
     }
 
     /// Points binding `binding` at an image view: sampled (with `sampler`) or storage.
