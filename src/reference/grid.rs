@@ -75,7 +75,7 @@ impl Grid<'_> {
                 2
             };
             let t = next[a];
-            if !(t < t1) {
+            if t >= t1 || t.is_nan() {
                 break;
             }
             // Beyond the outer centres the field is clamped: constant along that axis.
