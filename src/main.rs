@@ -17,12 +17,18 @@ struct Cli {
 enum Command {
     /// Render a scene (the built-in bread slice by default) to PNG and optionally EXR.
     Render(cli::render::Args),
+    /// Time per pass and error against the CPU reference; --compare: naive vs precomputed.
+    Bench(cli::bench::Args),
+    /// Every shadow method over steps, resolution and format: error against time, frontier.
+    Sweep(cli::sweep::Args),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Render(args) => cli::render::run(args),
+        Command::Bench(args) => cli::bench::run(args),
+        Command::Sweep(args) => cli::sweep::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,103 @@
+//! `miga bench`: GPU time per pass and error against the reference for a scene; with
+//! `--compare`, naive against precomputed shadows on the same scene and settings, in one run.
+
+use super::common::{load_volume, open_context, SceneArgs};
+use super::measure::{measure, method_label, MeasureArgs, Measured, Reference};
+use miga::renderer::Renderer;
+use miga::scene::{LightMethod, ShadowMode};
+use serde_json::json;
+
+/// Arguments of `miga bench`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    #[command(flatten)]
+    pub measure: MeasureArgs,
+    /// Run naive and precomputed shadows side by side.
+    #[arg(long)]
+    pub compare: bool,
+    /// Primary steps (overrides [render] steps).
+    #[arg(long)]
+    pub steps: Option<u32>,
+    /// How the precomputed light volume is filled (overrides [render] light_method).
+    #[arg(long, value_enum)]
+    pub light_method: Option<LightMethod>,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `miga bench`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let mut scene = args.scene.load()?;
+    args.measure.apply(&mut scene)?;
+    scene.render.steps = args.steps.unwrap_or(scene.render.steps);
+    let r = &mut scene.render;
+    r.light_method = args.light_method.unwrap_or(r.light_method);
+    scene.validate()?;
+    let volume = load_volume(&scene, &args.scene)?;
+    let ctx = open_context(&args.scene)?;
+    let debug = ctx.debug_state();
+    let reference = Reference::new(&scene, &volume, args.measure.pixels);
+    let modes = if args.compare {
+        vec![ShadowMode::Naive, ShadowMode::Precomputed]
+    } else {
+        vec![scene.render.shadows]
+    };
+    let mut results: Vec<(String, Measured)> = Vec::new();
+    {
+        let mut renderer = Renderer::new(&ctx, &volume)?;
+        for mode in modes {
+            let mut s = scene.clone();
+            s.render.shadows = mode;
+            let m = measure(&mut renderer, &s, args.measure.frames, &reference)?;
+            eprintln!(
+                "miga: {:<12} ({:<5}) {:>10.2} ms  RMSE {:.5}  max {:.4}",
+                mode.name(),
+                method_label(&s),
+                m.total_gpu_ms,
+                m.rmse,
+                m.max_err
+            );
+            for p in &m.passes {
+                eprintln!("    {:<14} {:>10.2} ms", p.name, p.gpu_ms);
+            }
+            results.push((mode.name().to_string(), m));
+        }
+    }
+    drop(ctx);
+    if debug.errors() > 0 {
+        return Err(miga::Error::Validation(debug.errors()).into());
+    }
+    let r = &scene.render;
+    let mut value = json!({
+        "width": scene.image.width,
+        "height": scene.image.height,
+        "steps": r.steps,
+        "shadow_steps": r.shadow_steps,
+        "light_res": r.light_res,
+        "light_format": r.light_format,
+        "light_method": r.light_method.name(),
+        "frames": args.measure.frames,
+        "reference_pixels": reference.pixels.len(),
+        "reference_seconds": reference.seconds,
+    });
+    for (name, m) in &results {
+        value[name] = serde_json::to_value(m)?;
+    }
+    if let [(_, naive), (_, pre)] = &results[..] {
+        let speedup = naive.total_gpu_ms / pre.total_gpu_ms.max(1e-9);
+        let fraction = pre.light_ms / pre.total_gpu_ms.max(1e-9);
+        value["speedup"] = json!(speedup);
+        value["light_pass_fraction"] = json!(fraction);
+        eprintln!(
+            "miga: precomputed is {speedup:.2}x faster than naive; light pass {:.1}% of its frame",
+            100.0 * fraction
+        );
+    }
+    if args.json {
+        println!("{value}");
+    }
+    Ok(())
+}

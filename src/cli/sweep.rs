@@ -1,0 +1,295 @@
+//! `miga sweep`: every shadow method (none, naive, per-voxel march, sweep) over primary steps,
+//! shadow steps, light-volume resolution and format; GPU time per pass and error against the
+//! reference, in a table sorted by time with the Pareto frontier marked.
+
+use super::common::{load_volume, open_context, SceneArgs};
+use super::measure::{measure, method_label, MeasureArgs, Measured, Reference};
+use super::plot;
+use miga::renderer::Renderer;
+use miga::scene::{LightFormat, LightMethod, Scene, ShadowMode};
+use serde::Serialize;
+use serde_json::json;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+/// Arguments of `miga sweep`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    #[command(flatten)]
+    pub measure: MeasureArgs,
+    /// A small grid of configurations at a quarter of the image size (under two minutes on
+    /// lavapipe).
+    #[arg(long)]
+    pub quick: bool,
+    /// Write the table as CSV here.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+    /// Draw error against time (log-log, one series per method) into this PNG.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// One row of the table.
+#[derive(Clone, Debug, Serialize)]
+pub struct Row {
+    pub method: &'static str,
+    pub steps: u32,
+    pub shadow_steps: u32,
+    pub light_res: u32,
+    pub light_format: LightFormat,
+    #[serde(flatten)]
+    pub measured: Measured,
+    pub frontier: bool,
+}
+
+/// The configurations to run: for every method the primary steps, and for the light-volume
+/// methods also resolution, format and shadow steps varied one at a time around the scene's.
+fn configurations(base: &Scene, quick: bool, n: u32) -> Vec<Scene> {
+    let r = &base.render;
+    let steps: Vec<u32> = if quick {
+        vec![r.steps / 4, r.steps / 2, r.steps]
+    } else {
+        vec![r.steps / 4, r.steps / 2, r.steps, 2 * r.steps]
+    };
+    let res: Vec<u32> = if quick {
+        vec![n / 2, n]
+    } else {
+        vec![n / 4, n / 2, n, 2 * n]
+    };
+    let shadow_steps = [r.shadow_steps / 2, r.shadow_steps];
+    let methods = [
+        (ShadowMode::None, LightMethod::March),
+        (ShadowMode::Naive, LightMethod::March),
+        (ShadowMode::Precomputed, LightMethod::March),
+        (ShadowMode::Precomputed, LightMethod::Sweep),
+    ];
+    let mut out: Vec<Scene> = Vec::new();
+    let mut push = |s: Scene| {
+        let dup = out.iter().any(|o| o.render == s.render);
+        if !dup && s.validate().is_ok() {
+            out.push(s);
+        }
+    };
+    for (mode, method) in methods {
+        let mut s = base.clone();
+        s.render.shadows = mode;
+        s.render.light_method = method;
+        for &k in &steps {
+            let mut c = s.clone();
+            c.render.steps = k.max(1);
+            push(c);
+        }
+        if mode == ShadowMode::None {
+            continue;
+        }
+        for &ss in &shadow_steps {
+            let mut c = s.clone();
+            c.render.shadow_steps = ss.max(1);
+            push(c);
+        }
+        if mode != ShadowMode::Precomputed {
+            continue;
+        }
+        for &m in &res {
+            let mut c = s.clone();
+            c.render.light_res = m.max(2);
+            push(c);
+        }
+        for f in [LightFormat::R16f, LightFormat::R32f] {
+            let mut c = s.clone();
+            c.render.light_format = f;
+            push(c);
+        }
+    }
+    // Configurations that differ only in settings their method ignores are the same.
+    out.iter_mut().for_each(normalize);
+    let mut unique: Vec<Scene> = Vec::new();
+    for s in out {
+        if !unique.iter().any(|u| u.render == s.render) {
+            unique.push(s);
+        }
+    }
+    unique
+}
+
+/// Resets the settings a method does not read to the base's, so duplicates compare equal.
+fn normalize(s: &mut Scene) {
+    let d = miga::scene::RenderCfg::default();
+    let r = &mut s.render;
+    if r.shadows != ShadowMode::Precomputed {
+        r.light_res = d.light_res;
+        r.light_format = d.light_format;
+        r.light_method = d.light_method;
+    }
+    if r.shadows == ShadowMode::None {
+        r.shadow_steps = d.shadow_steps;
+    }
+}
+
+/// Marks the rows (sorted by time) whose error is below every faster row's.
+fn mark_frontier(rows: &mut [Row]) {
+    let mut best = f64::INFINITY;
+    for row in rows.iter_mut() {
+        row.frontier = row.measured.rmse < best;
+        best = best.min(row.measured.rmse);
+    }
+}
+
+fn table(rows: &[Row]) -> String {
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "  {:<6} {:>5} {:>6} {:>5} {:>5} {:>10} {:>10} {:>10} {:>9} {:>8}  frontier",
+        "method",
+        "steps",
+        "shadow",
+        "res",
+        "fmt",
+        "light ms",
+        "march ms",
+        "total ms",
+        "RMSE",
+        "max"
+    );
+    for r in rows {
+        let m = &r.measured;
+        let _ = writeln!(
+            t,
+            "  {:<6} {:>5} {:>6} {:>5} {:>5} {:>10.2} {:>10.2} {:>10.2} {:>9.5} {:>8.4}  {}",
+            r.method,
+            r.steps,
+            r.shadow_steps,
+            r.light_res,
+            format_name(r.light_format),
+            m.light_ms,
+            m.march_ms,
+            m.total_gpu_ms,
+            m.rmse,
+            m.max_err,
+            if r.frontier { "*" } else { "" }
+        );
+    }
+    t
+}
+
+fn format_name(f: LightFormat) -> &'static str {
+    match f {
+        LightFormat::R16f => "r16f",
+        LightFormat::R32f => "r32f",
+    }
+}
+
+fn csv(rows: &[Row]) -> String {
+    let mut t = String::from(
+        "method,steps,shadow_steps,light_res,light_format,light_ms,march_ms,total_gpu_ms,rmse,max_err,frontier\n",
+    );
+    for r in rows {
+        let m = &r.measured;
+        let _ = writeln!(
+            t,
+            "{},{},{},{},{},{:.4},{:.4},{:.4},{:.7},{:.7},{}",
+            r.method,
+            r.steps,
+            r.shadow_steps,
+            r.light_res,
+            format_name(r.light_format),
+            m.light_ms,
+            m.march_ms,
+            m.total_gpu_ms,
+            m.rmse,
+            m.max_err,
+            r.frontier
+        );
+    }
+    t
+}
+
+/// Runs `miga sweep`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let mut scene = args.scene.load()?;
+    if args.quick {
+        scene.image.width = (scene.image.width / 4).max(8);
+        scene.image.height = (scene.image.height / 4).max(8);
+    }
+    let mut measure_args = args.measure.clone();
+    if args.quick && measure_args.frames == 3 {
+        measure_args.frames = 1;
+    }
+    measure_args.apply(&mut scene)?;
+    let volume = load_volume(&scene, &args.scene)?;
+    let n = volume.dims.iter().copied().max().unwrap_or(2) as u32;
+    let configs = configurations(&scene, args.quick, n);
+    let ctx = open_context(&args.scene)?;
+    let debug = ctx.debug_state();
+    let reference = Reference::new(&scene, &volume, measure_args.pixels);
+    let mut rows = Vec::new();
+    {
+        let mut renderer = Renderer::new(&ctx, &volume)?;
+        for (i, s) in configs.iter().enumerate() {
+            let m = measure(&mut renderer, s, measure_args.frames, &reference)?;
+            let r = &s.render;
+            eprintln!(
+                "miga: [{}/{}] {:<6} steps {:>4} shadow {:>3} res {:>4} {:>9.2} ms RMSE {:.5}",
+                i + 1,
+                configs.len(),
+                method_label(s),
+                r.steps,
+                r.shadow_steps,
+                r.light_res,
+                m.total_gpu_ms,
+                m.rmse
+            );
+            rows.push(Row {
+                method: method_label(s),
+                steps: r.steps,
+                shadow_steps: r.shadow_steps,
+                light_res: r.light_res,
+                light_format: r.light_format,
+                measured: m,
+                frontier: false,
+            });
+        }
+    }
+    drop(ctx);
+    if debug.errors() > 0 {
+        return Err(miga::Error::Validation(debug.errors()).into());
+    }
+    rows.sort_by(|a, b| a.measured.total_gpu_ms.total_cmp(&b.measured.total_gpu_ms));
+    mark_frontier(&mut rows);
+    eprint!("{}", table(&rows));
+    if let Some(path) = &args.csv {
+        miga::vol::write_atomic(path, csv(&rows).as_bytes())?;
+        eprintln!("miga: wrote {}", path.display());
+    }
+    if let Some(path) = &args.plot {
+        let points: Vec<plot::Point> = rows
+            .iter()
+            .map(|r| plot::Point {
+                series: r.method,
+                x: r.measured.total_gpu_ms,
+                y: r.measured.rmse,
+                frontier: r.frontier,
+            })
+            .collect();
+        plot::draw(&points, path)?;
+        eprintln!("miga: wrote {}", path.display());
+    }
+    if args.json {
+        let value = json!({
+            "width": scene.image.width,
+            "height": scene.image.height,
+            "volume_size": volume.dims,
+            "frames": measure_args.frames,
+            "reference_pixels": reference.pixels.len(),
+            "reference_seconds": reference.seconds,
+            "configs": rows,
+        });
+        println!("{value}");
+    }
+    Ok(())
+}
