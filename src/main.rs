@@ -21,6 +21,8 @@ enum Command {
     Bench(cli::bench::Args),
     /// Every shadow method over steps, resolution and format: error against time, frontier.
     Sweep(cli::sweep::Args),
+    /// Table 2 of the paper for miga and a fitted cost model (ns per sample kind).
+    Profile(cli::profile::Args),
 }
 
 fn main() -> ExitCode {
@@ -29,6 +31,7 @@ fn main() -> ExitCode {
         Command::Render(args) => cli::render::run(args),
         Command::Bench(args) => cli::bench::run(args),
         Command::Sweep(args) => cli::sweep::run(args),
+        Command::Profile(args) => cli::profile::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -18,7 +18,10 @@
 //!   to the light, whatever `render.shadows` says (none, naive and precomputed all approximate
 //!   it), so a scene's reference does not depend on `[render]`.
 
+mod counts;
 mod grid;
+
+pub use counts::SampleCounts;
 
 pub use grid::{cubic_roots, gauss2, Grid};
 

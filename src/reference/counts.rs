@@ -1,0 +1,170 @@
+//! How many samples each pass takes, counted on the CPU from the geometry (for the cost model
+//! of `miga profile`). The counts replay the shaders' loops (interval clipping, step count,
+//! early termination, secondary rays only where σ > 0) with the reference's f64 density, so
+//! they match the GPU's up to the odd sample where f32 and f64 disagree on a threshold. This
+//! keeps the shaders free of counters (an atomic per sample would perturb the timings it is
+//! meant to explain).
+
+use super::{add, scale, Model};
+use crate::scene::{LightMethod, Scene};
+
+/// Samples of one frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct SampleCounts {
+    /// Primary-ray loop iterations (density fetches) of the march.
+    pub primary: f64,
+    /// Secondary (shadow-ray) steps of naive shadows.
+    pub secondary: f64,
+    /// Samples of the light pass (march steps, or sweep substeps and fall-back steps).
+    pub light_volume: f64,
+}
+
+impl Model<'_> {
+    /// Steps of a shadow march of step `h` from volume point p, as the shader clips it.
+    fn shadow_steps(&self, p: [f64; 3], h: f64) -> f64 {
+        let (w, dist) = self.toward_light(p);
+        let dv = super::div(w, self.vol_size);
+        match self.interval(p, dv) {
+            Some((a, b)) => {
+                let (s, e) = (a.max(0.0), b.min(dist));
+                if e > s {
+                    ((e - s) / h).ceil()
+                } else {
+                    0.0
+                }
+            }
+            None => 0.0,
+        }
+    }
+
+    /// Primary and secondary samples of pixel (x, y) for primary step `h` and shadow step
+    /// `hs` (`naive`: whether each primary sample with σ > 0 marches to the light).
+    fn pixel_samples(&self, x: u32, y: u32, h: f64, hs: f64, naive: bool) -> (f64, f64) {
+        let (o, d, _) = self.camera_ray(x, y);
+        let Some((a, b)) = self.interval(o, d) else {
+            return (0.0, 0.0);
+        };
+        let t0 = a.max(0.0);
+        if b <= t0 {
+            return (0.0, 0.0);
+        }
+        let n = ((b - t0) / h).ceil() as u64;
+        let (mut primary, mut secondary, mut tau) = (0.0, 0.0, 0.0);
+        for i in 0..n {
+            primary += 1.0;
+            let ta = t0 + i as f64 * h;
+            let seg = h.min(b - ta);
+            let p = add(o, scale(d, ta + 0.5 * seg));
+            let (sigma, _) = self.sigma(p);
+            if sigma <= 0.0 {
+                continue;
+            }
+            if naive {
+                secondary += self.shadow_steps(p, hs);
+            }
+            tau += sigma * seg;
+            if (-tau).exp() < self.min_t {
+                break;
+            }
+        }
+        (primary, secondary)
+    }
+
+    /// Samples of a frame of `scene` (this model's scene with its `[render]` settings),
+    /// counting every `stride`-th pixel in x and y and scaling up.
+    pub fn sample_counts(&self, scene: &Scene, stride: u32) -> SampleCounts {
+        let r = &scene.render;
+        let diag = dot3(self.vol_size).sqrt();
+        let h = diag / f64::from(r.steps);
+        let hs = diag / f64::from(r.shadow_steps);
+        let has_light = !matches!(self.light, super::RefLight::None);
+        let naive = has_light && r.shadows == crate::scene::ShadowMode::Naive;
+        let stride = stride.max(1);
+        let (w, ht) = self.size;
+        let rows: Vec<u32> = (0..ht).step_by(stride as usize).collect();
+        let per_row = |y: u32| {
+            (0..w)
+                .step_by(stride as usize)
+                .map(|x| self.pixel_samples(x, y, h, hs, naive))
+                .fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1))
+        };
+        let (p, s) = parallel_sum(&rows, per_row);
+        let weight = f64::from(stride * stride);
+        let light_volume = if has_light && r.shadows == crate::scene::ShadowMode::Precomputed {
+            self.light_volume_samples(r.light_res, hs, r.light_method)
+        } else {
+            0.0
+        };
+        SampleCounts {
+            primary: p * weight,
+            secondary: s * weight,
+            light_volume,
+        }
+    }
+
+    /// Samples of the light pass at resolution n (every 2nd voxel per axis, scaled up).
+    fn light_volume_samples(&self, n: u32, hs: f64, method: LightMethod) -> f64 {
+        let c = |i: u32| (f64::from(i) + 0.5) / f64::from(n);
+        let stride = if n >= 32 { 2 } else { 1 };
+        let ks: Vec<u32> = (0..n).step_by(stride).collect();
+        match method {
+            LightMethod::March => {
+                let per_slice = |k: u32| {
+                    let mut sum = 0.0;
+                    for j in (0..n).step_by(stride) {
+                        for i in (0..n).step_by(stride) {
+                            sum += self.shadow_steps([c(i), c(j), c(k)], hs);
+                        }
+                    }
+                    (sum, 0.0)
+                };
+                parallel_sum(&ks, per_slice).0 * (stride * stride * stride) as f64
+            }
+            LightMethod::Sweep => {
+                // The first slice marches (counted here as a mid-volume slice would: an estimate);
+                // every other voxel takes ceil(segment / hs) substeps. Side fall-backs are not
+                // counted.
+                let (w, _) = self.toward_light([0.5; 3]);
+                let wv = super::div(w, self.vol_size);
+                let dominant = wv.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                let delta = 1.0 / (f64::from(n) * dominant.max(1e-12));
+                let sub = (delta / hs).ceil().max(1.0);
+                let slice = f64::from(n) * f64::from(n);
+                let first: f64 = (0..n)
+                    .step_by(stride)
+                    .flat_map(|j| (0..n).step_by(stride).map(move |i| (i, j)))
+                    .map(|(i, j)| self.shadow_steps([c(i), c(j), 0.5], hs))
+                    .sum::<f64>()
+                    * (stride * stride) as f64;
+                first + (f64::from(n) - 1.0) * slice * sub
+            }
+        }
+    }
+}
+
+fn dot3(a: [f64; 3]) -> f64 {
+    a[0] * a[0] + a[1] * a[1] + a[2] * a[2]
+}
+
+/// Sums `f` over `items` on all cores.
+fn parallel_sum(items: &[u32], f: impl Fn(u32) -> (f64, f64) + Sync) -> (f64, f64) {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let chunk = items.len().div_ceil(threads).max(1);
+    std::thread::scope(|s| {
+        let handles: Vec<_> = items
+            .chunks(chunk)
+            .map(|part| {
+                let f = &f;
+                s.spawn(move || {
+                    part.iter()
+                        .map(|&i| f(i))
+                        .fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1))
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .filter_map(|h| h.join().ok())
+            .fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1))
+    })
+}
