@@ -54,8 +54,8 @@ fn fit(x: &[[f64; 3]], y: &[f64]) -> Option<([f64; 4], f64)> {
             a[i][4] += r[i] / scale[i] * yi;
         }
     }
-    for i in 0..4 {
-        a[i][i] += 1e-12; // a column of zeros (no such samples) gets coefficient 0
+    for (i, row) in a.iter_mut().enumerate() {
+        row[i] += 1e-12; // a column of zeros (no such samples) gets coefficient 0
     }
     for col in 0..4 {
         let pivot = (col..4).max_by(|&p, &q| a[p][col].abs().total_cmp(&a[q][col].abs()))?;
@@ -66,8 +66,9 @@ fn fit(x: &[[f64; 3]], y: &[f64]) -> Option<([f64; 4], f64)> {
         for row in 0..4 {
             if row != col {
                 let f = a[row][col] / a[col][col];
-                for k in col..5 {
-                    a[row][k] -= f * a[col][k];
+                let pivot_row = a[col];
+                for (x, p) in a[row].iter_mut().zip(pivot_row).skip(col) {
+                    *x -= f * p;
                 }
             }
         }
