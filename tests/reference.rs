@@ -269,3 +269,25 @@ fn sweep_light_volume_matches_the_reference_like_the_march() {
     // Oblique: diffusion costs accuracy, but the shadows are still there.
     assert!(errs[3] < 0.03, "{errs:?}");
 }
+
+#[test]
+fn light_method_key_parses_and_sweep_refuses_point_lights() {
+    let path = std::path::Path::new("s.toml");
+    let s = Scene::from_toml("[render]\nlight_method = \"sweep\"\n", path).unwrap();
+    assert_eq!(s.render.light_method, LightMethod::Sweep);
+    assert_eq!(Scene::default().render.light_method, LightMethod::March);
+    let err = Scene::from_toml(
+        "[render]\nlight_method = \"sweep\"\n[light]\nkind = \"point\"\n",
+        path,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        err.contains("render.light_method") && err.contains("march"),
+        "{err}"
+    );
+    let err = Scene::from_toml("[render]\nlight_method = \"slices\"\n", path)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("slices") && err.contains("sweep"), "{err}");
+}
