@@ -11,6 +11,7 @@ pub mod occupancy;
 pub mod output;
 pub mod passes;
 pub mod plan;
+pub mod reference;
 pub mod renderer;
 pub mod scene;
 pub mod vk;

@@ -25,6 +25,12 @@ enum Command {
     OdeBench(cli::ode_bench::Args),
     /// Check the renderer's invariants on a scene (finite, bounded, monotone, convergent).
     Check(cli::check::Args),
+    /// Time per pass and error against the CPU reference; --compare: naive vs precomputed.
+    Bench(cli::bench::Args),
+    /// Every shadow method over steps, resolution and format: error against time, frontier.
+    Sweep(cli::sweep::Args),
+    /// Table 2 of the paper for miga and a fitted cost model (ns per sample kind).
+    Profile(cli::profile::Args),
 }
 
 fn main() -> ExitCode {
@@ -35,6 +41,9 @@ fn main() -> ExitCode {
         Command::Stats(args) => cli::stats::run(args),
         Command::OdeBench(args) => cli::ode_bench::run(args),
         Command::Check(args) => cli::check::run(args),
+        Command::Bench(args) => cli::bench::run(args),
+        Command::Sweep(args) => cli::sweep::run(args),
+        Command::Profile(args) => cli::profile::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -2,10 +2,11 @@
 //! volume, march), reads the image back and keeps the GPU time of every pass.
 
 use crate::error::{Error, Result};
+use crate::passes::light_sweep::LightSweepPass;
 use crate::passes::light_volume::LightVolumePass;
 use crate::passes::march::{MarchInputs, MarchPass};
 use crate::passes::params::{gpu_params, Features, LightKey};
-use crate::scene::{LightFormat, Scene};
+use crate::scene::{LightFormat, LightMethod, Scene};
 use crate::vk::commands::{barrier, one_shot, Access};
 use crate::vk::memory::{Buffer, Image, Sampler};
 use crate::vk::profiler::{PassTiming, Profiler};
@@ -60,6 +61,7 @@ pub struct Renderer {
     placeholder_light: Image,
     light: Option<(LightKey, Image)>,
     light_passes: HashMap<Features, LightVolumePass>,
+    sweep_passes: HashMap<Features, LightSweepPass>,
     march_passes: HashMap<Features, MarchPass>,
     profiler: Profiler,
     light_passes_run: u32,
@@ -131,6 +133,7 @@ impl Renderer {
             placeholder_light,
             light: None,
             light_passes: HashMap::new(),
+            sweep_passes: HashMap::new(),
             march_passes: HashMap::new(),
             profiler: Profiler::new(ctx, 4)?,
             light_passes_run: 0,
@@ -143,6 +146,11 @@ impl Renderer {
     /// Count the samples every ray takes (a little extra work per pixel) into [`Frame::samples`].
     pub fn set_count_samples(&mut self, on: bool) {
         self.count_samples = on;
+    }
+
+    /// Forgets the cached light volume, so that the next frame runs its light pass (to time it).
+    pub fn invalidate_light(&mut self) {
+        self.light = None;
     }
 
     /// How many times a light pass has run (a cached light volume is reused, not rerun).
@@ -214,6 +222,9 @@ impl Renderer {
             scene.render.light_res as usize,
         )?;
         self.ensure_passes(&features)?;
+        if run_light && scene.render.light_method == LightMethod::Sweep {
+            self.ensure_sweep(&features, scene.render.light_res)?;
+        }
         one_shot(&ctx, |cmd| {
             self.profiler.reset(cmd);
             if run_light {
@@ -319,6 +330,17 @@ impl Renderer {
         Ok(())
     }
 
+    fn ensure_sweep(&mut self, features: &Features, n: u32) -> Result<()> {
+        if !self.sweep_passes.contains_key(features) {
+            self.sweep_passes
+                .insert(*features, LightSweepPass::new(&self.ctx, features)?);
+        }
+        match self.sweep_passes.get_mut(features) {
+            Some(pass) => pass.prepare(n),
+            None => Ok(()),
+        }
+    }
+
     fn record_light(
         &mut self,
         cmd: vk::CommandBuffer,
@@ -326,14 +348,29 @@ impl Renderer {
         ubo: vk::Buffer,
         counters: &Buffer,
     ) {
-        let (Some(pass), Some((_, light)), Some((_, occupancy))) = (
-            self.light_passes.get(features),
-            &self.light,
-            &self.occupancy,
-        ) else {
+        let (ctx, density, sampler) = (&self.ctx, &self.density, &self.sampler);
+        let (Some((key, light)), Some((_, occupancy))) = (&self.light, &self.occupancy) else {
             return;
         };
-        let (ctx, density, sampler) = (&self.ctx, &self.density, &self.sampler);
+        if key.method() == LightMethod::Sweep {
+            let Some(pass) = self.sweep_passes.get(features) else {
+                return;
+            };
+            self.profiler.pass(cmd, "light_sweep", |cmd| {
+                pass.record(
+                    ctx,
+                    cmd,
+                    ubo,
+                    (density, sampler),
+                    light,
+                    (occupancy, counters),
+                )
+            });
+            return;
+        }
+        let Some(pass) = self.light_passes.get(features) else {
+            return;
+        };
         self.profiler.pass(cmd, "light_volume", |cmd| {
             pass.record(
                 ctx,

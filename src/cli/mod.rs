@@ -1,9 +1,14 @@
 //! Subcommands of the `miga` binary.
 
+pub mod bench;
 pub mod check;
 pub mod common;
 pub mod generate;
+pub mod measure;
 pub mod ode_bench;
+pub mod plot;
+pub mod profile;
 pub mod progress;
 pub mod render;
 pub mod stats;
+pub mod sweep;

@@ -1,7 +1,7 @@
 //! The uniform block every pass reads (`Params` in shaders/common/params.glsl) and the
 //! specialization constants, derived from a scene. Pure conversion, no device calls.
 
-use crate::scene::{CrustShape, LightFormat, LightKind, Scene, ShadowMode, MAX_CUTS};
+use crate::scene::{CrustShape, LightFormat, LightKind, LightMethod, Scene, ShadowMode, MAX_CUTS};
 use glam::Vec3;
 
 /// std140 mirror of `Params`: every member a 16-byte vector.
@@ -139,9 +139,15 @@ pub struct LightKey {
     shadow_steps: u32,
     light_res: u32,
     light_format: LightFormat,
+    light_method: LightMethod,
 }
 
 impl LightKey {
+    /// How the light volume is filled.
+    pub fn method(&self) -> LightMethod {
+        self.light_method
+    }
+
     /// The key of `scene`'s light volume.
     pub fn of(scene: &Scene) -> Self {
         let l = &scene.light;
@@ -170,6 +176,7 @@ impl LightKey {
             shadow_steps: r.shadow_steps,
             light_res: r.light_res,
             light_format: r.light_format,
+            light_method: r.light_method,
         }
     }
 }
@@ -302,6 +309,7 @@ mod tests {
             |s| s.render.shadow_steps = 10,
             |s| s.render.light_res = 64,
             |s| s.render.light_format = LightFormat::R32f,
+            |s| s.render.light_method = LightMethod::Sweep,
         ];
         for change in different {
             let mut s = base.clone();
