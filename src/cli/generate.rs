@@ -1,7 +1,6 @@
 //! `miga generate`: grows a crumb from a scene's `[crumb]` table and writes a `.vol` file.
 
 use anyhow::Context;
-use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -24,51 +23,6 @@ pub struct Args {
     pub json: bool,
 }
 
-/// A progress bar on stderr that appears once a run has taken more than a second.
-pub struct Progress {
-    start: Instant,
-    shown: bool,
-    last: i32,
-    label: &'static str,
-}
-
-impl Progress {
-    /// A bar labelled `label`, not shown yet.
-    pub fn new(label: &'static str) -> Self {
-        Progress {
-            start: Instant::now(),
-            shown: false,
-            last: -1,
-            label,
-        }
-    }
-
-    /// Reports `fraction` done.
-    pub fn update(&mut self, fraction: f32) {
-        if self.start.elapsed().as_secs_f32() < 1.0 {
-            return;
-        }
-        let pct = (fraction.clamp(0.0, 1.0) * 100.0) as i32;
-        if pct == self.last {
-            return;
-        }
-        self.last = pct;
-        self.shown = true;
-        let filled = (pct / 4) as usize;
-        let bar = format!("{}{}", "#".repeat(filled), " ".repeat(25 - filled));
-        let mut err = std::io::stderr();
-        let _ = write!(err, "\r{} [{bar}] {pct:3}%", self.label);
-        let _ = err.flush();
-    }
-
-    /// Ends the bar's line if it was shown.
-    pub fn finish(&mut self) {
-        if self.shown {
-            eprintln!();
-        }
-    }
-}
-
 /// Runs `miga generate`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let scene = miga::scene::Scene::load(args.scene.as_deref())?;
@@ -76,9 +30,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let seed = args.seed.unwrap_or(scene.volume.seed);
     miga::crumb::check_size(size)?;
     let start = Instant::now();
-    let mut bar = Progress::new("growing");
+    let mut bar = super::progress::Bar::new("growing");
     let result =
-        miga::crumb::generate_with_report(&scene.crumb, size, seed, &mut |f| bar.update(f));
+        miga::crumb::generate_with_report(&scene.crumb, size, seed, &mut |f| bar.set(f));
     bar.finish();
     let (volume, report) = result?;
     let grow_s = start.elapsed().as_secs_f64();

@@ -47,16 +47,8 @@ pub fn absorption_scene(width: u32, height: u32, extinction: f32) -> Scene {
     s
 }
 
-/// Root-mean-square difference of the RGB channels of two frames.
+/// Root-mean-square difference of the RGB channels of two frames of one size.
 pub fn rmse(a: &Frame, b: &Frame) -> f64 {
     assert_eq!((a.width, a.height), (b.width, b.height));
-    let mut sum = 0.0;
-    let mut n = 0usize;
-    for (pa, pb) in a.rgba.chunks_exact(4).zip(b.rgba.chunks_exact(4)) {
-        for c in 0..3 {
-            sum += f64::from(pa[c] - pb[c]).powi(2);
-            n += 1;
-        }
-    }
-    (sum / n as f64).sqrt()
+    miga::check::rms(a, b)
 }
