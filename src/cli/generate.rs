@@ -31,8 +31,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     miga::crumb::check_size(size)?;
     let start = Instant::now();
     let mut bar = super::progress::Bar::new("growing");
-    let result =
-        miga::crumb::generate_with_report(&scene.crumb, size, seed, &mut |f| bar.set(f));
+    let result = miga::crumb::generate_with_report(&scene.crumb, size, seed, &mut |f| bar.set(f));
     bar.finish();
     let (volume, report) = result?;
     let grow_s = start.elapsed().as_secs_f64();
