@@ -1,0 +1,87 @@
+//! Empty-space skipping plus early termination against marching the whole box: GPU ms of the
+//! primary pass on the default bread slice (1440×990, 140 steps, median of 3 frames each,
+//! the light volume cached so only the march runs), and the samples each takes; then a camera
+//! move with the cached light volume, which must run no light pass.
+//! Run: `cargo bench --bench skipping`.
+
+use miga::renderer::Renderer;
+use miga::scene::Scene;
+use miga::vk::{Context, ContextOptions, Validation};
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn march_ms(renderer: &mut Renderer, scene: &Scene) -> (f64, u64) {
+    let mut times = Vec::new();
+    let mut samples = 0;
+    for _ in 0..3 {
+        let f = renderer.render(scene).expect("frame");
+        times.extend(
+            f.timings
+                .iter()
+                .filter(|t| t.name == "march")
+                .map(|t| t.gpu_ms),
+        );
+        samples = f.samples.map_or(0, |s| s.primary);
+    }
+    (median(times), samples)
+}
+
+fn main() {
+    if std::env::args().any(|a| a == "--list") {
+        return;
+    }
+    let ctx = Context::new(&ContextOptions {
+        device: None,
+        validation: Validation::Off,
+    })
+    .expect("Vulkan device");
+    let fast = Scene::builtin_default();
+    let volume = miga::crumb::generate(
+        &fast.crumb,
+        fast.volume.size as usize,
+        fast.volume.seed,
+        &mut |_| {},
+    )
+    .expect("crumb");
+    let mut renderer = Renderer::new(&ctx, &volume).expect("renderer");
+    renderer.set_count_samples(true);
+    let mut whole_box = fast.clone();
+    whole_box.render.empty_space_skipping = false;
+    whole_box.render.min_transmittance = 0.0;
+    renderer.render(&fast).expect("warm-up and light volume");
+    renderer.render(&whole_box).expect("warm-up");
+    let (t_fast, s_fast) = march_ms(&mut renderer, &fast);
+    let (t_box, s_box) = march_ms(&mut renderer, &whole_box);
+    println!("device: {}", ctx.device_name);
+    println!(
+        "{:<36} {:>10} {:>16}",
+        "primary pass", "GPU ms", "primary samples"
+    );
+    println!(
+        "{:<36} {:>10.1} {:>16}",
+        "whole box (no skipping, no early stop)", t_box, s_box
+    );
+    println!(
+        "{:<36} {:>10.1} {:>16}",
+        "skipping + early termination", t_fast, s_fast
+    );
+    println!(
+        "speedup: {:.2}x time, {:.2}x samples",
+        t_box / t_fast,
+        s_box as f64 / s_fast.max(1) as f64
+    );
+    let before = renderer.light_passes_run();
+    let mut moved = fast.clone();
+    moved.camera.position[0] -= 0.4;
+    let f = renderer.render(&moved).expect("moved frame");
+    let passes: Vec<&str> = f.timings.iter().map(|t| t.name.as_str()).collect();
+    println!(
+        "camera move: passes {:?}, light passes run {} -> {}",
+        passes,
+        before,
+        renderer.light_passes_run()
+    );
+}
