@@ -81,7 +81,7 @@ void main() {
         }
         float alpha = 1.0 - exp(-sigma * seg);
         float tl = light_transmittance(p);
-        vec3 albedo = mix(P.crumb_color.rgb, P.crust_color.rgb, crust);
+        vec3 albedo = albedo_at(crust);
         vec3 c = albedo * (P.crumb_color.w + P.crust_color.w * tl * P.light_color.rgb);
         if (SPECULAR && LIGHT_KIND != LIGHT_NONE) {
             c += specular_term(p, dir, tl);

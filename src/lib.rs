@@ -1,15 +1,19 @@
 //! miga grows the crumb of bread, cake and sponge as a 3D voxel field and renders it with
 //! emission–absorption direct volume rendering in Vulkan compute shaders.
 
+pub mod color;
 pub mod crumb;
 pub mod error;
 pub mod vol;
 
 pub use error::{Error, Result};
+pub mod noise;
 pub mod occupancy;
 pub mod output;
 pub mod passes;
 pub mod plan;
+pub mod presets;
 pub mod renderer;
 pub mod scene;
+pub mod shape;
 pub mod vk;

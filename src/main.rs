@@ -23,6 +23,8 @@ enum Command {
     Stats(cli::stats::Args),
     /// Work–precision table of the ODE solvers on stiff and classic test problems.
     OdeBench(cli::ode_bench::Args),
+    /// List the preset scenes (breads, pound cake, cake, sponge, backlit sponge).
+    Presets(cli::presets::Args),
 }
 
 fn main() -> ExitCode {
@@ -32,6 +34,7 @@ fn main() -> ExitCode {
         Command::Generate(args) => cli::generate::run(args),
         Command::Stats(args) => cli::stats::run(args),
         Command::OdeBench(args) => cli::ode_bench::run(args),
+        Command::Presets(args) => cli::presets::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -82,7 +82,22 @@ fn brick_touches_crust(n: [usize; 3], b: [usize; 3], crust: &Crust) -> bool {
             far(0).hypot(far(1)) > 0.5 - t
         }
         CrustShape::Box => (0..3).any(|a| lo[a] < t || hi[a] > 1.0 - t),
+        CrustShape::Loaf => !loaf_brick_is_inner(lo, hi, t, f64::from(crust.dome)),
     }
+}
+
+/// Is the brick [lo, hi] entirely deeper than `t` inside the loaf (see
+/// [`crate::shape::crust_depth`])? Each term of the depth is bounded over the box: the
+/// planes at the box's extremes, the dome's scaled radius (a convex function) at its corners.
+fn loaf_brick_is_inner(lo: [f64; 3], hi: [f64; 3], t: f64, dome: f64) -> bool {
+    let far_x = (lo[0] - 0.5).abs().max((hi[0] - 0.5).abs());
+    let planes = lo[1] >= t && 0.5 - far_x >= t && lo[2] >= t && hi[2] <= 1.0 - t;
+    let yc = 1.0 - dome;
+    if !planes || hi[1] <= yc {
+        return planes;
+    }
+    let e = (far_x / 0.5).hypot((hi[1] - yc).max(0.0) / dome);
+    (1.0 - e) * dome.min(0.5) >= t
 }
 
 #[cfg(test)]
@@ -94,6 +109,7 @@ mod tests {
             shape: CrustShape::None,
             thickness: 0.0,
             density: 1.0,
+            ..Crust::default()
         }
     }
 
@@ -161,6 +177,7 @@ mod tests {
             shape: CrustShape::Cylinder,
             thickness: 0.05,
             density: 1.0,
+            ..Crust::default()
         };
         let o = build(&v, &cyl);
         // Brick (0, 3, z) reaches x = 0, y in [0.375, 0.5]: inside the crust shell. The centre brick does not.
@@ -172,10 +189,41 @@ mod tests {
                 shape: CrustShape::Box,
                 thickness: 0.01,
                 density: 1.0,
+                ..Crust::default()
             },
         );
         assert_eq!(boxed.flags[0], 1);
         assert_eq!(boxed.flags[3 + 8 * (3 + 8 * 3)], 0);
         assert_eq!(build(&v, &no_crust()).empty_fraction(), 1.0);
+    }
+
+    #[test]
+    fn loaf_bricks_are_occupied_wherever_the_crust_reaches() {
+        // Brute force against the depth function: every sample in the crust shell of the
+        // loaf must lie in an occupied brick.
+        let v = Volume::filled([32, 32, 32], 0.0);
+        let loaf = Crust {
+            shape: CrustShape::Loaf,
+            thickness: 0.04,
+            density: 1.0,
+            browning: 0.0,
+            dome: 0.35,
+        };
+        let o = build(&v, &loaf);
+        let steps = 61;
+        let mut shell = 0;
+        for k in 0..steps * steps * steps {
+            let p = [k % steps, (k / steps) % steps, k / (steps * steps)]
+                .map(|c| (c as f64 + 0.5) / steps as f64);
+            let d = crate::shape::crust_depth(CrustShape::Loaf, 0.35, p);
+            if (0.0..0.04).contains(&d) {
+                shell += 1;
+                let b = p.map(|c| ((c * 32.0) as usize / BRICK).min(3));
+                assert_eq!(o.flags[b[0] + 4 * (b[1] + 4 * b[2])], 1, "{p:?}");
+            }
+        }
+        assert!(shell > 1000);
+        // The loaf's core is skipped.
+        assert_eq!(o.flags[1 + 4 * (1 + 4 * 1)], 0);
     }
 }

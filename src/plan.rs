@@ -4,7 +4,7 @@
 
 use crate::occupancy::BRICK;
 use crate::passes::params::Features;
-use crate::scene::{LightFormat, LightKind, Scene, ShadowMode};
+use crate::scene::{CrustShape, LightFormat, LightKind, Scene, ShadowMode, VolumeSource};
 use serde::Serialize;
 
 /// One pass and whether it runs.
@@ -144,12 +144,18 @@ fn features(scene: &Scene, f: &Features, left_out: &mut Vec<String>) -> Vec<Plan
     };
     let shadows = ["none", "precomputed", "naive"][f.shadow_mode as usize];
     let light = ["none", "directional", "point"][f.light_kind as usize];
-    let crust = ["none", "cylinder", "box"][f.crust_shape as usize];
+    let crust = ["none", "cylinder", "box", "loaf"][f.crust_shape as usize];
     if f.crust_shape == 0 {
         left_out.push("crust code: [crust] shape = \"none\"".into());
     }
     if f.num_cuts == 0 {
         left_out.push("cut code and cut clipping: no [[cut]] tables".into());
+    }
+    if f.num_bites == 0 {
+        left_out.push("bite code: no [[bite]] tables".into());
+    }
+    if !f.slices {
+        left_out.push("slice-gap code: [slices] count < 2".into());
     }
     if !f.specular {
         left_out.push("specular term: material.specular = 0 or no light".into());
@@ -163,8 +169,17 @@ fn features(scene: &Scene, f: &Features, left_out: &mut Vec<String>) -> Vec<Plan
     vec![
         feature("shadows", f.shadow_mode != 0, shadows.into()),
         feature("light", f.light_kind != 0, light.into()),
-        feature("crust", f.crust_shape != 0, crust.into()),
+        feature("crust", f.crust_shape != 0, crust_value(scene, crust)),
         feature("cuts", f.num_cuts != 0, f.num_cuts.to_string()),
+        feature("bites", f.num_bites != 0, f.num_bites.to_string()),
+        feature(
+            "slices",
+            f.slices,
+            format!(
+                "{} slices, gap {}",
+                scene.slices.count, scene.slices.gap
+            ),
+        ),
         feature(
             "specular",
             f.specular,
@@ -183,13 +198,37 @@ fn features(scene: &Scene, f: &Features, left_out: &mut Vec<String>) -> Vec<Plan
     ]
 }
 
+/// The crust shape, and its browning and colour gradient when it has one.
+fn crust_value(scene: &Scene, shape: &str) -> String {
+    let c = &scene.crust;
+    match c.shape {
+        CrustShape::None => shape.into(),
+        _ => format!(
+            "{shape}, thickness {}, browning {} ({} gradient){}",
+            c.thickness,
+            c.browning,
+            scene.material.gradient.name(),
+            if c.shape == CrustShape::Loaf {
+                format!(", dome {}", c.dome)
+            } else {
+                String::new()
+            }
+        ),
+    }
+}
+
 fn resources(scene: &Scene, dims: [usize; 3], f: &Features) -> Vec<PlannedResource> {
     let voxels = (dims[0] * dims[1] * dims[2]) as u64;
     let bricks: u64 = dims.iter().map(|&d| d.div_ceil(BRICK) as u64).product();
     let (w, h) = (u64::from(scene.image.width), u64::from(scene.image.height));
+    let source = match scene.volume.source {
+        VolumeSource::Crumb => "crumb",
+        VolumeSource::File => "file",
+        VolumeSource::Noise => "noise",
+    };
     let mut out = vec![PlannedResource {
         name: "density",
-        size: format!("{}x{}x{}", dims[0], dims[1], dims[2]),
+        size: format!("{}x{}x{} {source}", dims[0], dims[1], dims[2]),
         format: "r32f",
         bytes: 4 * voxels,
     }];
@@ -248,7 +287,7 @@ fn human_bytes(b: u64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::{CrustShape, Cut};
+    use crate::scene::Cut;
 
     fn runs(plan: &Plan, name: &str) -> bool {
         plan.passes.iter().any(|p| p.name == name && p.runs)
@@ -285,7 +324,9 @@ mod tests {
             .find(|r| r.name == "light volume")
             .unwrap();
         assert_eq!(light.bytes, 2 * 128 * 128 * 128);
-        assert!(plan.left_out.is_empty(), "{:?}", plan.left_out);
+        // Only the carving the default slice has no use for is left out.
+        assert_eq!(plan.left_out.len(), 2, "{:?}", plan.left_out);
+        assert!(plan.left_out.iter().all(|l| l.contains("bite") || l.contains("slice")));
     }
 
     #[test]
@@ -322,7 +363,7 @@ mod tests {
         assert!(
             !compiled(&plan, "crust") && !compiled(&plan, "cuts") && !compiled(&plan, "backlight")
         );
-        assert_eq!(plan.left_out.len(), 3, "{:?}", plan.left_out);
+        assert_eq!(plan.left_out.len(), 5, "{:?}", plan.left_out);
         s.cut = vec![Cut::default(), Cut::default()];
         s.image.background = [0.0, 0.0, 0.1];
         let plan = Plan::of(&s, [64; 3]);
@@ -350,5 +391,19 @@ mod tests {
         assert_eq!(bytes("light volume"), 4 * 40 * 40 * 40);
         assert_eq!(bytes("frame"), 16 * 200);
         assert_eq!(bytes("occupancy"), 4 * 2);
+    }
+
+    #[test]
+    fn bites_slices_and_the_loaf_are_listed() {
+        let mut s = Scene::builtin_default();
+        s.bite.push(crate::shape::Bite::default());
+        s.slices.count = 3;
+        s.crust.shape = CrustShape::Loaf;
+        s.crust.browning = 0.1;
+        let plan = Plan::of(&s, [64; 3]);
+        assert!(compiled(&plan, "bites") && compiled(&plan, "slices"));
+        let crust = plan.features.iter().find(|f| f.name == "crust").unwrap();
+        assert!(crust.value.contains("loaf") && crust.value.contains("lab"), "{}", crust.value);
+        assert!(!plan.left_out.iter().any(|l| l.contains("bite") || l.contains("slice")));
     }
 }

@@ -1,7 +1,10 @@
 //! Scene files (TOML): every key optional with a default, unknown keys and out-of-range values
 //! rejected with the key, the value and the allowed range. Plain Rust, no Vulkan.
 
+use crate::color::GradientSpace;
 use crate::crumb::CrumbParams;
+use crate::noise::NoiseParams;
+use crate::shape::{Bite, Slices};
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -14,9 +17,15 @@ pub struct Scene {
     pub camera: CameraCfg,
     pub volume: VolumeCfg,
     pub crumb: CrumbParams,
+    /// Density of `[volume] source = "noise"` (sponge-like materials without yeast).
+    pub noise: NoiseParams,
     pub material: Material,
     pub crust: Crust,
     pub cut: Vec<Cut>,
+    /// Ellipsoids taken out of the material.
+    pub bite: Vec<Bite>,
+    /// The material cut into slices with gaps between them.
+    pub slices: Slices,
     pub light: Light,
     pub render: RenderCfg,
 }
@@ -50,6 +59,8 @@ pub enum VolumeSource {
     Crumb,
     /// Read from a Mitsuba `.vol` file at `path`.
     File,
+    /// Seeded noise from `[noise]` (sponge).
+    Noise,
 }
 
 /// `[volume]`: the density grid and its placement in the world.
@@ -78,6 +89,8 @@ pub struct Material {
     pub ambient: f32,
     pub diffuse: f32,
     pub specular: f32,
+    /// Space the browning gradient from crumb to crust colour is interpolated in.
+    pub gradient: GradientSpace,
 }
 
 /// Shape of the crust region.
@@ -90,6 +103,9 @@ pub enum CrustShape {
     Cylinder,
     /// The volume's box: within `thickness` of a face is crust.
     Box,
+    /// A loaf along z: flat bottom (y = 0), straight sides, a domed top of height `dome`;
+    /// outside it is air.
+    Loaf,
 }
 
 /// `[crust]`: where the material is crust rather than crumb (volume-space units).
@@ -100,6 +116,10 @@ pub struct Crust {
     pub thickness: f32,
     /// Density of the crust (it has few bubbles).
     pub density: f32,
+    /// Depth of the browning gradient from the crust colour into the crumb colour.
+    pub browning: f32,
+    /// Height of the loaf's dome (fraction of the volume's height), for shape = "loaf".
+    pub dome: f32,
 }
 
 /// `[[cut]]`: keeps points p (volume space) with dot(normal, p) <= offset.
@@ -226,6 +246,7 @@ impl Default for Material {
             ambient: 0.25,
             diffuse: 0.9,
             specular: 0.08,
+            gradient: GradientSpace::Lab,
         }
     }
 }
@@ -236,6 +257,8 @@ impl Default for Crust {
             shape: CrustShape::Cylinder,
             thickness: 0.05,
             density: 1.0,
+            browning: 0.0,
+            dome: 0.4,
         }
     }
 }
@@ -286,7 +309,17 @@ impl Scene {
 
     /// Parses a scene from TOML text; `path` names the file in errors. The result is validated.
     pub fn from_toml(text: &str, path: &Path) -> Result<Self> {
-        let scene: Scene = toml::from_str(text).map_err(|e| {
+        let scene = match crate::presets::scene_over_preset(text, path)? {
+            Some(scene) => scene,
+            None => Scene::parse_unvalidated(text, path)?,
+        };
+        scene.validate()?;
+        Ok(scene)
+    }
+
+    /// Parses TOML text into a scene (keys and types checked, ranges not).
+    pub(crate) fn parse_unvalidated(text: &str, path: &Path) -> Result<Self> {
+        toml::from_str(text).map_err(|e| {
             let (line, column) = e
                 .span()
                 .map(|s| line_column(text, s.start))
@@ -297,9 +330,7 @@ impl Scene {
                 column,
                 message: e.message().to_string(),
             }
-        })?;
-        scene.validate()?;
-        Ok(scene)
+        })
     }
 
     /// Loads a scene file, or the built-in default when `path` is `None`.
@@ -370,6 +401,12 @@ impl Scene {
         range_f32("material.specular", m.specular, 0.0, 1e3)?;
         range_f32("crust.thickness", self.crust.thickness, 0.0, 0.5)?;
         range_f32("crust.density", self.crust.density, 0.0, 1.0)?;
+        range_f32("crust.browning", self.crust.browning, 0.0, 1.0)?;
+        range_f32("crust.dome", self.crust.dome, 0.05, 1.0)?;
+        crate::shape::validate(&self.bite, &self.slices)?;
+        if v.source == VolumeSource::Noise {
+            self.noise.validate()?;
+        }
         if self.cut.len() > MAX_CUTS {
             return Err(Error::invalid(
                 "cut",

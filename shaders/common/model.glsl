@@ -17,8 +17,50 @@ layout(std430, set = 0, binding = COUNTERS_BINDING) buffer Counters {
 
 uint g_shadow_samples = 0u;
 
-// Is p (volume space) inside the material's outline, and is it crust?
-// Returns the density at p: 0 outside the outline or cut away, crust density in the crust.
+// Depth of p inside the crust shape's outline (negative outside); src/shape.rs mirrors it.
+float crust_depth(vec3 p) {
+    if (CRUST_SHAPE == CRUST_CYLINDER) {
+        return 0.5 - length(p.xy - vec2(0.5));
+    } else if (CRUST_SHAPE == CRUST_BOX) {
+        vec3 d = min(p, vec3(1.0) - p);
+        return min(d.x, min(d.y, d.z));
+    } else if (CRUST_SHAPE == CRUST_LOAF) {
+        // Flat bottom, straight sides, a half-ellipse dome of height `dome`, crust on the ends.
+        float dome = P.crust_extra.y;
+        float base = min(min(p.y, 0.5 - abs(p.x - 0.5)), min(p.z, 1.0 - p.z));
+        float yc = 1.0 - dome;
+        if (p.y > yc) {
+            float e = length(vec2((p.x - 0.5) / 0.5, (p.y - yc) / dome));
+            base = min(base, (1.0 - e) * min(dome, 0.5));
+        }
+        return base;
+    }
+    return 3.0e38;
+}
+
+// Is p cut away by a bite or by the gap between two slices? (Cuts clip the ray instead.)
+bool carved(vec3 p) {
+    for (uint i = 0u; i < NUM_BITES; ++i) {
+        vec3 q = (p - P.bites[2u * i].xyz) * P.bites[2u * i + 1u].xyz;
+        if (dot(q, q) < 1.0) {
+            return true;
+        }
+    }
+    if (SLICES) {
+        float count = P.slice_plane.w;
+        float len = P.slice_range.y;
+        float u = (dot(P.slice_plane.xyz, p) - P.slice_range.x) / len * count;
+        float k = round(u);
+        if (k >= 1.0 && k <= count - 1.0 && abs(u - k) * len / count < 0.5 * P.slice_range.z) {
+            return true;
+        }
+    }
+    return false;
+}
+
+// Is p (volume space) inside the material's outline, and how brown is it?
+// Returns the density at p: 0 outside the outline or cut away, crust density in the crust;
+// `crust` is 1 in the crust, falling to 0 over the browning depth into the crumb.
 float material_density(vec3 p, out float crust) {
     crust = 0.0;
     for (uint i = 0u; i < NUM_CUTS; ++i) {
@@ -26,23 +68,39 @@ float material_density(vec3 p, out float crust) {
             return 0.0;
         }
     }
-    float rho = texture(density_tex, p).r;
-    float thickness = P.light_pos.w;
-    if (CRUST_SHAPE == CRUST_CYLINDER) {
-        float r = length(p.xy - vec2(0.5));
-        if (r > 0.5) {
-            return 0.0;
-        }
-        if (r > 0.5 - thickness) {
-            crust = 1.0;
-        }
-    } else if (CRUST_SHAPE == CRUST_BOX) {
-        vec3 d = min(p, vec3(1.0) - p);
-        if (min(d.x, min(d.y, d.z)) < thickness) {
-            crust = 1.0;
-        }
+    if (carved(p)) {
+        return 0.0;
     }
-    return crust > 0.0 ? max(rho, P.light_color.w) : rho;
+    float rho = texture(density_tex, p).r;
+    if (CRUST_SHAPE == CRUST_NONE) {
+        return rho;
+    }
+    float depth = crust_depth(p);
+    // A cylinder or loaf is air outside; the box's outline is the volume's own.
+    if (depth < 0.0) {
+        return 0.0;
+    }
+    float thickness = P.light_pos.w;
+    if (depth < thickness) {
+        crust = 1.0;
+        return max(rho, P.light_color.w);
+    }
+    float browning = P.crust_extra.x;
+    if (browning > 0.0) {
+        crust = 1.0 - smoothstep(thickness, thickness + browning, depth);
+    }
+    return rho;
+}
+
+// Albedo for browning `crust` in [0, 1]: the crumb-to-crust gradient, tabulated on the CPU
+// in a perceptual space, linearly interpolated between its entries.
+vec3 albedo_at(float crust) {
+    if (CRUST_SHAPE == CRUST_NONE) {
+        return P.gradient[0].rgb;
+    }
+    float x = clamp(crust, 0.0, 1.0) * float(GRADIENT_LEN - 1u);
+    uint i = min(uint(x), GRADIENT_LEN - 2u);
+    return mix(P.gradient[i].rgb, P.gradient[i + 1u].rgb, x - float(i));
 }
 
 float extinction_at(vec3 p) {

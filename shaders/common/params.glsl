@@ -9,6 +9,8 @@ layout(constant_id = 4) const bool SPECULAR = false;
 layout(constant_id = 5) const bool SKIP_EMPTY = false; // jump over bricks the occupancy marks empty
 layout(constant_id = 6) const bool COUNT_SAMPLES = false;
 layout(constant_id = 7) const bool BACKLIGHT = false;   // a non-black background to add
+layout(constant_id = 8) const uint NUM_BITES = 0u;      // ellipsoids taken out
+layout(constant_id = 9) const bool SLICES = false;      // gaps between slices
 
 const uint SHADOWS_NONE = 0u;
 const uint SHADOWS_PRECOMPUTED = 1u;
@@ -19,7 +21,10 @@ const uint LIGHT_POINT = 2u;
 const uint CRUST_NONE = 0u;
 const uint CRUST_CYLINDER = 1u;
 const uint CRUST_BOX = 2u;
+const uint CRUST_LOAF = 3u;
 const uint MAX_CUTS = 8u;
+const uint MAX_BITES = 4u;
+const uint GRADIENT_LEN = 16u;
 // Largest finite half float: optical depth saturates here (exp(-65504) is 0 in any format).
 const float TAU_MAX_R16F = 65504.0;
 
@@ -39,4 +44,9 @@ layout(std140, set = 0, binding = 0) uniform Params {
     vec4 shadow;       // x = shadow step (world units), y = tau cap of the light format
     uvec4 dims;        // x = width, y = height, z = light-volume resolution, w = brick edge
     vec4 cuts[MAX_CUTS]; // xyz normal (volume space), w = offset: keep dot(n, p) <= w
+    vec4 crust_extra;  // x = browning depth, y = loaf dome height
+    vec4 slice_plane;  // xyz unit normal, w = slice count
+    vec4 slice_range;  // x = lowest dot(n, p) over the cube, y = its range, z = gap width
+    vec4 bites[2u * MAX_BITES]; // [2i] xyz centre, [2i + 1] xyz reciprocal radii
+    vec4 gradient[GRADIENT_LEN]; // rgb crumb (0) to crust (last), linear, perceptual spacing
 } P;

@@ -11,6 +11,9 @@ use std::sync::Arc;
 pub struct SceneArgs {
     /// Scene file (TOML); the built-in bread slice when omitted.
     pub scene: Option<PathBuf>,
+    /// Start from a preset scene (`miga presets` lists them) instead of a scene file.
+    #[arg(long, conflicts_with = "scene")]
+    pub preset: Option<String>,
     /// Render this Mitsuba .vol file instead of the scene's volume.
     #[arg(long)]
     pub volume: Option<PathBuf>,
@@ -31,7 +34,7 @@ pub struct SceneArgs {
 impl SceneArgs {
     /// Loads the scene and applies the volume overrides.
     pub fn load(&self) -> miga::Result<Scene> {
-        let mut scene = Scene::load(self.scene.as_deref())?;
+        let mut scene = load_scene(self.scene.as_deref(), self.preset.as_deref())?;
         if let Some(path) = &self.volume {
             scene.volume.source = VolumeSource::File;
             scene.volume.path = Some(path.clone());
@@ -40,6 +43,14 @@ impl SceneArgs {
         scene.volume.size = self.size.unwrap_or(scene.volume.size);
         scene.validate()?;
         Ok(scene)
+    }
+}
+
+/// The preset `preset`, else the scene file `scene`, else the built-in default.
+pub fn load_scene(scene: Option<&std::path::Path>, preset: Option<&str>) -> miga::Result<Scene> {
+    match preset {
+        Some(name) => miga::presets::preset(name),
+        None => Scene::load(scene),
     }
 }
 
@@ -60,6 +71,7 @@ pub fn load_volume(scene: &Scene, args: &SceneArgs) -> miga::Result<Volume> {
             };
             Volume::read(&path, policy)
         }
+        (VolumeSource::Noise, _) => noise_volume(scene),
         _ => {
             let size = scene.volume.size as usize;
             let started = std::time::Instant::now();
@@ -83,4 +95,17 @@ pub fn open_context(args: &SceneArgs) -> miga::Result<Arc<Context>> {
         device: args.device.clone(),
         ..Default::default()
     })
+}
+
+/// Computes the scene's `[noise]` density.
+pub fn noise_volume(scene: &Scene) -> miga::Result<Volume> {
+    let size = scene.volume.size as usize;
+    let started = std::time::Instant::now();
+    let volume = miga::noise::generate(&scene.noise, size, scene.volume.seed)?;
+    eprintln!(
+        "miga: computed a {size}^3 {:?} noise density in {:.2} s",
+        scene.noise.kind,
+        started.elapsed().as_secs_f64()
+    );
+    Ok(volume)
 }

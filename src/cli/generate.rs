@@ -10,6 +10,9 @@ use std::time::Instant;
 pub struct Args {
     /// Scene file (TOML); the built-in default scene when omitted.
     pub scene: Option<PathBuf>,
+    /// Start from a preset scene (`miga presets` lists them) instead of a scene file.
+    #[arg(long, conflicts_with = "scene")]
+    pub preset: Option<String>,
     /// Grid edge N (N×N×N); default: the scene's `volume.size`.
     #[arg(long)]
     pub size: Option<u32>,
@@ -71,10 +74,15 @@ impl Progress {
 
 /// Runs `miga generate`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let scene = miga::scene::Scene::load(args.scene.as_deref())?;
+    let mut scene = super::common::load_scene(args.scene.as_deref(), args.preset.as_deref())?;
     let size = args.size.unwrap_or(scene.volume.size) as usize;
     let seed = args.seed.unwrap_or(scene.volume.seed);
     miga::crumb::check_size(size)?;
+    if scene.volume.source == miga::scene::VolumeSource::Noise {
+        scene.volume.size = size as u32;
+        scene.volume.seed = seed;
+        return write_noise(&scene, &args);
+    }
     let start = Instant::now();
     let mut bar = Progress::new("growing");
     let result =
@@ -103,6 +111,28 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "report": report,
             "grow_seconds": grow_s,
             "total_seconds": total_s,
+        });
+        println!(
+            "{}",
+            serde_json::to_string(&out).context("encoding the JSON report")?
+        );
+    }
+    Ok(())
+}
+
+/// `generate` for a scene whose density is `[noise]` rather than a grown crumb.
+fn write_noise(scene: &miga::scene::Scene, args: &Args) -> anyhow::Result<()> {
+    let start = Instant::now();
+    let volume = super::common::noise_volume(scene)?;
+    volume.write(&args.output)?;
+    eprintln!("wrote {}", args.output.display());
+    if args.json {
+        let out = serde_json::json!({
+            "output": args.output,
+            "size": scene.volume.size,
+            "seed": scene.volume.seed,
+            "noise": scene.noise,
+            "total_seconds": start.elapsed().as_secs_f64(),
         });
         println!(
             "{}",

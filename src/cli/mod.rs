@@ -3,6 +3,7 @@
 pub mod common;
 pub mod generate;
 pub mod ode_bench;
+pub mod presets;
 pub mod progress;
 pub mod render;
 pub mod stats;

@@ -1,7 +1,9 @@
 //! The uniform block every pass reads (`Params` in shaders/common/params.glsl) and the
 //! specialization constants, derived from a scene. Pure conversion, no device calls.
 
+use crate::color::{gradient, GRADIENT_LEN};
 use crate::scene::{CrustShape, LightFormat, LightKind, Scene, ShadowMode, MAX_CUTS};
+use crate::shape::MAX_BITES;
 use glam::Vec3;
 
 /// std140 mirror of `Params`: every member a 16-byte vector.
@@ -23,6 +25,16 @@ pub struct GpuParams {
     pub shadow: [f32; 4],
     pub dims: [u32; 4],
     pub cuts: [[f32; 4]; MAX_CUTS],
+    /// x = browning depth, y = loaf dome height.
+    pub crust_extra: [f32; 4],
+    /// xyz unit normal of the slices, w = slice count.
+    pub slice_plane: [f32; 4],
+    /// x = lowest dot(normal, p) over the cube, y = its range, z = gap width.
+    pub slice_range: [f32; 4],
+    /// Bite i: `bites[2i]` xyz centre, `bites[2i + 1]` xyz reciprocal radii.
+    pub bites: [[f32; 4]; 2 * MAX_BITES],
+    /// Crumb (entry 0) to crust (last) colour, linear RGB, interpolated in a perceptual space.
+    pub gradient: [[f32; 4]; GRADIENT_LEN],
 }
 
 impl GpuParams {
@@ -51,7 +63,8 @@ impl GpuParams {
         self.dims
             .iter()
             .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
-        for c in &self.cuts {
+        let tail = [self.crust_extra, self.slice_plane, self.slice_range];
+        for c in self.cuts.iter().chain(&tail).chain(&self.bites).chain(&self.gradient) {
             c.iter()
                 .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
         }
@@ -59,7 +72,7 @@ impl GpuParams {
     }
 }
 
-/// Feature switches compiled into the shaders (specialization constants 0..=7).
+/// Feature switches compiled into the shaders (specialization constants 0..=9).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Features {
     pub shadow_mode: u32,
@@ -72,6 +85,8 @@ pub struct Features {
     pub backlight: bool,
     /// Count samples per row into a counters buffer (set by the renderer, not the scene).
     pub count_samples: bool,
+    pub num_bites: u32,
+    pub slices: bool,
 }
 
 impl Features {
@@ -94,17 +109,20 @@ impl Features {
                 CrustShape::None => 0,
                 CrustShape::Cylinder => 1,
                 CrustShape::Box => 2,
+                CrustShape::Loaf => 3,
             },
             num_cuts: scene.cut.len() as u32,
             specular: scene.material.specular > 0.0 && light_kind != 0,
             skip_empty: scene.render.empty_space_skipping,
             backlight: scene.image.background.iter().any(|&c| c > 0.0),
             count_samples: false,
+            num_bites: scene.bite.len() as u32,
+            slices: scene.slices.active(),
         }
     }
 
-    /// The values of specialization constants 0..=7.
-    pub fn constants(&self) -> [u32; 8] {
+    /// The values of specialization constants 0..=9.
+    pub fn constants(&self) -> [u32; 10] {
         [
             self.shadow_mode,
             self.light_kind,
@@ -114,6 +132,8 @@ impl Features {
             self.skip_empty as u32,
             self.count_samples as u32,
             self.backlight as u32,
+            self.num_bites,
+            self.slices as u32,
         ]
     }
 
@@ -135,7 +155,12 @@ pub struct LightKey {
     center: [f32; 3],
     extent: [f32; 3],
     crust: (CrustShape, f32, f32),
+    /// Loaf dome height (0 for other shapes, which do not use it).
+    dome: f32,
     cuts: Vec<[f32; 4]>,
+    bites: Vec<[f32; 6]>,
+    /// Slice count (0 when inactive), normal and gap.
+    slices: (u32, [f32; 3], f32),
     shadow_steps: u32,
     light_res: u32,
     light_format: LightFormat,
@@ -167,6 +192,25 @@ impl LightKey {
                 .iter()
                 .map(|c| [c.normal[0], c.normal[1], c.normal[2], c.offset])
                 .collect(),
+            dome: if scene.crust.shape == CrustShape::Loaf {
+                scene.crust.dome
+            } else {
+                0.0
+            },
+            bites: scene
+                .bite
+                .iter()
+                .map(|b| {
+                    let (c, r) = (b.center, b.radii);
+                    [c[0], c[1], c[2], r[0], r[1], r[2]]
+                })
+                .collect(),
+            slices: if scene.slices.active() {
+                let s = &scene.slices;
+                (s.count, s.normal, s.gap)
+            } else {
+                (0, [0.0; 3], 0.0)
+            },
             shadow_steps: r.shadow_steps,
             light_res: r.light_res,
             light_format: r.light_format,
@@ -213,6 +257,13 @@ pub fn gpu_params(scene: &Scene) -> GpuParams {
     for (dst, cut) in cuts.iter_mut().zip(&scene.cut) {
         *dst = c3(cut.normal, cut.offset);
     }
+    let mut bites = [[0.0; 4]; 2 * MAX_BITES];
+    for (i, b) in scene.bite.iter().enumerate() {
+        bites[2 * i] = c3(b.center, 0.0);
+        bites[2 * i + 1] = c3(b.radii.map(|r| 1.0 / r), 0.0);
+    }
+    let (slice_n, slice_lo, slice_len) = scene.slices.frame();
+    let ramp = gradient(m.crumb_color, m.crust_color, m.gradient);
     let aspect = scene.image.width as f32 / scene.image.height as f32;
     GpuParams {
         cam_pos: c3(
@@ -238,6 +289,11 @@ pub fn gpu_params(scene: &Scene) -> GpuParams {
             crate::occupancy::BRICK as u32,
         ],
         cuts,
+        crust_extra: [scene.crust.browning, scene.crust.dome, 0.0, 0.0],
+        slice_plane: c3(slice_n, scene.slices.count as f32),
+        slice_range: [slice_lo, slice_len, scene.slices.gap, 0.0],
+        bites,
+        gradient: ramp.map(|c| c3(c, 0.0)),
     }
 }
 
@@ -247,12 +303,10 @@ mod tests {
 
     #[test]
     fn block_size_matches_std140() {
-        // 13 vec4 + 1 uvec4 + 8 vec4 cuts, 16 bytes each.
-        assert_eq!(
-            gpu_params(&Scene::default()).to_bytes().len(),
-            (13 + 1 + MAX_CUTS) * 16
-        );
-        assert_eq!(std::mem::size_of::<GpuParams>(), (13 + 1 + MAX_CUTS) * 16);
+        // 13 vec4 + 1 uvec4 + 8 vec4 cuts + 3 vec4 + 2 per bite + the gradient, 16 bytes each.
+        let vec4s = 13 + 1 + MAX_CUTS + 3 + 2 * MAX_BITES + GRADIENT_LEN;
+        assert_eq!(gpu_params(&Scene::default()).to_bytes().len(), vec4s * 16);
+        assert_eq!(std::mem::size_of::<GpuParams>(), vec4s * 16);
     }
 
     #[test]
@@ -282,6 +336,10 @@ mod tests {
             |s| s.light.direction = s.light.direction.map(|c| 2.0 * c), // same direction
             |s| s.render.steps = 7,
             |s| s.render.empty_space_skipping = false,
+            |s| s.crust.browning = 0.2,
+            |s| s.crust.dome = 0.2, // the cylinder does not use it
+            |s| s.material.gradient = crate::color::GradientSpace::Oklab,
+            |s| s.slices.gap = 0.1, // no slices: count 0
         ];
         for change in same {
             let mut s = base.clone();
@@ -302,6 +360,12 @@ mod tests {
             |s| s.render.shadow_steps = 10,
             |s| s.render.light_res = 64,
             |s| s.render.light_format = LightFormat::R32f,
+            |s| s.bite.push(crate::shape::Bite::default()),
+            |s| s.slices.count = 3,
+            |s| {
+                s.crust.shape = CrustShape::Loaf;
+                s.crust.dome = 0.2;
+            },
         ];
         for change in different {
             let mut s = base.clone();
@@ -318,10 +382,10 @@ mod tests {
         s.render.empty_space_skipping = false;
         s.image.background = [0.0; 3];
         let f = Features::of(&s);
-        assert_eq!(f.constants(), [0, 0, 0, 0, 0, 0, 0, 0]);
+        assert_eq!(f.constants(), [0; 10]);
         assert!(!f.needs_light_volume());
         let f = Features::of(&Scene::builtin_default());
-        assert_eq!(f.constants(), [1, 1, 1, 1, 1, 1, 0, 1]);
+        assert_eq!(f.constants(), [1, 1, 1, 1, 1, 1, 0, 1, 0, 0]);
         assert!(f.needs_light_volume());
     }
 }

@@ -1,0 +1,380 @@
+//! The paper's scenes as full [`Scene`]s: three breads (its Fig. 6), pound cake, cake and
+//! sponge (Fig. 7) and the backlit sponge (Fig. 8), with the primary steps and extinction of
+//! its Table 1 (140 steps and k = 15 for the breads and the cake, 256 steps for the pound
+//! cake and the sponge, k = 2.25 for the sponge). Colours, crumb parameters and the crust
+//! are the artistic parameters the paper leaves open; they are chosen here to resemble its
+//! figures. `Scene::builtin_default()` stays the scene it was (a cylinder loaf cut open);
+//! the presets are separate scenes. Plain Rust, no Vulkan.
+//!
+//! A scene file may start from a preset with a top-level `preset = "NAME"`: its keys then
+//! override the preset's (tables merge key by key; arrays such as `[[cut]]` replace).
+
+use crate::color::GradientSpace;
+use crate::crumb::CrumbParams;
+use crate::error::{Error, Result};
+use crate::noise::{NoiseKind, NoiseParams};
+use crate::scene::{CrustShape, Cut, LightKind, Scene, VolumeSource};
+use crate::shape::{Bite, Slices};
+use std::path::Path;
+
+/// A named scene and what it shows.
+pub struct Preset {
+    pub name: &'static str,
+    pub summary: &'static str,
+    build: fn() -> Scene,
+}
+
+impl Preset {
+    /// The preset's scene.
+    pub fn scene(&self) -> Scene {
+        (self.build)()
+    }
+}
+
+/// Every preset, in the order `miga presets` lists them.
+pub const PRESETS: [Preset; 7] = [
+    Preset {
+        name: "pan1",
+        summary: "white tin loaf cut open: domed crust browning into the crumb (Fig. 6 left)",
+        build: pan1,
+    },
+    Preset {
+        name: "pan2",
+        summary: "round country bread in slices, bubbles of very different sizes from particle lifetimes (Fig. 6 centre)",
+        build: pan2,
+    },
+    Preset {
+        name: "pan3",
+        summary: "a slice of crumb without crust, fine even bubbles (Fig. 6 right)",
+        build: pan3,
+    },
+    Preset {
+        name: "budin",
+        summary: "pound cake: dense yellow crumb, dark low-domed crust, 256 steps (Fig. 7 left)",
+        build: budin,
+    },
+    Preset {
+        name: "torta",
+        summary: "a piece of cake with a bite taken out of its corner (Fig. 7 centre)",
+        build: torta,
+    },
+    Preset {
+        name: "esponja",
+        summary: "kitchen sponge from seeded Worley noise, no yeast, extinction 2.25, 256 steps (Fig. 7 right)",
+        build: esponja,
+    },
+    Preset {
+        name: "esponja-backlit",
+        summary: "the sponge lit from behind: light through its thin parts onto a bright background (Fig. 8)",
+        build: esponja_backlit,
+    },
+];
+
+/// Names of every preset.
+pub fn names() -> Vec<&'static str> {
+    PRESETS.iter().map(|p| p.name).collect()
+}
+
+/// The preset called `name`, or an error listing the names.
+pub fn preset(name: &str) -> Result<Scene> {
+    PRESETS
+        .iter()
+        .find(|p| p.name == name)
+        .map(Preset::scene)
+        .ok_or_else(|| {
+            let list = names()
+                .iter()
+                .map(|n| format!("\"{n}\""))
+                .collect::<Vec<_>>()
+                .join(", ");
+            Error::invalid(
+                "preset",
+                format!("\"{name}\""),
+                &format!("one of {list} (see `miga presets`)"),
+            )
+        })
+}
+
+/// A scene whose file says `preset = "NAME"`: the file's keys over the preset. `None` when
+/// the text has no top-level `preset` key (or is not TOML: the caller reports that).
+pub(crate) fn scene_over_preset(text: &str, path: &Path) -> Result<Option<Scene>> {
+    let Ok(mut file) = text.parse::<toml::Table>() else {
+        return Ok(None);
+    };
+    let Some(value) = file.remove("preset") else {
+        return Ok(None);
+    };
+    let name = value
+        .as_str()
+        .ok_or_else(|| Error::invalid("preset", &value, "a preset name in quotes"))?;
+    let base = preset(name)?;
+    // Keys and types are checked on the text itself (with the preset line blanked) so that
+    // errors keep their line and column.
+    Scene::parse_unvalidated(&blank_preset_line(text), path)?;
+    let mut merged = toml::Table::try_from(&base).map_err(|e| internal(path, &e))?;
+    merge(&mut merged, file);
+    let scene: Scene = toml::Value::Table(merged)
+        .try_into()
+        .map_err(|e: toml::de::Error| internal(path, &e))?;
+    Ok(Some(scene))
+}
+
+fn internal(path: &Path, e: &dyn std::fmt::Display) -> Error {
+    Error::SceneParse {
+        path: path.to_path_buf(),
+        line: 1,
+        column: 1,
+        message: format!("could not apply the file over its preset: {e}"),
+    }
+}
+
+/// Tables merge key by key; any other value of `over` replaces the one in `base`.
+fn merge(base: &mut toml::Table, over: toml::Table) {
+    for (key, value) in over {
+        match (base.get_mut(&key), value) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
+            (_, value) => {
+                base.insert(key, value);
+            }
+        }
+    }
+}
+
+/// The text with top-level `preset = ...` lines (before the first table header) commented
+/// out, same length, so positions in errors stay right.
+fn blank_preset_line(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut top = true;
+    for line in text.split_inclusive('\n') {
+        let t = line.trim_start();
+        if t.starts_with('[') {
+            top = false;
+        }
+        let is_preset = top
+            && t.strip_prefix("preset")
+                .is_some_and(|r| r.trim_start().starts_with('='));
+        if is_preset {
+            let body = line.trim_end_matches(['\n', '\r']);
+            out.push('#');
+            out.extend(std::iter::repeat_n(' ', body.len().saturating_sub(1)));
+            out.push_str(&line[body.len()..]);
+        } else {
+            out.push_str(line);
+        }
+    }
+    out
+}
+
+/// What every preset shares: the paper's 140 steps and k = 15, a warm key light from the
+/// upper left front, Lab browning, a small image that the gallery uses.
+fn base() -> Scene {
+    let mut s = Scene::default();
+    s.image.width = 360;
+    s.image.height = 248;
+    s.render.steps = 140;
+    s.material.extinction = 15.0;
+    s.material.gradient = GradientSpace::Lab;
+    s.light.direction = [0.55, -0.6, -0.6];
+    s
+}
+
+fn crumb(particles: u32, lifetimes: &[u32], weights: &[f64], flow: &str) -> CrumbParams {
+    CrumbParams {
+        particles,
+        flow: flow.into(),
+        lifetimes: lifetimes.to_vec(),
+        lifetime_weights: weights.to_vec(),
+        ..CrumbParams::default()
+    }
+}
+
+fn cut(normal: [f32; 3], offset: f32) -> Cut {
+    Cut { normal, offset }
+}
+
+fn pan1() -> Scene {
+    let mut s = base();
+    s.volume.seed = 11;
+    s.crumb = crumb(1800, &[3000, 900, 300, 100], &[0.04, 0.16, 0.4, 0.4], "cycles");
+    s.crumb.randomness = 0.4;
+    s.material.crumb_color = [0.86, 0.72, 0.47];
+    s.material.crust_color = [0.2, 0.075, 0.018];
+    s.crust.shape = CrustShape::Loaf;
+    s.crust.thickness = 0.035;
+    s.crust.browning = 0.07;
+    s.crust.dome = 0.42;
+    s.cut = vec![cut([0.0, 0.0, 1.0], 0.5)];
+    s
+}
+
+fn pan2() -> Scene {
+    let mut s = base();
+    s.volume.seed = 5;
+    s.volume.extent = [1.1, 1.1, 1.0];
+    s.crumb = crumb(700, &[9000, 2500, 600, 120], &[0.05, 0.12, 0.33, 0.5], "paper");
+    s.crumb.randomness = 0.25;
+    s.crumb.separation = 2;
+    s.material.crumb_color = [0.8, 0.62, 0.36];
+    s.material.crust_color = [0.13, 0.045, 0.012];
+    s.crust.shape = CrustShape::Cylinder;
+    s.crust.thickness = 0.05;
+    s.crust.browning = 0.1;
+    s.cut = vec![cut([0.0, 0.0, 1.0], 0.72)];
+    s.slices = Slices {
+        count: 4,
+        normal: [0.0, 0.0, 1.0],
+        gap: 0.035,
+    };
+    s.camera.position = [1.05, 0.55, 1.3];
+    s.camera.target = [0.0, -0.03, -0.05];
+    s
+}
+
+fn pan3() -> Scene {
+    let mut s = base();
+    s.volume.seed = 3;
+    s.volume.extent = [1.0, 1.0, 1.0];
+    s.crumb = crumb(3500, &[600, 250, 90], &[0.15, 0.35, 0.5], "pendulum");
+    s.crumb.randomness = 0.5;
+    s.material.crumb_color = [0.93, 0.86, 0.68];
+    s.crust.shape = CrustShape::None;
+    s.cut = vec![cut([0.0, 0.0, 1.0], 0.6), cut([0.0, 0.0, -1.0], -0.32)];
+    s
+}
+
+fn budin() -> Scene {
+    let mut s = base();
+    s.volume.seed = 8;
+    s.volume.extent = [1.25, 0.75, 1.0];
+    s.render.steps = 256;
+    s.crumb = crumb(6000, &[160, 60, 20], &[0.2, 0.4, 0.4], "none");
+    s.crumb.randomness = 0.7;
+    s.material.crumb_color = [0.9, 0.62, 0.2];
+    s.material.crust_color = [0.16, 0.05, 0.01];
+    s.material.specular = 0.05;
+    s.crust.shape = CrustShape::Loaf;
+    s.crust.thickness = 0.045;
+    s.crust.browning = 0.06;
+    s.crust.dome = 0.22;
+    s.crust.density = 1.0;
+    s.cut = vec![cut([0.0, 0.0, 1.0], 0.5)];
+    s
+}
+
+fn torta() -> Scene {
+    let mut s = base();
+    s.volume.seed = 21;
+    s.volume.extent = [1.0, 0.6, 1.0];
+    s.crumb = crumb(4000, &[400, 150, 50], &[0.2, 0.35, 0.45], "none");
+    s.crumb.randomness = 0.8;
+    s.material.crumb_color = [0.95, 0.78, 0.42];
+    s.material.crust_color = [0.45, 0.2, 0.05];
+    s.crust.shape = CrustShape::Box;
+    s.crust.thickness = 0.03;
+    s.crust.browning = 0.05;
+    s.crust.density = 0.9;
+    s.cut = vec![cut([1.0, 0.0, 0.0], 0.7), cut([0.0, 0.0, 1.0], 0.7)];
+    s.bite = vec![Bite {
+        center: [0.7, 0.85, 0.7],
+        radii: [0.22, 0.3, 0.22],
+    }];
+    s.camera.position = [0.85, 0.75, 1.3];
+    s.camera.target = [0.0, -0.08, 0.0];
+    s
+}
+
+fn sponge_noise() -> NoiseParams {
+    NoiseParams {
+        kind: NoiseKind::Worley,
+        frequency: 6.0,
+        octaves: 3,
+        threshold: 0.16,
+        softness: 0.06,
+        warp: 0.15,
+        ..NoiseParams::default()
+    }
+}
+
+fn esponja() -> Scene {
+    let mut s = base();
+    s.volume.source = VolumeSource::Noise;
+    s.volume.seed = 4;
+    s.volume.extent = [1.2, 0.6, 0.9];
+    s.noise = sponge_noise();
+    s.render.steps = 256;
+    s.material.extinction = 2.25;
+    s.material.crumb_color = [0.92, 0.72, 0.08];
+    s.material.ambient = 0.35;
+    s.material.specular = 0.04;
+    s.crust.shape = CrustShape::None;
+    s.cut.clear();
+    s
+}
+
+fn esponja_backlit() -> Scene {
+    let mut s = esponja();
+    s.volume.extent = [1.2, 0.9, 0.5];
+    // A wedge: thin on the left, thick on the right, so the light through it varies.
+    s.cut = vec![cut([-0.8, 0.0, 1.0], 0.25)];
+    s.image.background = [0.95, 0.88, 0.7];
+    s.light.kind = LightKind::Directional;
+    // Travelling toward the camera from behind the sponge.
+    s.light.direction = [-0.25, -0.2, 1.0];
+    s.light.intensity = 1.6;
+    s.material.ambient = 0.08;
+    s.material.specular = 0.0;
+    s.camera.position = [0.0, 0.05, 1.6];
+    s.camera.target = [0.0, 0.0, 0.0];
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_preset_is_valid_and_follows_table_1() {
+        for p in &PRESETS {
+            let s = p.scene();
+            s.validate().unwrap_or_else(|e| panic!("{}: {e}", p.name));
+            let steps = if matches!(p.name, "budin" | "esponja" | "esponja-backlit") {
+                256
+            } else {
+                140
+            };
+            assert_eq!(s.render.steps, steps, "{}", p.name);
+            let k = if p.name.starts_with("esponja") { 2.25 } else { 15.0 };
+            assert_eq!(s.material.extinction, k, "{}", p.name);
+        }
+        assert_eq!(preset("pan3").unwrap().crust.shape, CrustShape::None);
+        assert_eq!(preset("esponja").unwrap().volume.source, VolumeSource::Noise);
+    }
+
+    #[test]
+    fn unknown_preset_lists_the_names() {
+        let err = preset("baguette").unwrap_err().to_string();
+        assert!(err.contains("baguette") && err.contains("\"pan2\""), "{err}");
+    }
+
+    #[test]
+    fn a_scene_file_can_start_from_a_preset() {
+        let text = "preset = \"pan2\"\n[image]\nwidth = 64\n[crust]\nthickness = 0.08\n";
+        let s = Scene::from_toml(text, Path::new("s.toml")).unwrap();
+        let mut expected = preset("pan2").unwrap();
+        expected.image.width = 64;
+        expected.crust.thickness = 0.08;
+        assert_eq!(s, expected);
+        let err = Scene::from_toml("preset = \"pan2\"\n[image]\nwdth = 3\n", Path::new("s.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(err.starts_with("s.toml:3:1") && err.contains("wdth"), "{err}");
+        let err = Scene::from_toml("preset = \"rye\"\n", Path::new("s.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("`preset`") && err.contains("rye"), "{err}");
+        let err = Scene::from_toml("preset = \"pan1\"\n[crust]\ndome = 0.0\n", Path::new("s.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("crust.dome"), "{err}");
+    }
+}

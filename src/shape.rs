@@ -1,0 +1,334 @@
+//! The geometry of a material in volume space (the unit cube), in plain Rust: the crust
+//! outline's depth function, bites, slices, and the density and browning the shader
+//! computes (shaders/common/model.glsl mirrors these functions). Used for occupancy, for
+//! tests that measure rendered images against the geometry, and for validation.
+
+use crate::error::{Error, Result};
+use crate::scene::{CrustShape, Scene};
+use crate::vol::Volume;
+use serde::{Deserialize, Serialize};
+
+/// Most `[[bite]]` tables a scene may have (a fixed-size array on the GPU).
+pub const MAX_BITES: usize = 4;
+
+/// `[[bite]]`: an ellipsoid (volume space) taken out of the material.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Bite {
+    pub center: [f32; 3],
+    /// Semi-axes along x, y, z (equal for a sphere).
+    pub radii: [f32; 3],
+}
+
+impl Default for Bite {
+    fn default() -> Self {
+        Bite {
+            center: [1.0, 1.0, 0.5],
+            radii: [0.25, 0.25, 0.25],
+        }
+    }
+}
+
+impl Bite {
+    /// Is `p` inside the bite (and so cut away)?
+    pub fn contains(&self, p: [f64; 3]) -> bool {
+        let s: f64 = (0..3)
+            .map(|a| ((p[a] - f64::from(self.center[a])) / f64::from(self.radii[a])).powi(2))
+            .sum();
+        s < 1.0
+    }
+}
+
+/// `[slices]`: the material cut into `count` slices across `normal`, `gap` apart.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Slices {
+    /// Number of slices; 0 or 1 leaves the material whole.
+    pub count: u32,
+    pub normal: [f32; 3],
+    /// Width of the empty gap between neighbouring slices (volume units).
+    pub gap: f32,
+}
+
+impl Default for Slices {
+    fn default() -> Self {
+        Slices {
+            count: 0,
+            normal: [0.0, 0.0, 1.0],
+            gap: 0.03,
+        }
+    }
+}
+
+impl Slices {
+    /// Are slices compiled in at all?
+    pub fn active(&self) -> bool {
+        self.count >= 2 && self.gap > 0.0
+    }
+
+    /// Unit normal and the range [lo, lo + len] of dot(normal, p) over the unit cube.
+    pub fn frame(&self) -> ([f32; 3], f32, f32) {
+        let l = self.normal.iter().map(|c| c * c).sum::<f32>().sqrt().max(1e-12);
+        let n = self.normal.map(|c| c / l);
+        let lo: f32 = n.iter().map(|c| c.min(0.0)).sum();
+        let hi: f32 = n.iter().map(|c| c.max(0.0)).sum();
+        (n, lo, hi - lo)
+    }
+
+    /// Is `p` in a gap between two slices?
+    pub fn in_gap(&self, p: [f64; 3]) -> bool {
+        if !self.active() {
+            return false;
+        }
+        let (n, lo, len) = self.frame();
+        let t: f64 = (0..3).map(|a| f64::from(n[a]) * p[a]).sum();
+        let count = f64::from(self.count);
+        let u = (t - f64::from(lo)) / f64::from(len) * count;
+        let k = u.round();
+        k >= 1.0 && k <= count - 1.0 && (u - k).abs() * f64::from(len) / count < 0.5 * f64::from(self.gap)
+    }
+}
+
+/// Depth of `p` inside the crust shape's outline: distance to its surface (exact for box and
+/// cylinder, approximate on the loaf's elliptic dome), negative outside, infinite without a
+/// crust. The loaf lies along z: flat bottom at y = 0, straight sides at x = 0 and x = 1, a
+/// half-ellipse dome of height `dome` on top, crust on its ends too.
+pub fn crust_depth(shape: CrustShape, dome: f64, p: [f64; 3]) -> f64 {
+    let [x, y, z] = p;
+    match shape {
+        CrustShape::None => f64::INFINITY,
+        CrustShape::Cylinder => 0.5 - (x - 0.5).hypot(y - 0.5),
+        CrustShape::Box => p.iter().map(|&c| c.min(1.0 - c)).fold(f64::INFINITY, f64::min),
+        CrustShape::Loaf => {
+            let base = y.min(0.5 - (x - 0.5).abs()).min(z.min(1.0 - z));
+            let yc = 1.0 - dome;
+            if y > yc {
+                let e = ((x - 0.5) / 0.5).hypot((y - yc) / dome);
+                base.min((1.0 - e) * dome.min(0.5))
+            } else {
+                base
+            }
+        }
+    }
+}
+
+/// Browning at depth `d` inside the outline: 1 in the crust (d < thickness), falling
+/// smoothly to 0 over `browning` further into the crumb.
+pub fn browning(d: f64, thickness: f64, browning: f64) -> f64 {
+    if d < thickness {
+        1.0
+    } else if browning <= 0.0 {
+        0.0
+    } else {
+        let t = ((d - thickness) / browning).clamp(0.0, 1.0);
+        1.0 - t * t * (3.0 - 2.0 * t)
+    }
+}
+
+/// Is `p` cut away by a cut, a bite or a slice gap?
+pub fn is_void(scene: &Scene, p: [f64; 3]) -> bool {
+    let cut = scene.cut.iter().any(|c| {
+        let d: f64 = (0..3).map(|a| f64::from(c.normal[a]) * p[a]).sum();
+        d > f64::from(c.offset)
+    });
+    cut || scene.bite.iter().any(|b| b.contains(p)) || scene.slices.in_gap(p)
+}
+
+/// Trilinear density of `volume` at `p` (voxel centres, clamped to the edge), as the GPU
+/// sampler reads it.
+pub fn trilinear(volume: &Volume, p: [f64; 3]) -> f64 {
+    let n = volume.dims;
+    let mut idx = [[0usize; 2]; 3];
+    let mut w = [0.0f64; 3];
+    for a in 0..3 {
+        let u = p[a] * n[a] as f64 - 0.5;
+        let f = u.floor();
+        w[a] = u - f;
+        let i = f as i64;
+        let clamp = |i: i64| i.clamp(0, n[a] as i64 - 1) as usize;
+        idx[a] = [clamp(i), clamp(i + 1)];
+    }
+    let mut s = 0.0;
+    for k in 0..8 {
+        let b = [k & 1, (k >> 1) & 1, (k >> 2) & 1];
+        let weight: f64 = (0..3)
+            .map(|a| if b[a] == 1 { w[a] } else { 1.0 - w[a] })
+            .product();
+        s += weight * f64::from(volume.at(idx[0][b[0]], idx[1][b[1]], idx[2][b[2]]));
+    }
+    s
+}
+
+/// Density at `p` with crust, cuts, bites and slices, and its browning; the CPU mirror of
+/// `material_density` in shaders/common/model.glsl.
+pub fn material_density(scene: &Scene, volume: &Volume, p: [f64; 3]) -> (f64, f64) {
+    if p.iter().any(|c| !(0.0..=1.0).contains(c)) || is_void(scene, p) {
+        return (0.0, 0.0);
+    }
+    let c = &scene.crust;
+    let d = crust_depth(c.shape, f64::from(c.dome), p);
+    if d < 0.0 {
+        return (0.0, 0.0);
+    }
+    let rho = trilinear(volume, p);
+    let thickness = f64::from(c.thickness);
+    let brown = browning(d, thickness, f64::from(c.browning));
+    let rho = if d < thickness {
+        rho.max(f64::from(c.density))
+    } else {
+        rho
+    };
+    (rho, brown)
+}
+
+/// Checks `[[bite]]` and `[slices]`; errors name the key.
+pub fn validate(bites: &[Bite], slices: &Slices) -> Result<()> {
+    if bites.len() > MAX_BITES {
+        return Err(Error::invalid(
+            "bite",
+            format!("{} bites", bites.len()),
+            &format!("at most {MAX_BITES} [[bite]] tables"),
+        ));
+    }
+    for (n, b) in bites.iter().enumerate() {
+        if !b.center.iter().all(|c| c.is_finite() && c.abs() <= 10.0) {
+            let v = format!("{:?}", b.center);
+            return Err(Error::invalid(
+                &format!("bite[{n}].center"),
+                v,
+                "three numbers in [-10, 10] (volume space)",
+            ));
+        }
+        if !b.radii.iter().all(|r| r.is_finite() && *r > 1e-4 && *r <= 10.0) {
+            let v = format!("{:?}", b.radii);
+            return Err(Error::invalid(
+                &format!("bite[{n}].radii"),
+                v,
+                "three numbers in (0.0001, 10] (volume space)",
+            ));
+        }
+    }
+    if slices.count > 64 {
+        return Err(Error::invalid(
+            "slices.count",
+            slices.count,
+            "an integer in [0, 64]",
+        ));
+    }
+    let l = slices.normal.iter().map(|c| c * c).sum::<f32>().sqrt();
+    if !(slices.normal.iter().all(|c| c.is_finite()) && l > 1e-6) {
+        let v = format!("{:?}", slices.normal);
+        return Err(Error::invalid("slices.normal", v, "a non-zero vector"));
+    }
+    if !(slices.gap.is_finite() && (0.0..=0.5).contains(&slices.gap)) {
+        return Err(Error::invalid("slices.gap", slices.gap, "a number in [0, 0.5]"));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn loaf_has_a_flat_bottom_straight_sides_and_a_domed_top() {
+        let d = |p| crust_depth(CrustShape::Loaf, 0.4, p);
+        // Bottom: depth is the height above y = 0 wherever the side is farther.
+        assert!((d([0.5, 0.1, 0.5]) - 0.1).abs() < 1e-12);
+        assert!((d([0.4, 0.2, 0.5]) - 0.2).abs() < 1e-12);
+        // Sides: distance to x = 0 below the dome.
+        assert!((d([0.05, 0.3, 0.5]) - 0.05).abs() < 1e-12);
+        // Dome: its apex is at y = 1 above the centre, its rim at y = 0.6 on the sides.
+        assert!(d([0.5, 0.999, 0.5]).abs() < 0.002);
+        assert!(d([0.5, 1.01, 0.5]) < 0.0);
+        assert!(d([0.02, 0.95, 0.5]) < 0.0, "the dome's shoulders are air");
+        assert!(d([0.5, 0.8, 0.5]) > 0.15);
+        // Ends along z carry crust as well.
+        assert!((d([0.5, 0.5, 0.02]) - 0.02).abs() < 1e-12);
+        // Outside the sides or under the bottom is air.
+        assert!(d([-0.01, 0.3, 0.5]) < 0.0 && d([0.5, -0.01, 0.5]) < 0.0);
+    }
+
+    #[test]
+    fn cylinder_and_box_depths_are_distances() {
+        let c = |p| crust_depth(CrustShape::Cylinder, 0.0, p);
+        assert!((c([0.5, 0.5, 0.3]) - 0.5).abs() < 1e-12);
+        assert!((c([0.9, 0.5, 0.3]) - 0.1).abs() < 1e-12);
+        assert!(c([0.95, 0.95, 0.5]) < 0.0);
+        let b = |p| crust_depth(CrustShape::Box, 0.0, p);
+        assert!((b([0.2, 0.5, 0.9]) - 0.1).abs() < 1e-12);
+        assert_eq!(crust_depth(CrustShape::None, 0.0, [0.0; 3]), f64::INFINITY);
+    }
+
+    #[test]
+    fn bites_are_ellipsoids() {
+        let b = Bite {
+            center: [0.5, 0.5, 0.5],
+            radii: [0.4, 0.1, 0.2],
+        };
+        assert!(b.contains([0.5, 0.5, 0.5]));
+        assert!(b.contains([0.89, 0.5, 0.5]) && !b.contains([0.91, 0.5, 0.5]));
+        assert!(b.contains([0.5, 0.59, 0.5]) && !b.contains([0.5, 0.61, 0.5]));
+        assert!(b.contains([0.5, 0.5, 0.69]) && !b.contains([0.5, 0.5, 0.71]));
+        assert!(!b.contains([0.8, 0.58, 0.5]), "outside the ellipsoid, inside its box");
+    }
+
+    #[test]
+    fn slices_leave_gaps_between_them_but_not_at_the_ends() {
+        let s = Slices {
+            count: 4,
+            normal: [0.0, 0.0, 2.0],
+            gap: 0.04,
+        };
+        let z = |z| s.in_gap([0.5, 0.5, z]);
+        for boundary in [0.25, 0.5, 0.75] {
+            assert!(z(boundary) && z(boundary + 0.019) && z(boundary - 0.019));
+            assert!(!z(boundary + 0.021) && !z(boundary - 0.021));
+        }
+        assert!(!z(0.005) && !z(0.995) && !z(0.125));
+        let diagonal = Slices {
+            count: 2,
+            normal: [1.0, 1.0, 0.0],
+            gap: 0.1,
+        };
+        assert!(diagonal.in_gap([0.5, 0.5, 0.1]) && !diagonal.in_gap([0.2, 0.2, 0.1]));
+        assert!(!Slices::default().in_gap([0.5, 0.5, 0.5]));
+    }
+
+    #[test]
+    fn browning_falls_from_crust_to_crumb() {
+        assert_eq!(browning(0.01, 0.05, 0.1), 1.0);
+        assert_eq!(browning(0.2, 0.05, 0.1), 0.0);
+        assert!((browning(0.1, 0.05, 0.1) - 0.5).abs() < 1e-12);
+        assert_eq!(browning(0.051, 0.05, 0.0), 0.0);
+    }
+
+    #[test]
+    fn trilinear_matches_voxel_centres_and_clamps() {
+        let mut v = Volume::filled([4, 4, 4], 0.0);
+        let i = v.index(1, 2, 3);
+        v.data[i] = 1.0;
+        assert!((trilinear(&v, [0.375, 0.625, 0.875]) - 1.0).abs() < 1e-12);
+        assert!((trilinear(&v, [0.375, 0.625, 1.0]) - 1.0).abs() < 1e-12);
+        assert!((trilinear(&v, [0.5, 0.625, 0.875]) - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bad_bites_and_slices_name_the_key() {
+        let bite = Bite {
+            radii: [0.1, 0.0, 0.1],
+            ..Bite::default()
+        };
+        let err = validate(&[bite], &Slices::default()).unwrap_err().to_string();
+        assert!(err.contains("bite[0].radii"), "{err}");
+        let err = validate(&vec![Bite::default(); 5], &Slices::default())
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("at most 4"), "{err}");
+        let s = Slices {
+            normal: [0.0; 3],
+            ..Slices::default()
+        };
+        assert!(validate(&[], &s).unwrap_err().to_string().contains("slices.normal"));
+    }
+}
