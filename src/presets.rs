@@ -217,16 +217,16 @@ fn pan2() -> Scene {
     s.material.crumb_color = [0.8, 0.62, 0.36];
     s.material.crust_color = [0.13, 0.045, 0.012];
     s.crust.shape = CrustShape::Cylinder;
-    s.crust.thickness = 0.05;
-    s.crust.browning = 0.1;
-    s.cut = vec![cut([0.0, 0.0, 1.0], 0.72)];
+    s.crust.thickness = 0.045;
+    s.crust.browning = 0.06;
+    s.cut = vec![cut([0.0, 0.0, 1.0], 0.6)];
     s.slices = Slices {
-        count: 4,
-        normal: [0.0, 0.0, 1.0],
-        gap: 0.035,
+        count: 3,
+        normal: [1.0, 0.0, 0.0],
+        gap: 0.07,
     };
-    s.camera.position = [1.05, 0.55, 1.3];
-    s.camera.target = [0.0, -0.03, -0.05];
+    s.camera.position = [0.75, 0.55, 1.5];
+    s.camera.target = [0.0, -0.05, -0.1];
     s
 }
 
@@ -273,13 +273,14 @@ fn torta() -> Scene {
     s.crust.thickness = 0.03;
     s.crust.browning = 0.05;
     s.crust.density = 0.9;
-    s.cut = vec![cut([1.0, 0.0, 0.0], 0.7), cut([0.0, 0.0, 1.0], 0.7)];
+    s.volume.extent = [1.2, 0.55, 1.0];
+    s.cut = vec![cut([1.0, 0.0, 0.0], 0.85), cut([0.0, 0.0, 1.0], 0.65)];
     s.bite = vec![Bite {
-        center: [0.7, 0.85, 0.7],
-        radii: [0.22, 0.3, 0.22],
+        center: [0.45, 0.95, 0.68],
+        radii: [0.2, 0.45, 0.2],
     }];
-    s.camera.position = [0.85, 0.75, 1.3];
-    s.camera.target = [0.0, -0.08, 0.0];
+    s.camera.position = [0.8, 0.8, 1.45];
+    s.camera.target = [0.0, -0.1, 0.0];
     s
 }
 
@@ -313,15 +314,16 @@ fn esponja() -> Scene {
 
 fn esponja_backlit() -> Scene {
     let mut s = esponja();
-    s.volume.extent = [1.2, 0.9, 0.5];
+    s.volume.extent = [1.2, 0.9, 1.2];
+    s.noise.threshold = 0.24;
     // A wedge: thin on the left, thick on the right, so the light through it varies.
-    s.cut = vec![cut([-0.8, 0.0, 1.0], 0.25)];
-    s.image.background = [0.95, 0.88, 0.7];
+    s.cut = vec![cut([-0.9, 0.0, 1.0], 0.1)];
+    s.image.background = [0.8, 0.72, 0.55];
     s.light.kind = LightKind::Directional;
     // Travelling toward the camera from behind the sponge.
     s.light.direction = [-0.25, -0.2, 1.0];
-    s.light.intensity = 1.6;
-    s.material.ambient = 0.08;
+    s.light.intensity = 2.0;
+    s.material.ambient = 0.03;
     s.material.specular = 0.0;
     s.camera.position = [0.0, 0.05, 1.6];
     s.camera.target = [0.0, 0.0, 0.0];
