@@ -241,7 +241,11 @@ mod tests {
     fn perlin_is_bounded_and_continuous() {
         let mut max: f64 = 0.0;
         for i in 0..4000 {
-            let p = [i as f64 * 0.0137, i as f64 * 0.0291 + 0.3, i as f64 * 0.0077];
+            let p = [
+                i as f64 * 0.0137,
+                i as f64 * 0.0291 + 0.3,
+                i as f64 * 0.0077,
+            ];
             let v = perlin(p, 3);
             max = max.max(v.abs());
             let w = perlin(p.map(|c| c + 1e-6), 3);
@@ -254,7 +258,11 @@ mod tests {
     fn worley_walls_are_zero_between_cells_and_positive_inside() {
         let mut near_zero = 0;
         for i in 0..2000 {
-            let p = [i as f64 * 0.031, (i * 7 % 13) as f64 * 0.21, (i % 17) as f64 * 0.19];
+            let p = [
+                i as f64 * 0.031,
+                (i * 7 % 13) as f64 * 0.21,
+                (i % 17) as f64 * 0.19,
+            ];
             let w = worley_f2_minus_f1(p, 11);
             assert!((0.0..=2.0).contains(&w), "{w}");
             near_zero += usize::from(w < 0.05);
@@ -283,7 +291,11 @@ mod tests {
             octaves: 0,
             ..NoiseParams::default()
         };
-        assert!(p.validate().unwrap_err().to_string().contains("noise.octaves"));
+        assert!(p
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("noise.octaves"));
         let p = NoiseParams {
             frequency: f64::NAN,
             ..NoiseParams::default()

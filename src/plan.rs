@@ -175,10 +175,7 @@ fn features(scene: &Scene, f: &Features, left_out: &mut Vec<String>) -> Vec<Plan
         feature(
             "slices",
             f.slices,
-            format!(
-                "{} slices, gap {}",
-                scene.slices.count, scene.slices.gap
-            ),
+            format!("{} slices, gap {}", scene.slices.count, scene.slices.gap),
         ),
         feature(
             "specular",
@@ -326,7 +323,10 @@ mod tests {
         assert_eq!(light.bytes, 2 * 128 * 128 * 128);
         // Only the carving the default slice has no use for is left out.
         assert_eq!(plan.left_out.len(), 2, "{:?}", plan.left_out);
-        assert!(plan.left_out.iter().all(|l| l.contains("bite") || l.contains("slice")));
+        assert!(plan
+            .left_out
+            .iter()
+            .all(|l| l.contains("bite") || l.contains("slice")));
     }
 
     #[test]
@@ -403,7 +403,14 @@ mod tests {
         let plan = Plan::of(&s, [64; 3]);
         assert!(compiled(&plan, "bites") && compiled(&plan, "slices"));
         let crust = plan.features.iter().find(|f| f.name == "crust").unwrap();
-        assert!(crust.value.contains("loaf") && crust.value.contains("lab"), "{}", crust.value);
-        assert!(!plan.left_out.iter().any(|l| l.contains("bite") || l.contains("slice")));
+        assert!(
+            crust.value.contains("loaf") && crust.value.contains("lab"),
+            "{}",
+            crust.value
+        );
+        assert!(!plan
+            .left_out
+            .iter()
+            .any(|l| l.contains("bite") || l.contains("slice")));
     }
 }

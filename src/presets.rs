@@ -15,6 +15,7 @@ use crate::error::{Error, Result};
 use crate::noise::{NoiseKind, NoiseParams};
 use crate::scene::{CrustShape, Cut, LightKind, Scene, VolumeSource};
 use crate::shape::{Bite, Slices};
+use crate::vol::Volume;
 use std::path::Path;
 
 /// A named scene and what it shows.
@@ -93,6 +94,22 @@ pub fn preset(name: &str) -> Result<Scene> {
                 &format!("one of {list} (see `miga presets`)"),
             )
         })
+}
+
+/// The density volume of `scene` at `size`³ voxels, grown (`[crumb]`) or computed
+/// (`[noise]`); a scene that reads a `.vol` file has no volume to make.
+pub fn make_volume(scene: &Scene, size: usize) -> Result<Volume> {
+    match scene.volume.source {
+        VolumeSource::Crumb => {
+            crate::crumb::generate(&scene.crumb, size, scene.volume.seed, &mut |_| {})
+        }
+        VolumeSource::Noise => crate::noise::generate(&scene.noise, size, scene.volume.seed),
+        VolumeSource::File => Err(Error::invalid(
+            "volume.source",
+            "\"file\"",
+            "\"crumb\" or \"noise\" to make a volume (a file is read, not made)",
+        )),
+    }
 }
 
 /// A scene whose file says `preset = "NAME"`: the file's keys over the preset. `None` when
@@ -195,7 +212,12 @@ fn cut(normal: [f32; 3], offset: f32) -> Cut {
 fn pan1() -> Scene {
     let mut s = base();
     s.volume.seed = 11;
-    s.crumb = crumb(1800, &[3000, 900, 300, 100], &[0.04, 0.16, 0.4, 0.4], "cycles");
+    s.crumb = crumb(
+        1800,
+        &[3000, 900, 300, 100],
+        &[0.04, 0.16, 0.4, 0.4],
+        "cycles",
+    );
     s.crumb.randomness = 0.4;
     s.material.crumb_color = [0.86, 0.72, 0.47];
     s.material.crust_color = [0.2, 0.075, 0.018];
@@ -211,7 +233,12 @@ fn pan2() -> Scene {
     let mut s = base();
     s.volume.seed = 5;
     s.volume.extent = [1.1, 1.1, 1.0];
-    s.crumb = crumb(700, &[9000, 2500, 600, 120], &[0.05, 0.12, 0.33, 0.5], "paper");
+    s.crumb = crumb(
+        700,
+        &[9000, 2500, 600, 120],
+        &[0.05, 0.12, 0.33, 0.5],
+        "paper",
+    );
     s.crumb.randomness = 0.25;
     s.crumb.separation = 2;
     s.material.crumb_color = [0.8, 0.62, 0.36];
@@ -314,15 +341,19 @@ fn esponja() -> Scene {
 
 fn esponja_backlit() -> Scene {
     let mut s = esponja();
-    s.volume.extent = [1.2, 0.9, 1.2];
-    s.noise.threshold = 0.24;
+    s.volume.extent = [1.2, 0.9, 1.0];
+    s.noise.threshold = 0.2;
+    // Table 1 gives no extinction for Fig. 8; a denser sponge than k = 2.25 blocks the light
+    // in its thick parts, so that the thin parts stand out.
+    s.material.extinction = 5.0;
     // A wedge: thin on the left, thick on the right, so the light through it varies.
     s.cut = vec![cut([-0.9, 0.0, 1.0], 0.1)];
-    s.image.background = [0.8, 0.72, 0.55];
+    // Brighter than the lit sponge, so that light through it only ever loses brightness.
+    s.image.background = [0.95, 0.88, 0.7];
     s.light.kind = LightKind::Directional;
     // Travelling toward the camera from behind the sponge.
     s.light.direction = [-0.25, -0.2, 1.0];
-    s.light.intensity = 2.0;
+    s.light.intensity = 1.0;
     s.material.ambient = 0.03;
     s.material.specular = 0.0;
     s.camera.position = [0.0, 0.05, 1.6];
@@ -345,17 +376,27 @@ mod tests {
                 140
             };
             assert_eq!(s.render.steps, steps, "{}", p.name);
-            let k = if p.name.starts_with("esponja") { 2.25 } else { 15.0 };
+            let k = match p.name {
+                "esponja" => 2.25,
+                "esponja-backlit" => 5.0,
+                _ => 15.0,
+            };
             assert_eq!(s.material.extinction, k, "{}", p.name);
         }
         assert_eq!(preset("pan3").unwrap().crust.shape, CrustShape::None);
-        assert_eq!(preset("esponja").unwrap().volume.source, VolumeSource::Noise);
+        assert_eq!(
+            preset("esponja").unwrap().volume.source,
+            VolumeSource::Noise
+        );
     }
 
     #[test]
     fn unknown_preset_lists_the_names() {
         let err = preset("baguette").unwrap_err().to_string();
-        assert!(err.contains("baguette") && err.contains("\"pan2\""), "{err}");
+        assert!(
+            err.contains("baguette") && err.contains("\"pan2\""),
+            "{err}"
+        );
     }
 
     #[test]
@@ -366,17 +407,26 @@ mod tests {
         expected.image.width = 64;
         expected.crust.thickness = 0.08;
         assert_eq!(s, expected);
-        let err = Scene::from_toml("preset = \"pan2\"\n[image]\nwdth = 3\n", Path::new("s.toml"))
-            .unwrap_err()
-            .to_string();
-        assert!(err.starts_with("s.toml:3:1") && err.contains("wdth"), "{err}");
+        let err = Scene::from_toml(
+            "preset = \"pan2\"\n[image]\nwdth = 3\n",
+            Path::new("s.toml"),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            err.starts_with("s.toml:3:1") && err.contains("wdth"),
+            "{err}"
+        );
         let err = Scene::from_toml("preset = \"rye\"\n", Path::new("s.toml"))
             .unwrap_err()
             .to_string();
         assert!(err.contains("`preset`") && err.contains("rye"), "{err}");
-        let err = Scene::from_toml("preset = \"pan1\"\n[crust]\ndome = 0.0\n", Path::new("s.toml"))
-            .unwrap_err()
-            .to_string();
+        let err = Scene::from_toml(
+            "preset = \"pan1\"\n[crust]\ndome = 0.0\n",
+            Path::new("s.toml"),
+        )
+        .unwrap_err()
+        .to_string();
         assert!(err.contains("crust.dome"), "{err}");
     }
 }

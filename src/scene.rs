@@ -3,9 +3,9 @@
 
 use crate::color::GradientSpace;
 use crate::crumb::CrumbParams;
+use crate::error::{Error, Result};
 use crate::noise::NoiseParams;
 use crate::shape::{Bite, Slices};
-use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 

@@ -68,7 +68,13 @@ impl Slices {
 
     /// Unit normal and the range [lo, lo + len] of dot(normal, p) over the unit cube.
     pub fn frame(&self) -> ([f32; 3], f32, f32) {
-        let l = self.normal.iter().map(|c| c * c).sum::<f32>().sqrt().max(1e-12);
+        let l = self
+            .normal
+            .iter()
+            .map(|c| c * c)
+            .sum::<f32>()
+            .sqrt()
+            .max(1e-12);
         let n = self.normal.map(|c| c / l);
         let lo: f32 = n.iter().map(|c| c.min(0.0)).sum();
         let hi: f32 = n.iter().map(|c| c.max(0.0)).sum();
@@ -85,7 +91,9 @@ impl Slices {
         let count = f64::from(self.count);
         let u = (t - f64::from(lo)) / f64::from(len) * count;
         let k = u.round();
-        k >= 1.0 && k <= count - 1.0 && (u - k).abs() * f64::from(len) / count < 0.5 * f64::from(self.gap)
+        k >= 1.0
+            && k <= count - 1.0
+            && (u - k).abs() * f64::from(len) / count < 0.5 * f64::from(self.gap)
     }
 }
 
@@ -98,7 +106,10 @@ pub fn crust_depth(shape: CrustShape, dome: f64, p: [f64; 3]) -> f64 {
     match shape {
         CrustShape::None => f64::INFINITY,
         CrustShape::Cylinder => 0.5 - (x - 0.5).hypot(y - 0.5),
-        CrustShape::Box => p.iter().map(|&c| c.min(1.0 - c)).fold(f64::INFINITY, f64::min),
+        CrustShape::Box => p
+            .iter()
+            .map(|&c| c.min(1.0 - c))
+            .fold(f64::INFINITY, f64::min),
         CrustShape::Loaf => {
             let base = y.min(0.5 - (x - 0.5).abs()).min(z.min(1.0 - z));
             let yc = 1.0 - dome;
@@ -199,7 +210,11 @@ pub fn validate(bites: &[Bite], slices: &Slices) -> Result<()> {
                 "three numbers in [-10, 10] (volume space)",
             ));
         }
-        if !b.radii.iter().all(|r| r.is_finite() && *r > 1e-4 && *r <= 10.0) {
+        if !b
+            .radii
+            .iter()
+            .all(|r| r.is_finite() && *r > 1e-4 && *r <= 10.0)
+        {
             let v = format!("{:?}", b.radii);
             return Err(Error::invalid(
                 &format!("bite[{n}].radii"),
@@ -221,7 +236,11 @@ pub fn validate(bites: &[Bite], slices: &Slices) -> Result<()> {
         return Err(Error::invalid("slices.normal", v, "a non-zero vector"));
     }
     if !(slices.gap.is_finite() && (0.0..=0.5).contains(&slices.gap)) {
-        return Err(Error::invalid("slices.gap", slices.gap, "a number in [0, 0.5]"));
+        return Err(Error::invalid(
+            "slices.gap",
+            slices.gap,
+            "a number in [0, 0.5]",
+        ));
     }
     Ok(())
 }
@@ -270,7 +289,10 @@ mod tests {
         assert!(b.contains([0.89, 0.5, 0.5]) && !b.contains([0.91, 0.5, 0.5]));
         assert!(b.contains([0.5, 0.59, 0.5]) && !b.contains([0.5, 0.61, 0.5]));
         assert!(b.contains([0.5, 0.5, 0.69]) && !b.contains([0.5, 0.5, 0.71]));
-        assert!(!b.contains([0.8, 0.58, 0.5]), "outside the ellipsoid, inside its box");
+        assert!(
+            !b.contains([0.8, 0.58, 0.5]),
+            "outside the ellipsoid, inside its box"
+        );
     }
 
     #[test]
@@ -319,7 +341,9 @@ mod tests {
             radii: [0.1, 0.0, 0.1],
             ..Bite::default()
         };
-        let err = validate(&[bite], &Slices::default()).unwrap_err().to_string();
+        let err = validate(&[bite], &Slices::default())
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("bite[0].radii"), "{err}");
         let err = validate(&vec![Bite::default(); 5], &Slices::default())
             .unwrap_err()
@@ -329,6 +353,9 @@ mod tests {
             normal: [0.0; 3],
             ..Slices::default()
         };
-        assert!(validate(&[], &s).unwrap_err().to_string().contains("slices.normal"));
+        assert!(validate(&[], &s)
+            .unwrap_err()
+            .to_string()
+            .contains("slices.normal"));
     }
 }

@@ -64,7 +64,13 @@ impl GpuParams {
             .iter()
             .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
         let tail = [self.crust_extra, self.slice_plane, self.slice_range];
-        for c in self.cuts.iter().chain(&tail).chain(&self.bites).chain(&self.gradient) {
+        for c in self
+            .cuts
+            .iter()
+            .chain(&tail)
+            .chain(&self.bites)
+            .chain(&self.gradient)
+        {
             c.iter()
                 .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
         }

@@ -1,0 +1,173 @@
+//! GPU tests of the preset scenes on the default device (lavapipe in CI), with validation on:
+//! every preset renders, the presets look different from one another, and the backlit
+//! sponge lets more light through where it is thinner.
+
+mod common;
+
+use common::{render_validated, rmse};
+use miga::presets::{make_volume, preset, PRESETS};
+use miga::renderer::Frame;
+use miga::scene::Scene;
+use miga::vol::Volume;
+
+/// A preset at a small size, with its volume at `size`³.
+fn small(name: &str, width: u32, height: u32, size: usize) -> (Scene, Volume) {
+    let mut s = preset(name).unwrap();
+    s.image.width = width;
+    s.image.height = height;
+    s.volume.size = size as u32;
+    s.render.light_res = 32;
+    let v = make_volume(&s, size).unwrap();
+    (s, v)
+}
+
+fn luminance(c: [f32; 3]) -> f64 {
+    0.2126 * f64::from(c[0]) + 0.7152 * f64::from(c[1]) + 0.0722 * f64::from(c[2])
+}
+
+#[test]
+fn every_preset_renders_without_validation_errors_and_they_all_differ() {
+    let frames: Vec<(&str, Frame)> = PRESETS
+        .iter()
+        .map(|p| {
+            let (s, v) = small(p.name, 72, 50, 32);
+            let frame = render_validated(&v, &[s]).remove(0);
+            (p.name, frame)
+        })
+        .collect();
+    for (name, f) in &frames {
+        assert!(
+            f.rgba.iter().all(|x| x.is_finite()),
+            "{name}: non-finite pixels"
+        );
+        let coverage = f.rgba.chunks_exact(4).map(|p| f64::from(p[3])).sum::<f64>() / (72.0 * 50.0);
+        assert!(
+            coverage > 0.15,
+            "{name}: the material covers only {coverage:.3}"
+        );
+        assert!(f.total_gpu_ms() > 0.0, "{name}: no GPU time");
+    }
+    for (i, (a, fa)) in frames.iter().enumerate() {
+        for (b, fb) in &frames[i + 1..] {
+            let e = rmse(fa, fb);
+            assert!(e > 0.03, "{a} and {b} look alike: RMSE {e:.4}");
+        }
+    }
+}
+
+/// World-space camera ray through pixel (x, y), independent of the shader's code.
+fn camera_ray(s: &Scene, x: u32, y: u32) -> ([f64; 3], [f64; 3]) {
+    let v = |a: [f32; 3]| a.map(f64::from);
+    let (pos, target, up) = (v(s.camera.position), v(s.camera.target), v(s.camera.up));
+    let norm = |a: [f64; 3]| {
+        let l = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+        a.map(|c| c / l)
+    };
+    let cross = |a: [f64; 3], b: [f64; 3]| {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    };
+    let f = norm(std::array::from_fn(|i| target[i] - pos[i]));
+    let r = norm(cross(f, up));
+    let u = cross(r, f);
+    let tan = (0.5 * f64::from(s.camera.fov_deg).to_radians()).tan();
+    let aspect = f64::from(s.image.width) / f64::from(s.image.height);
+    let nx = (f64::from(x) + 0.5) / f64::from(s.image.width) * 2.0 - 1.0;
+    let ny = (f64::from(y) + 0.5) / f64::from(s.image.height) * 2.0 - 1.0;
+    let d: [f64; 3] = std::array::from_fn(|i| f[i] + nx * tan * aspect * r[i] - ny * tan * u[i]);
+    (pos, norm(d))
+}
+
+/// Optical depth k ∫ρ along the pixel's ray through the material (CPU, fine midpoint rule).
+fn optical_depth(s: &Scene, v: &Volume, x: u32, y: u32) -> f64 {
+    let (o, d) = camera_ray(s, x, y);
+    let c = s.volume.center.map(f64::from);
+    let e = s.volume.extent.map(f64::from);
+    let lo: [f64; 3] = std::array::from_fn(|i| c[i] - 0.5 * e[i]);
+    let (mut t0, mut t1) = (0.0f64, f64::INFINITY);
+    for a in 0..3 {
+        let (ta, tb) = ((lo[a] - o[a]) / d[a], (lo[a] + e[a] - o[a]) / d[a]);
+        t0 = t0.max(ta.min(tb));
+        t1 = t1.min(ta.max(tb));
+    }
+    if t1 <= t0 {
+        return 0.0;
+    }
+    let n = 400;
+    let h = (t1 - t0) / f64::from(n);
+    let mut tau = 0.0;
+    for i in 0..n {
+        let t = t0 + (f64::from(i) + 0.5) * h;
+        let p: [f64; 3] = std::array::from_fn(|a| (o[a] + t * d[a] - lo[a]) / e[a]);
+        tau += miga::shape::material_density(s, v, p).0 * h;
+    }
+    f64::from(s.material.extinction) * tau
+}
+
+/// Spearman rank correlation.
+fn spearman(a: &[f64], b: &[f64]) -> f64 {
+    let rank = |v: &[f64]| {
+        let mut idx: Vec<usize> = (0..v.len()).collect();
+        idx.sort_by(|&i, &j| v[i].total_cmp(&v[j]));
+        let mut r = vec![0.0; v.len()];
+        for (k, &i) in idx.iter().enumerate() {
+            r[i] = k as f64;
+        }
+        r
+    };
+    let (ra, rb) = (rank(a), rank(b));
+    let m = (ra.len() as f64 - 1.0) / 2.0;
+    let cov: f64 = ra.iter().zip(&rb).map(|(x, y)| (x - m) * (y - m)).sum();
+    let var: f64 = ra.iter().map(|x| (x - m) * (x - m)).sum();
+    cov / var
+}
+
+#[test]
+fn the_backlit_sponge_is_brighter_where_it_is_thinner() {
+    let (s, v) = small("esponja-backlit", 96, 64, 40);
+    let frame = render_validated(&v, &[s.clone()]).remove(0);
+    let (mut tau, mut lum) = (Vec::new(), Vec::new());
+    for y in 0..frame.height {
+        for x in 0..frame.width {
+            let t = optical_depth(&s, &v, x, y);
+            if t > 0.02 {
+                tau.push(t);
+                lum.push(luminance(frame.rgb(x, y)));
+            }
+        }
+    }
+    assert!(
+        tau.len() > 1000,
+        "the sponge covers only {} pixels",
+        tau.len()
+    );
+    let rho = spearman(&tau, &lum);
+    // Lit walls glow in front of thin parts, so the relation is not one-to-one; its rank
+    // correlation is still clearly negative.
+    assert!(
+        rho < -0.5,
+        "brightness against thickness: Spearman {rho:.3}"
+    );
+    // Mean brightness falls from each quarter of the pixels (by thickness) to the next.
+    let mut pairs: Vec<(f64, f64)> = tau.into_iter().zip(lum).collect();
+    pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let q = pairs.len() / 4;
+    let quarters: Vec<f64> = pairs
+        .chunks(q)
+        .take(4)
+        .map(|p| p.iter().map(|x| x.1).sum::<f64>() / p.len() as f64)
+        .collect();
+    assert!(
+        quarters.windows(2).all(|w| w[1] < w[0]),
+        "mean brightness by thickness quarter: {quarters:?}"
+    );
+    assert!(
+        quarters[0] > 1.3 * quarters[3],
+        "thin {:.3} vs thick {:.3}",
+        quarters[0],
+        quarters[3]
+    );
+}
