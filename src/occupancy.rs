@@ -224,6 +224,6 @@ mod tests {
         }
         assert!(shell > 1000);
         // The loaf's core is skipped.
-        assert_eq!(o.flags[1 + 4 * (1 + 4 * 1)], 0);
+        assert_eq!(o.flags[1 + 4 + 16], 0, "brick (1, 1, 1)");
     }
 }

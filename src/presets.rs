@@ -391,6 +391,15 @@ mod tests {
     }
 
     #[test]
+    fn presets_round_trip_through_scene_files() {
+        for p in &PRESETS {
+            let text = toml::to_string(&p.scene()).unwrap();
+            let back = Scene::from_toml(&text, Path::new("p.toml")).unwrap();
+            assert_eq!(back, p.scene(), "{}", p.name);
+        }
+    }
+
+    #[test]
     fn unknown_preset_lists_the_names() {
         let err = preset("baguette").unwrap_err().to_string();
         assert!(

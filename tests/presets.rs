@@ -128,7 +128,7 @@ fn spearman(a: &[f64], b: &[f64]) -> f64 {
 #[test]
 fn the_backlit_sponge_is_brighter_where_it_is_thinner() {
     let (s, v) = small("esponja-backlit", 96, 64, 40);
-    let frame = render_validated(&v, &[s.clone()]).remove(0);
+    let frame = render_validated(&v, std::slice::from_ref(&s)).remove(0);
     let (mut tau, mut lum) = (Vec::new(), Vec::new());
     for y in 0..frame.height {
         for x in 0..frame.width {
