@@ -20,6 +20,9 @@ out = [
     "(360×248, 128³ volume). GPU times are from timestamp queries, the median of",
     f"{runs} renders per preset, on DEVICE. The paper's Table 1 (GTX 480, 1440×990) is the",
     "source of the steps and extinction k; colours, crumb and crust are artistic choices.",
+    "Each render is one frame in a fresh process, so the light pass (a 128³ light volume,",
+    "64 shadow steps per voxel) runs every time; a viewer that keeps the renderer reuses it",
+    "until the light or the material changes, and pays only for the march.",
     "",
 ]
 rows = []
@@ -86,4 +89,4 @@ for name, total, med in rows:
                  f"{med.get('march', 0):.1f} | {total:.1f} |")
 text = "\n".join(out).replace("DEVICE", device)
 head, body = text.split("\n## ", 1)
-print(head + "\n".join(table) + "\n\n## " + body, end="")
+print(head + "\n" + "\n".join(table) + "\n\n## " + body, end="")

@@ -4,7 +4,7 @@
 
 use crate::occupancy::BRICK;
 use crate::passes::params::Features;
-use crate::scene::{CrustShape, LightFormat, LightKind, Scene, ShadowMode, VolumeSource};
+use crate::scene::{CrustShape, LightFormat, LightKind, Scene, ShadowMode};
 use serde::Serialize;
 
 /// One pass and whether it runs.
@@ -218,14 +218,9 @@ fn resources(scene: &Scene, dims: [usize; 3], f: &Features) -> Vec<PlannedResour
     let voxels = (dims[0] * dims[1] * dims[2]) as u64;
     let bricks: u64 = dims.iter().map(|&d| d.div_ceil(BRICK) as u64).product();
     let (w, h) = (u64::from(scene.image.width), u64::from(scene.image.height));
-    let source = match scene.volume.source {
-        VolumeSource::Crumb => "crumb",
-        VolumeSource::File => "file",
-        VolumeSource::Noise => "noise",
-    };
     let mut out = vec![PlannedResource {
         name: "density",
-        size: format!("{}x{}x{} {source}", dims[0], dims[1], dims[2]),
+        size: format!("{}x{}x{}", dims[0], dims[1], dims[2]),
         format: "r32f",
         bytes: 4 * voxels,
     }];
