@@ -171,3 +171,26 @@ fn the_backlit_sponge_is_brighter_where_it_is_thinner() {
         quarters[3]
     );
 }
+
+#[test]
+fn miga_presets_lists_one_line_each_and_unknown_names_are_refused() {
+    let bin = env!("CARGO_BIN_EXE_miga");
+    let out = std::process::Command::new(bin)
+        .arg("presets")
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let names: Vec<&str> = text
+        .lines()
+        .filter_map(|l| l.split_whitespace().next())
+        .collect();
+    assert_eq!(names, miga::presets::names());
+    let out = std::process::Command::new(bin)
+        .args(["render", "--preset", "baguette", "-o", "/nonexistent/x.png"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.contains("baguette") && err.contains("pan1"), "{err}");
+}
