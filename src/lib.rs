@@ -2,16 +2,20 @@
 //! emission–absorption direct volume rendering in Vulkan compute shaders.
 
 pub mod check;
+pub mod color;
 pub mod crumb;
 pub mod error;
-pub mod vol;
-
-pub use error::{Error, Result};
+pub mod noise;
 pub mod occupancy;
 pub mod output;
 pub mod passes;
 pub mod plan;
+pub mod presets;
 pub mod reference;
 pub mod renderer;
 pub mod scene;
+pub mod shape;
 pub mod vk;
+pub mod vol;
+
+pub use error::{Error, Result};

@@ -31,6 +31,8 @@ enum Command {
     Sweep(cli::sweep::Args),
     /// Table 2 of the paper for miga and a fitted cost model (ns per sample kind).
     Profile(cli::profile::Args),
+    /// List the preset scenes (breads, pound cake, cake, sponge, backlit sponge).
+    Presets(cli::presets::Args),
 }
 
 fn main() -> ExitCode {
@@ -44,6 +46,7 @@ fn main() -> ExitCode {
         Command::Bench(args) => cli::bench::run(args),
         Command::Sweep(args) => cli::sweep::run(args),
         Command::Profile(args) => cli::profile::run(args),
+        Command::Presets(args) => cli::presets::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

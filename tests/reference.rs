@@ -291,3 +291,18 @@ fn light_method_key_parses_and_sweep_refuses_point_lights() {
         .to_string();
     assert!(err.contains("slices") && err.contains("sweep"), "{err}");
 }
+
+#[test]
+fn the_reference_refuses_materials_it_does_not_model() {
+    let mut s = miga::scene::Scene::builtin_default();
+    assert!(miga::reference::supports(&s).is_ok());
+    s.crust.shape = miga::scene::CrustShape::Loaf;
+    let err = miga::reference::supports(&s).unwrap_err().to_string();
+    assert!(err.contains("crust.shape") && err.contains("loaf"), "{err}");
+    let mut s = miga::scene::Scene::builtin_default();
+    s.crust.browning = 0.3;
+    assert!(miga::reference::supports(&s)
+        .unwrap_err()
+        .to_string()
+        .contains("crust.browning"));
+}

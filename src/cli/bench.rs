@@ -39,7 +39,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let volume = load_volume(&scene, &args.scene)?;
     let ctx = open_context(&args.scene)?;
     let debug = ctx.debug_state();
-    let reference = Reference::new(&scene, &volume, args.measure.pixels);
+    let reference = Reference::new(&scene, &volume, args.measure.pixels)?;
     let modes = if args.compare {
         vec![ShadowMode::Naive, ShadowMode::Precomputed]
     } else {

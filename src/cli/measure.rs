@@ -45,7 +45,8 @@ pub struct Reference {
 
 impl Reference {
     /// Evaluates the reference of `scene` on `count` stratified pixels, on all cores.
-    pub fn new(scene: &Scene, volume: &Volume, count: u32) -> Self {
+    pub fn new(scene: &Scene, volume: &Volume, count: u32) -> miga::Result<Self> {
+        miga::reference::supports(scene)?;
         let started = Instant::now();
         let pixels = stratified_pixels(scene.image.width, scene.image.height, count, 7);
         let values = Model::new(scene, volume).evaluate(&pixels);
@@ -54,11 +55,11 @@ impl Reference {
             "miga: reference on {} pixels in {seconds:.1} s",
             pixels.len()
         );
-        Reference {
+        Ok(Reference {
             pixels,
             values,
             seconds,
-        }
+        })
     }
 
     /// Error of `frame` against this reference.

@@ -7,6 +7,7 @@ pub mod generate;
 pub mod measure;
 pub mod ode_bench;
 pub mod plot;
+pub mod presets;
 pub mod profile;
 pub mod progress;
 pub mod render;

@@ -91,7 +91,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let volume = load_volume(&scene, &args.scene)?;
     let ctx = open_context(&args.scene)?;
     let debug = ctx.debug_state();
-    let reference = Reference::new(&scene, &volume, args.measure.pixels.min(256));
+    let reference = Reference::new(&scene, &volume, args.measure.pixels.min(256))?;
     let methods = [
         (ShadowMode::None, LightMethod::March),
         (ShadowMode::Naive, LightMethod::March),

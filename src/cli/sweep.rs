@@ -226,7 +226,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let configs = configurations(&scene, args.quick, n);
     let ctx = open_context(&args.scene)?;
     let debug = ctx.debug_state();
-    let reference = Reference::new(&scene, &volume, measure_args.pixels);
+    let reference = Reference::new(&scene, &volume, measure_args.pixels)?;
     let mut rows = Vec::new();
     {
         let mut renderer = Renderer::new(&ctx, &volume)?;

@@ -68,6 +68,32 @@ enum RefLight {
     Point(V3),
 }
 
+/// Checks that the reference models everything `scene` uses: cylinder and box crusts without
+/// browning, planar cuts. Loaf crusts, browning gradients, bites and slices are rendered by
+/// the GPU but have no exact CPU counterpart yet, so errors against them would be meaningless.
+pub fn supports(scene: &Scene) -> crate::Result<()> {
+    let unsupported = if scene.crust.shape == CrustShape::Loaf {
+        Some(("crust.shape", "\"loaf\"".to_string()))
+    } else if scene.crust.browning > 0.0 {
+        Some(("crust.browning", scene.crust.browning.to_string()))
+    } else if !scene.bite.is_empty() {
+        Some(("bite", format!("{} bites", scene.bite.len())))
+    } else if scene.slices.active() {
+        Some(("slices.count", scene.slices.count.to_string()))
+    } else {
+        None
+    };
+    match unsupported {
+        Some((key, value)) => Err(crate::Error::invalid(
+            key,
+            value,
+            "what the CPU reference models (cylinder, box or no crust, browning 0, no bites or \
+             slices); measure errors on a scene without it",
+        )),
+        None => Ok(()),
+    }
+}
+
 /// One scene and volume, ready to integrate in f64.
 pub struct Model<'a> {
     grid: Grid<'a>,
@@ -157,6 +183,7 @@ impl<'a> Model<'a> {
     }
 
     /// Density with crust and cuts at volume point p, and whether p is crust.
+    /// Scenes must pass [`supports`] first.
     pub fn material(&self, p: V3) -> (f64, bool) {
         if self.cuts.iter().any(|(n, w)| dot(*n, p) > *w) {
             return (0.0, false);
@@ -172,6 +199,8 @@ impl<'a> Model<'a> {
                 r > 0.5 - self.thickness
             }
             CrustShape::Box => p.iter().any(|&x| x.min(1.0 - x) < self.thickness),
+            // Refused by `supports`: its dome has no exact ray intersection here.
+            CrustShape::Loaf => return (0.0, false),
         };
         (
             if crust {
