@@ -76,6 +76,10 @@ pub enum Error {
     #[error("could not write image {}: {message}", path.display())]
     Image { path: PathBuf, message: String },
 
+    /// The window could not be opened or presented to (no display, event loop failure).
+    #[error("{0}")]
+    Window(String),
+
     /// An ODE integration that could not be completed honestly (instability, step underflow).
     #[error("{0}")]
     Ode(String),

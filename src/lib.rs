@@ -10,4 +10,5 @@ pub mod output;
 pub mod passes;
 pub mod renderer;
 pub mod scene;
+pub mod viewer;
 pub mod vk;

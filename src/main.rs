@@ -23,6 +23,8 @@ enum Command {
     Stats(cli::stats::Args),
     /// Work–precision table of the ODE solvers on stiff and classic test problems.
     OdeBench(cli::ode_bench::Args),
+    /// Open the scene in a window: orbit, zoom, move the light, change the settings.
+    View(cli::view::Args),
 }
 
 fn main() -> ExitCode {
@@ -32,6 +34,7 @@ fn main() -> ExitCode {
         Command::Generate(args) => cli::generate::run(args),
         Command::Stats(args) => cli::stats::run(args),
         Command::OdeBench(args) => cli::ode_bench::run(args),
+        Command::View(args) => cli::view::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

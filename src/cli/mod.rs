@@ -6,3 +6,4 @@ pub mod ode_bench;
 pub mod progress;
 pub mod render;
 pub mod stats;
+pub mod view;

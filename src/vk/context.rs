@@ -38,6 +38,16 @@ impl Default for ContextOptions {
     }
 }
 
+/// Extensions beyond miga's own, e.g. the surface and swapchain extensions a window needs.
+/// Empty by default, which is what [`Context::new`] uses.
+#[derive(Clone, Debug, Default)]
+pub struct Extensions {
+    /// Instance extensions (for a window: VK_KHR_surface and the platform's surface).
+    pub instance: Vec<&'static CStr>,
+    /// Device extensions (for presenting: VK_KHR_swapchain); devices lacking one are skipped.
+    pub device: Vec<&'static CStr>,
+}
+
 /// Everything the passes need from the device. Resources keep an `Arc` to it, so it is
 /// destroyed only after the last of them.
 pub struct Context {
@@ -61,12 +71,17 @@ pub struct Context {
 impl Context {
     /// Loads Vulkan, creates the instance and picks a device.
     pub fn new(options: &ContextOptions) -> Result<Arc<Self>> {
+        Self::with_extensions(options, &Extensions::default())
+    }
+
+    /// Like [`Context::new`], also enabling `extensions` (a device must support them all).
+    pub fn with_extensions(options: &ContextOptions, extensions: &Extensions) -> Result<Arc<Self>> {
         // SAFETY: loading the system's libvulkan; nothing else runs Vulkan code concurrently
         // during the load.
         let entry = unsafe { ash::Entry::load() }.map_err(|e| Error::NoLoader(e.to_string()))?;
         let validation = want_validation(&entry, options.validation)?;
         let debug_state = Arc::new(DebugState::default());
-        let instance = create_instance(&entry, validation, &debug_state)?;
+        let instance = create_instance(&entry, validation, &debug_state, &extensions.instance)?;
         let messenger = if validation {
             let loader = ash::ext::debug_utils::Instance::new(&entry, &instance);
             let info = messenger_info(&debug_state);
@@ -88,6 +103,7 @@ impl Context {
             debug_state,
             validation,
             options,
+            &extensions.device,
         ) {
             Ok(ctx) => Ok(Arc::new(ctx)),
             Err(failed) => {
@@ -114,6 +130,7 @@ impl Context {
         debug_state: Arc<DebugState>,
         validation: bool,
         options: &ContextOptions,
+        device_extensions: &[&'static CStr],
     ) -> std::result::Result<
         Self,
         Box<(
@@ -122,12 +139,12 @@ impl Context {
             Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>,
         )>,
     > {
-        let picked = match pick_device(&instance, options.device.as_deref()) {
+        let picked = match pick_device(&instance, options.device.as_deref(), device_extensions) {
             Ok(p) => p,
             Err(e) => return Err(Box::new((e, instance, messenger))),
         };
         let (physical, queue_family, device_name) = picked;
-        let device = match create_device(&instance, physical, queue_family) {
+        let device = match create_device(&instance, physical, queue_family, device_extensions) {
             Ok(d) => d,
             Err(e) => return Err(Box::new((e, instance, messenger))),
         };
@@ -203,6 +220,11 @@ impl Context {
     /// True when the validation layers are loaded and counting.
     pub fn validation_enabled(&self) -> bool {
         self.validation
+    }
+
+    /// The loaded Vulkan entry points (for extension loaders such as the surface's).
+    pub fn entry(&self) -> &ash::Entry {
+        &self._entry
     }
 
     /// What validation reported; keeps counting until the context is gone, leaks included.
@@ -295,21 +317,26 @@ fn create_instance(
     entry: &ash::Entry,
     validation: bool,
     state: &Arc<DebugState>,
+    extra: &[&'static CStr],
 ) -> Result<ash::Instance> {
     let app = vk::ApplicationInfo::default()
         .application_name(c"miga")
         .engine_name(c"miga")
         .api_version(vk::API_VERSION_1_2);
     let layers = [VALIDATION_LAYER.as_ptr()];
-    let extensions = [ash::ext::debug_utils::NAME.as_ptr()];
+    let mut extensions: Vec<_> = extra.iter().map(|e| e.as_ptr()).collect();
     let enabled = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
     let mut features = vk::ValidationFeaturesEXT::default().enabled_validation_features(&enabled);
     let mut messenger = messenger_info(state);
-    let mut info = vk::InstanceCreateInfo::default().application_info(&app);
+    if validation {
+        extensions.push(ash::ext::debug_utils::NAME.as_ptr());
+    }
+    let mut info = vk::InstanceCreateInfo::default()
+        .application_info(&app)
+        .enabled_extension_names(&extensions);
     if validation {
         info = info
             .enabled_layer_names(&layers)
-            .enabled_extension_names(&extensions)
             .push_next(&mut features)
             .push_next(&mut messenger);
     }
@@ -319,6 +346,10 @@ fn create_instance(
         Err(vk::Result::ERROR_INCOMPATIBLE_DRIVER) => Err(no_device(
             "no Vulkan driver is installed (vkCreateInstance: ERROR_INCOMPATIBLE_DRIVER)",
         )),
+        Err(vk::Result::ERROR_EXTENSION_NOT_PRESENT) => Err(Error::NoDevice(format!(
+            "the Vulkan loader lacks instance extension(s) {extra:?} (needed to open a window); \
+             run under an X11 display (e.g. `xvfb-run -a`) with a driver that can present"
+        ))),
         Err(result) => Err(Error::Vulkan {
             call: "vkCreateInstance",
             result,
@@ -348,6 +379,7 @@ fn device_rank(kind: vk::PhysicalDeviceType) -> u32 {
 fn pick_device(
     instance: &ash::Instance,
     filter: Option<&str>,
+    extensions: &[&'static CStr],
 ) -> Result<(vk::PhysicalDevice, u32, String)> {
     // SAFETY: enumeration on a valid instance.
     let devices =
@@ -373,12 +405,18 @@ fn pick_device(
                     .position(|f| f.queue_flags.contains(vk::QueueFlags::COMPUTE))
             });
         if let Some(family) = family {
-            if props.api_version >= vk::API_VERSION_1_2 {
+            if props.api_version >= vk::API_VERSION_1_2 && has_extensions(instance, pd, extensions)
+            {
                 candidates.push((device_rank(props.device_type), pd, family as u32, name));
             }
         }
     }
     if candidates.is_empty() {
+        if !extensions.is_empty() {
+            return Err(no_device(&format!(
+                "no Vulkan 1.2 device with a compute queue and {extensions:?} was found"
+            )));
+        }
         return Err(no_device(
             "no Vulkan 1.2 device with a compute queue was found",
         ));
@@ -402,11 +440,29 @@ fn pick_device(
     Ok((c.1, c.2, c.3))
 }
 
+/// True when `pd` supports every device extension in `wanted`.
+fn has_extensions(instance: &ash::Instance, pd: vk::PhysicalDevice, wanted: &[&CStr]) -> bool {
+    if wanted.is_empty() {
+        return true;
+    }
+    // SAFETY: `pd` comes from this instance.
+    let Ok(available) = (unsafe { instance.enumerate_device_extension_properties(pd) }) else {
+        return false;
+    };
+    wanted.iter().all(|w| {
+        available
+            .iter()
+            .any(|a| a.extension_name_as_c_str().is_ok_and(|n| n == *w))
+    })
+}
+
 fn create_device(
     instance: &ash::Instance,
     physical: vk::PhysicalDevice,
     family: u32,
+    extensions: &[&'static CStr],
 ) -> Result<ash::Device> {
+    let extensions: Vec<_> = extensions.iter().map(|e| e.as_ptr()).collect();
     let priorities = [1.0f32];
     let queues = [vk::DeviceQueueCreateInfo::default()
         .queue_family_index(family)
@@ -424,6 +480,7 @@ fn create_device(
         vk::PhysicalDeviceFeatures::default().shader_storage_image_write_without_format(true);
     let info = vk::DeviceCreateInfo::default()
         .queue_create_infos(&queues)
+        .enabled_extension_names(&extensions)
         .enabled_features(&features);
     // SAFETY: `physical` belongs to `instance`; `info` outlives the call.
     unsafe { instance.create_device(physical, &info, None) }.vk("vkCreateDevice")

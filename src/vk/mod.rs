@@ -6,5 +6,6 @@ pub mod debug;
 pub mod memory;
 pub mod pipeline;
 pub mod profiler;
+pub mod swapchain;
 
-pub use context::{Context, ContextOptions, Validation};
+pub use context::{Context, ContextOptions, Extensions, Validation};

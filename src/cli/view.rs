@@ -1,0 +1,114 @@
+//! `miga view`: the scene in a window, re-rendered as the camera, light and settings change.
+
+use super::common::{load_volume, SceneArgs};
+use anyhow::Context as _;
+use miga::scene::ShadowMode;
+use miga::viewer::{self, ViewOptions, ViewReport};
+use miga::vk::ContextOptions;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `miga view`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// A named scene preset (none exist yet: pass a scene file instead).
+    #[arg(long)]
+    pub preset: Option<String>,
+    /// Window width in pixels (the scene's image width by default).
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// Window height in pixels.
+    #[arg(long)]
+    pub height: Option<u32>,
+    /// Primary steps across the volume box's diagonal.
+    #[arg(long)]
+    pub steps: Option<u32>,
+    #[arg(long, value_enum)]
+    pub shadows: Option<ShadowMode>,
+    /// Shadow steps across the box's diagonal.
+    #[arg(long)]
+    pub shadow_steps: Option<u32>,
+    /// Light-volume resolution per axis.
+    #[arg(long)]
+    pub light_res: Option<u32>,
+    /// Present this many frames (rendering each one), print their timings and exit.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    pub frames: Option<u32>,
+    /// With --frames: save the last presented image as an 8-bit sRGB PNG.
+    #[arg(long, requires = "frames")]
+    pub screenshot: Option<PathBuf>,
+    /// Present at once (MAILBOX) instead of waiting for the display's refresh (FIFO).
+    #[arg(long)]
+    pub no_vsync: bool,
+}
+
+/// Runs `miga view`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    if let Some(name) = &args.preset {
+        return Err(miga::Error::invalid(
+            "--preset",
+            name,
+            "no preset: miga has no named presets yet; pass a scene file (miga view SCENE.toml)",
+        )
+        .into());
+    }
+    let mut scene = args.scene.load()?;
+    let r = &mut scene.render;
+    r.steps = args.steps.unwrap_or(r.steps);
+    r.shadows = args.shadows.unwrap_or(r.shadows);
+    r.shadow_steps = args.shadow_steps.unwrap_or(r.shadow_steps);
+    r.light_res = args.light_res.unwrap_or(r.light_res);
+    scene.image.width = args.width.unwrap_or(scene.image.width);
+    scene.image.height = args.height.unwrap_or(scene.image.height);
+    scene.validate()?;
+    let volume = load_volume(&scene, &args.scene)?;
+    let options = ViewOptions {
+        context: ContextOptions {
+            device: args.scene.device.clone(),
+            ..Default::default()
+        },
+        frames: args.frames,
+        vsync: !args.no_vsync,
+    };
+    let report = viewer::run(scene, volume, options)?;
+    if report.validation_errors > 0 {
+        return Err(miga::Error::Validation(report.validation_errors).into());
+    }
+    print_report(&report);
+    if let Some(path) = &args.screenshot {
+        save_screenshot(&report, path)?;
+        eprintln!("miga: wrote {}", path.display());
+    }
+    Ok(())
+}
+
+fn print_report(report: &ViewReport) {
+    let Some(frame) = &report.last else { return };
+    eprintln!(
+        "miga: presented {} frame(s) of {}x{} on {}; light passes run: {}",
+        report.frames, frame.width, frame.height, report.device_name, report.light_passes
+    );
+    let mut later: Vec<f64> = report.frame_ms.iter().skip(1).copied().collect();
+    later.sort_by(f64::total_cmp);
+    if let (Some(first), Some(median)) = (report.frame_ms.first(), later.get(later.len() / 2)) {
+        eprintln!("  frame time: first {first:.1} ms, median of the rest {median:.1} ms");
+    }
+    for t in &frame.timings {
+        eprintln!("  {:<14} {:>10.3} ms (last frame)", t.name, t.gpu_ms);
+    }
+}
+
+fn save_screenshot(report: &ViewReport, path: &Path) -> anyhow::Result<()> {
+    let (Some(frame), Some(rgb)) = (&report.last, &report.screenshot) else {
+        anyhow::bail!("no frame was presented, so there is no screenshot to save");
+    };
+    let image = image::RgbImage::from_raw(frame.width, frame.height, rgb.clone())
+        .context("the presented image does not match the frame's size")?;
+    let mut png = std::io::Cursor::new(Vec::new());
+    image
+        .write_to(&mut png, image::ImageFormat::Png)
+        .with_context(|| format!("encoding {}", path.display()))?;
+    miga::vol::write_atomic(path, &png.into_inner())?;
+    Ok(())
+}

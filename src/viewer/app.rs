@@ -1,0 +1,292 @@
+//! The viewer's event loop: a winit window, the device opened for it, and a frame rendered
+//! whenever the scene or the window changed (the renderer reuses its light volume when only
+//! the camera or colours changed).
+
+use super::controls::{self, Action};
+use super::pixels;
+use super::present::{Presented, Presenter};
+use crate::error::{Error, Result};
+use crate::renderer::{Frame, Renderer};
+use crate::scene::Scene;
+use crate::vk::debug::DebugState;
+use crate::vk::{swapchain, Context, ContextOptions, Extensions};
+use crate::vol::Volume;
+use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
+use std::sync::Arc;
+use std::time::Instant;
+use winit::application::ApplicationHandler;
+use winit::dpi::PhysicalSize;
+use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::keyboard::PhysicalKey;
+use winit::window::{Window, WindowId};
+
+/// How to run the viewer.
+#[derive(Clone, Debug, Default)]
+pub struct ViewOptions {
+    pub context: ContextOptions,
+    /// Present this many frames (rendering each), then exit.
+    pub frames: Option<u32>,
+    /// Wait for the display's refresh (FIFO) rather than presenting at once (MAILBOX).
+    pub vsync: bool,
+}
+
+/// What a viewer session did.
+#[derive(Clone, Debug, Default)]
+pub struct ViewReport {
+    pub device_name: String,
+    pub frames: u32,
+    /// Wall time of each presented frame: render, conversion, copy and present.
+    pub frame_ms: Vec<f64>,
+    /// The last frame rendered (size and GPU time per pass).
+    pub last: Option<Frame>,
+    pub light_passes: u32,
+    /// The last presented image's bytes, RGB, row 0 at the top (with `--frames`).
+    pub screenshot: Option<Vec<u8>>,
+    pub validation_errors: u32,
+}
+
+/// Opens a window on `scene` and runs until it is closed or `options.frames` were presented.
+pub fn run(scene: Scene, volume: Volume, options: ViewOptions) -> Result<ViewReport> {
+    let event_loop = EventLoop::new().map_err(|e| {
+        Error::Window(format!(
+            "cannot open a window ({e}); is an X11 display set (DISPLAY)? Without one, run \
+             under a virtual display: `xvfb-run -a miga view ...` (apt-get install xvfb xauth)"
+        ))
+    })?;
+    event_loop.set_control_flow(ControlFlow::Wait);
+    let mut app = App {
+        initial: scene.clone(),
+        scene,
+        volume: Some(volume),
+        options,
+        window: None,
+        gpu: None,
+        debug: None,
+        error: None,
+        drag: None,
+        dragging: false,
+        dirty: true,
+        shown: None,
+        report: ViewReport::default(),
+    };
+    event_loop
+        .run_app(&mut app)
+        .map_err(|e| Error::Window(format!("window event loop failed: {e}")))?;
+    app.gpu = None;
+    app.window = None;
+    if let Some(debug) = &app.debug {
+        app.report.validation_errors = debug.errors();
+    }
+    match app.error.take() {
+        Some(e) => Err(e),
+        None => Ok(app.report),
+    }
+}
+
+/// The device objects, declared in the order they must be destroyed; both hold the context,
+/// which goes with the last of them.
+struct Gpu {
+    presenter: Presenter,
+    renderer: Renderer,
+}
+
+struct App {
+    scene: Scene,
+    initial: Scene,
+    volume: Option<Volume>,
+    options: ViewOptions,
+    // Declared after `gpu` is dropped by hand in `exiting`: the surface goes before the window.
+    window: Option<Window>,
+    gpu: Option<Gpu>,
+    debug: Option<Arc<DebugState>>,
+    error: Option<Error>,
+    /// Last cursor position while the left button is held.
+    drag: Option<(f64, f64)>,
+    dragging: bool,
+    /// The scene changed since the last render.
+    dirty: bool,
+    /// The last rendered frame's swapchain bytes and size.
+    shown: Option<(u32, u32, Vec<u8>)>,
+    report: ViewReport,
+}
+
+impl App {
+    fn open(&mut self, event_loop: &ActiveEventLoop) -> Result<()> {
+        let (w, h) = (self.scene.image.width, self.scene.image.height);
+        let attributes = Window::default_attributes()
+            .with_title("miga")
+            .with_inner_size(PhysicalSize::new(w, h));
+        let window = event_loop
+            .create_window(attributes)
+            .map_err(|e| Error::Window(format!("cannot create a window: {e}")))?;
+        let handle_error = |e| Error::Window(format!("the window has no usable handle: {e}"));
+        let display = window.display_handle().map_err(handle_error)?.as_raw();
+        let raw_window = window.window_handle().map_err(handle_error)?.as_raw();
+        let extensions = Extensions {
+            instance: swapchain::instance_extensions(display)?,
+            device: swapchain::device_extensions(),
+        };
+        let ctx = Context::with_extensions(&self.options.context, &extensions)?;
+        self.debug = Some(ctx.debug_state());
+        let volume = self
+            .volume
+            .take()
+            .ok_or_else(|| Error::Window("the window was opened twice".into()))?;
+        let renderer = Renderer::new(&ctx, &volume)?;
+        // SAFETY: the window lives in `self.window`, which is dropped after `self.gpu`.
+        let presenter = unsafe { Presenter::new(&ctx, display, raw_window, self.options.vsync) }?;
+        self.report.device_name = ctx.device_name.clone();
+        self.gpu = Some(Gpu {
+            presenter,
+            renderer,
+        });
+        window.request_redraw();
+        self.window = Some(window);
+        Ok(())
+    }
+
+    /// Renders (if anything changed) and presents one frame.
+    fn draw(&mut self, event_loop: &ActiveEventLoop) -> Result<()> {
+        let (Some(window), Some(gpu)) = (&self.window, &mut self.gpu) else {
+            return Ok(());
+        };
+        let started = Instant::now();
+        let size = window.inner_size();
+        let Some(extent) = gpu.presenter.prepare(size.width, size.height)? else {
+            return Ok(()); // minimised: nothing to draw into
+        };
+        let same_size = self
+            .shown
+            .as_ref()
+            .is_some_and(|(w, h, _)| (*w, *h) == (extent.width, extent.height));
+        if self.dirty || !same_size || self.options.frames.is_some() {
+            self.scene.image.width = extent.width;
+            self.scene.image.height = extent.height;
+            let frame = gpu.renderer.render(&self.scene)?;
+            let bytes = pixels::swapchain_bytes(&frame, gpu.presenter.order());
+            self.shown = Some((extent.width, extent.height, bytes));
+            self.report.last = Some(frame);
+            self.dirty = false;
+        }
+        let Some((_, _, bytes)) = &self.shown else {
+            return Ok(());
+        };
+        let last = self.options.frames == Some(self.report.frames + 1);
+        match gpu.presenter.present(bytes, last)? {
+            Presented::Stale => {
+                window.request_redraw();
+                return Ok(());
+            }
+            Presented::Shown { captured } => {
+                if let Some(c) = captured {
+                    self.report.screenshot = Some(pixels::rgb_bytes(&c, gpu.presenter.order()));
+                }
+            }
+        }
+        let ms = started.elapsed().as_secs_f64() * 1e3;
+        self.report.frames += 1;
+        self.report.frame_ms.push(ms);
+        self.report.light_passes = gpu.renderer.light_passes_run();
+        if let Some(frame) = &self.report.last {
+            window.set_title(&controls::title(&self.scene, frame, ms));
+        }
+        if last {
+            event_loop.exit();
+        } else if self.options.frames.is_some() {
+            window.request_redraw();
+        }
+        Ok(())
+    }
+
+    fn act(&mut self, action: Action, event_loop: &ActiveEventLoop) {
+        if action == Action::Quit {
+            event_loop.exit();
+        } else if controls::apply(&mut self.scene, &self.initial, action) {
+            self.changed();
+        }
+    }
+
+    fn changed(&mut self) {
+        self.dirty = true;
+        if let Some(w) = &self.window {
+            w.request_redraw();
+        }
+    }
+
+    fn handle(&mut self, event_loop: &ActiveEventLoop, event: WindowEvent) -> Result<()> {
+        match event {
+            WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::Resized(_) => {
+                if let Some(gpu) = &mut self.gpu {
+                    gpu.presenter.invalidate();
+                }
+                self.changed();
+            }
+            WindowEvent::RedrawRequested => self.draw(event_loop)?,
+            WindowEvent::KeyboardInput { event, .. } if event.state == ElementState::Pressed => {
+                if let PhysicalKey::Code(code) = event.physical_key {
+                    if let Some(action) = controls::key_action(code) {
+                        self.act(action, event_loop);
+                    }
+                }
+            }
+            WindowEvent::MouseInput {
+                state,
+                button: MouseButton::Left,
+                ..
+            } => {
+                self.dragging = state == ElementState::Pressed;
+                self.drag = None;
+            }
+            WindowEvent::CursorMoved { position, .. } if self.dragging => {
+                if let Some((x, y)) = self.drag {
+                    let (dx, dy) = ((position.x - x) as f32, (position.y - y) as f32);
+                    controls::orbit(&mut self.scene, dx, dy, 0.0);
+                    self.changed();
+                }
+                self.drag = Some((position.x, position.y));
+            }
+            WindowEvent::MouseWheel { delta, .. } => {
+                let steps = match delta {
+                    MouseScrollDelta::LineDelta(_, y) => y,
+                    MouseScrollDelta::PixelDelta(p) => (p.y / 40.0) as f32,
+                };
+                controls::orbit(&mut self.scene, 0.0, 0.0, steps);
+                self.changed();
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+
+    fn fail(&mut self, event_loop: &ActiveEventLoop, error: Error) {
+        self.error.get_or_insert(error);
+        event_loop.exit();
+    }
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.window.is_none() && self.error.is_none() {
+            if let Err(e) = self.open(event_loop) {
+                self.fail(event_loop, e);
+            }
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        if self.error.is_some() {
+            return;
+        }
+        if let Err(e) = self.handle(event_loop, event) {
+            self.fail(event_loop, e);
+        }
+    }
+
+    fn exiting(&mut self, _event_loop: &ActiveEventLoop) {
+        // The swapchain and surface go before the window they present to.
+        self.gpu = None;
+        self.window = None;
+    }
+}

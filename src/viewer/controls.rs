@@ -1,0 +1,287 @@
+//! What the viewer's keys and mouse do to a scene: an orbit camera, moving the light and
+//! changing the render settings. Plain Rust, no Vulkan, testable without a window.
+
+use crate::renderer::Frame;
+use crate::scene::{LightKind, Scene, ShadowMode};
+use winit::keyboard::KeyCode;
+
+/// Radians of orbit per pixel of mouse drag.
+const ORBIT_PER_PIXEL: f32 = 0.01;
+/// Radians the light turns per key press.
+const LIGHT_STEP: f32 = 10.0_f32 * std::f32::consts::PI / 180.0;
+/// Elevation limit of the camera and the light, short of the poles.
+const MAX_PITCH: f32 = 89.0_f32 * std::f32::consts::PI / 180.0;
+
+/// A change the user asked for.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Action {
+    /// Turn the light about the vertical axis (radians).
+    LightAzimuth(f32),
+    /// Raise or lower the light (radians).
+    LightElevation(f32),
+    Shadows(ShadowMode),
+    CycleShadows,
+    /// Halve (false) or double (true) the primary steps.
+    Steps(bool),
+    /// Halve or double the shadow steps.
+    ShadowSteps(bool),
+    /// Halve or double the light-volume resolution.
+    LightRes(bool),
+    /// Back to the scene as loaded.
+    Reset,
+    Quit,
+}
+
+/// The key bindings, by physical key (the same places on any keyboard layout).
+pub fn key_action(key: KeyCode) -> Option<Action> {
+    Some(match key {
+        KeyCode::ArrowLeft => Action::LightAzimuth(-LIGHT_STEP),
+        KeyCode::ArrowRight => Action::LightAzimuth(LIGHT_STEP),
+        KeyCode::ArrowUp => Action::LightElevation(LIGHT_STEP),
+        KeyCode::ArrowDown => Action::LightElevation(-LIGHT_STEP),
+        KeyCode::Digit1 => Action::Shadows(ShadowMode::Precomputed),
+        KeyCode::Digit2 => Action::Shadows(ShadowMode::Naive),
+        KeyCode::Digit3 => Action::Shadows(ShadowMode::None),
+        KeyCode::Tab => Action::CycleShadows,
+        KeyCode::BracketLeft => Action::Steps(false),
+        KeyCode::BracketRight => Action::Steps(true),
+        KeyCode::Semicolon => Action::ShadowSteps(false),
+        KeyCode::Quote => Action::ShadowSteps(true),
+        KeyCode::Comma => Action::LightRes(false),
+        KeyCode::Period => Action::LightRes(true),
+        KeyCode::KeyR => Action::Reset,
+        KeyCode::Escape | KeyCode::KeyQ => Action::Quit,
+        _ => return None,
+    })
+}
+
+/// Applies `action` to `scene`; false when nothing changed (a limit was reached, no light).
+/// `initial` is the scene as loaded, for [`Action::Reset`].
+pub fn apply(scene: &mut Scene, initial: &Scene, action: Action) -> bool {
+    let before = scene.clone();
+    let r = &mut scene.render;
+    match action {
+        Action::LightAzimuth(a) => turn_light(scene, a, 0.0),
+        Action::LightElevation(e) => turn_light(scene, 0.0, e),
+        Action::Shadows(mode) => r.shadows = mode,
+        Action::CycleShadows => {
+            r.shadows = match r.shadows {
+                ShadowMode::Precomputed => ShadowMode::Naive,
+                ShadowMode::Naive => ShadowMode::None,
+                ShadowMode::None => ShadowMode::Precomputed,
+            }
+        }
+        Action::Steps(up) => r.steps = scale(r.steps, up, 4, 8192),
+        Action::ShadowSteps(up) => r.shadow_steps = scale(r.shadow_steps, up, 4, 8192),
+        Action::LightRes(up) => r.light_res = scale(r.light_res, up, 8, 512),
+        Action::Reset => *scene = initial.clone(),
+        Action::Quit => return false,
+    }
+    *scene != before
+}
+
+fn scale(v: u32, up: bool, min: u32, max: u32) -> u32 {
+    let v = if up { v.saturating_mul(2) } else { v / 2 };
+    v.clamp(min, max)
+}
+
+/// Turns the light: a directional light's direction, or a point light's position about the
+/// volume's centre.
+fn turn_light(scene: &mut Scene, azimuth: f32, elevation: f32) {
+    let l = &mut scene.light;
+    match l.kind {
+        LightKind::None => {}
+        LightKind::Directional => l.direction = rotate(l.direction, azimuth, elevation),
+        LightKind::Point => {
+            let c = scene.volume.center;
+            let offset = [
+                l.position[0] - c[0],
+                l.position[1] - c[1],
+                l.position[2] - c[2],
+            ];
+            let o = rotate(offset, azimuth, elevation);
+            l.position = [c[0] + o[0], c[1] + o[1], c[2] + o[2]];
+        }
+    }
+}
+
+/// Rotates `v` about the y axis by `azimuth` and tilts it toward +y by `elevation`, keeping
+/// its length; the tilt stops short of the poles.
+fn rotate(v: [f32; 3], azimuth: f32, elevation: f32) -> [f32; 3] {
+    let (radius, yaw, pitch) = to_spherical(v);
+    if radius == 0.0 {
+        return v;
+    }
+    from_spherical(radius, yaw + azimuth, clamp_pitch(pitch + elevation))
+}
+
+fn clamp_pitch(p: f32) -> f32 {
+    p.clamp(-MAX_PITCH, MAX_PITCH)
+}
+
+/// (length, angle about y from +z toward +x, angle above the xz plane).
+fn to_spherical(v: [f32; 3]) -> (f32, f32, f32) {
+    let radius = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    if radius == 0.0 {
+        return (0.0, 0.0, 0.0);
+    }
+    let yaw = v[0].atan2(v[2]);
+    let pitch = (v[1] / radius).clamp(-1.0, 1.0).asin();
+    (radius, yaw, pitch)
+}
+
+fn from_spherical(radius: f32, yaw: f32, pitch: f32) -> [f32; 3] {
+    [
+        radius * pitch.cos() * yaw.sin(),
+        radius * pitch.sin(),
+        radius * pitch.cos() * yaw.cos(),
+    ]
+}
+
+/// Orbits the camera about its target: a drag of (dx, dy) pixels turns it, `zoom` steps of
+/// the wheel move it closer (positive) or farther. Up becomes +y once the camera moves.
+pub fn orbit(scene: &mut Scene, dx: f32, dy: f32, zoom: f32) {
+    let c = &mut scene.camera;
+    let offset = [
+        c.position[0] - c.target[0],
+        c.position[1] - c.target[1],
+        c.position[2] - c.target[2],
+    ];
+    let (radius, yaw, pitch) = to_spherical(offset);
+    let radius = (radius * 0.9_f32.powf(zoom)).clamp(0.05, 100.0);
+    let yaw = yaw - dx * ORBIT_PER_PIXEL;
+    let pitch = clamp_pitch(pitch + dy * ORBIT_PER_PIXEL);
+    let o = from_spherical(radius, yaw, pitch);
+    c.position = [c.target[0] + o[0], c.target[1] + o[1], c.target[2] + o[2]];
+    c.up = [0.0, 1.0, 0.0];
+}
+
+/// The window title: GPU time per pass, frame time and the settings.
+pub fn title(scene: &Scene, frame: &Frame, frame_ms: f64) -> String {
+    let r = &scene.render;
+    let passes: Vec<String> = frame
+        .timings
+        .iter()
+        .map(|t| format!("{} {:.1}", t.name, t.gpu_ms))
+        .collect();
+    let light = if scene.light.kind == LightKind::None {
+        "no light".to_string()
+    } else {
+        let cached = if frame.timings.iter().any(|t| t.name == "light_volume") {
+            ""
+        } else if r.shadows == ShadowMode::Precomputed {
+            " (cached)"
+        } else {
+            ""
+        };
+        format!("shadows {}{cached}", r.shadows.name())
+    };
+    format!(
+        "miga {}x{} | GPU ms: {} | frame {:.0} ms | {light}, steps {}, shadow steps {}, light res {}",
+        frame.width,
+        frame.height,
+        passes.join(", "),
+        frame_ms,
+        r.steps,
+        r.shadow_steps,
+        r.light_res
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: [f32; 3], b: [f32; 3]) -> bool {
+        a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-5)
+    }
+
+    #[test]
+    fn orbit_keeps_the_distance_and_a_zero_drag_keeps_the_camera() {
+        let mut scene = Scene::default();
+        let before = scene.camera.position;
+        orbit(&mut scene, 0.0, 0.0, 0.0);
+        assert!(close(scene.camera.position, before));
+        orbit(&mut scene, 50.0, -20.0, 0.0);
+        let d = |s: &Scene| {
+            let c = &s.camera;
+            (0..3)
+                .map(|i| (c.position[i] - c.target[i]).powi(2))
+                .sum::<f32>()
+                .sqrt()
+        };
+        assert!((d(&scene) - d(&Scene::default())).abs() < 1e-5);
+        orbit(&mut scene, 0.0, 0.0, 1.0);
+        assert!((d(&scene) - 0.9 * d(&Scene::default())).abs() < 1e-5);
+        scene.validate().unwrap();
+    }
+
+    #[test]
+    fn orbit_stops_short_of_the_pole() {
+        let mut scene = Scene::default();
+        orbit(&mut scene, 0.0, 1e6, 0.0);
+        scene.validate().unwrap();
+        assert!(scene.camera.position[1] > scene.camera.target[1]);
+    }
+
+    #[test]
+    fn light_turns_and_keys_change_settings_within_limits() {
+        let initial = Scene::default();
+        let mut scene = initial.clone();
+        scene.light.kind = LightKind::Directional;
+        let before = scene.light.direction;
+        assert!(apply(&mut scene, &initial, Action::LightAzimuth(0.5)));
+        assert!(!close(scene.light.direction, before));
+        apply(&mut scene, &initial, Action::LightAzimuth(-0.5));
+        assert!(close(scene.light.direction, before));
+        for _ in 0..20 {
+            apply(&mut scene, &initial, Action::Steps(true));
+        }
+        assert_eq!(scene.render.steps, 8192);
+        assert!(!apply(&mut scene, &initial, Action::Steps(true)));
+        apply(&mut scene, &initial, Action::Shadows(ShadowMode::Naive));
+        apply(&mut scene, &initial, Action::CycleShadows);
+        assert_eq!(scene.render.shadows, ShadowMode::None);
+        for _ in 0..20 {
+            apply(&mut scene, &initial, Action::LightRes(false));
+        }
+        assert_eq!(scene.render.light_res, 8);
+        scene.validate().unwrap();
+        assert!(apply(&mut scene, &initial, Action::Reset));
+        assert_eq!(scene, initial);
+    }
+
+    #[test]
+    fn no_light_ignores_light_keys() {
+        let initial = Scene::default();
+        let mut scene = initial.clone();
+        scene.light.kind = LightKind::None;
+        let snapshot = scene.clone();
+        assert!(!apply(&mut scene, &snapshot, Action::LightElevation(0.3)));
+    }
+
+    #[test]
+    fn every_listed_key_is_bound() {
+        let keys = [
+            KeyCode::ArrowLeft,
+            KeyCode::ArrowRight,
+            KeyCode::ArrowUp,
+            KeyCode::ArrowDown,
+            KeyCode::Digit1,
+            KeyCode::Digit2,
+            KeyCode::Digit3,
+            KeyCode::Tab,
+            KeyCode::BracketLeft,
+            KeyCode::BracketRight,
+            KeyCode::Semicolon,
+            KeyCode::Quote,
+            KeyCode::Comma,
+            KeyCode::Period,
+            KeyCode::KeyR,
+            KeyCode::KeyQ,
+        ];
+        let actions: Vec<_> = keys.iter().filter_map(|&k| key_action(k)).collect();
+        assert_eq!(actions.len(), keys.len());
+        assert_eq!(key_action(KeyCode::KeyZ), None);
+    }
+}

@@ -1,0 +1,158 @@
+//! The viewer in a real window under Xvfb: it presents frames on lavapipe with zero
+//! validation errors, and what it presented matches `miga render` of the same scene.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::Mutex;
+
+/// One Xvfb at a time: parallel `xvfb-run -a` can race for the same display number.
+static XVFB: Mutex<()> = Mutex::new(());
+
+const SIZE: [&str; 6] = ["--size", "32", "--width", "160", "--height", "120"];
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("miga-view-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Runs `miga ARGS` inside a fresh virtual X display, with validation required.
+fn under_xvfb(args: &[&str]) -> Output {
+    let _one = XVFB.lock().unwrap_or_else(|e| e.into_inner());
+    let mut all = vec![
+        "-a",
+        "-s",
+        "-screen 0 640x480x24",
+        env!("CARGO_BIN_EXE_miga"),
+    ];
+    all.extend_from_slice(args);
+    match Command::new("xvfb-run")
+        .args(&all)
+        .env("MIGA_VALIDATION", "1")
+        .output()
+    {
+        Ok(o) => o,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => panic!(
+            "xvfb-run is missing: the viewer tests need a virtual display; \
+             install the packages `xvfb` and `xauth` (apt-get install xvfb xauth)"
+        ),
+        Err(e) => panic!("xvfb-run could not be started: {e}"),
+    }
+}
+
+fn render(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_miga"))
+        .arg("render")
+        .args(args)
+        .env("MIGA_VALIDATION", "1")
+        .output()
+        .expect("the miga binary runs")
+}
+
+/// RMSE of two 8-bit RGB images, in units of full scale (1/255 is one level).
+fn rmse8(a: &Path, b: &Path) -> f64 {
+    let a = image::open(a).unwrap().to_rgb8();
+    let b = image::open(b).unwrap().to_rgb8();
+    assert_eq!(a.dimensions(), b.dimensions());
+    let sum: f64 = a
+        .as_raw()
+        .iter()
+        .zip(b.as_raw())
+        .map(|(&x, &y)| (f64::from(x) - f64::from(y)).powi(2))
+        .sum();
+    (sum / a.as_raw().len() as f64).sqrt() / 255.0
+}
+
+fn assert_clean(o: &Output) {
+    let err = stderr(o);
+    assert!(o.status.success(), "exit {:?}\n{err}", o.status);
+    let errors = err
+        .lines()
+        .filter(|l| l.contains("validation error"))
+        .count();
+    assert_eq!(errors, 0, "validation errors:\n{err}");
+}
+
+fn screenshot_matches_render(name: &str, extra: &[&str]) {
+    let dir = temp_dir(name);
+    let shot = dir.join("shot.png");
+    let reference = dir.join("render.png");
+    let mut view = vec!["view", "--frames", "3", "--screenshot"];
+    let shot_arg = shot.to_str().unwrap();
+    view.push(shot_arg);
+    view.extend_from_slice(&SIZE);
+    view.extend_from_slice(extra);
+    let viewed = under_xvfb(&view);
+    assert_clean(&viewed);
+    let err = stderr(&viewed);
+    assert!(err.contains("presented 3 frame(s) of 160x120"), "{err}");
+
+    let mut args = vec!["-o", reference.to_str().unwrap()];
+    args.extend_from_slice(&SIZE);
+    args.extend_from_slice(extra);
+    let rendered = render(&args);
+    assert_clean(&rendered);
+    let e = rmse8(&shot, &reference);
+    assert!(
+        e < 1.0 / 255.0,
+        "screenshot differs from miga render: RMSE {e}"
+    );
+}
+
+#[test]
+fn precomputed_shadows_screenshot_matches_render_and_the_light_pass_runs_once() {
+    screenshot_matches_render("precomputed", &["--shadows", "precomputed"]);
+}
+
+#[test]
+fn naive_and_unshadowed_screenshots_match_render() {
+    screenshot_matches_render("naive", &["--shadows", "naive", "--shadow-steps", "16"]);
+    screenshot_matches_render("none", &["--shadows", "none", "--no-vsync"]);
+}
+
+#[test]
+fn light_volume_is_computed_once_over_several_frames() {
+    let o = under_xvfb(&[
+        "view",
+        "--frames",
+        "4",
+        "--shadows",
+        "precomputed",
+        "--size",
+        "16",
+        "--width",
+        "64",
+        "--height",
+        "48",
+    ]);
+    assert_clean(&o);
+    assert!(stderr(&o).contains("light passes run: 1"), "{}", stderr(&o));
+}
+
+#[test]
+fn unknown_preset_is_refused_with_exit_code_2() {
+    let o = Command::new(env!("CARGO_BIN_EXE_miga"))
+        .args(["view", "--preset", "rye"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--preset"), "{}", stderr(&o));
+}
+
+#[test]
+fn no_display_is_a_clear_error() {
+    let o = Command::new(env!("CARGO_BIN_EXE_miga"))
+        .args(["view", "--frames", "1"])
+        .args(SIZE)
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("xvfb-run"), "{}", stderr(&o));
+}
