@@ -78,7 +78,9 @@ fn assert_clean(o: &Output) {
     assert_eq!(errors, 0, "validation errors:\n{err}");
 }
 
-fn screenshot_matches_render(name: &str, extra: &[&str]) {
+/// Presents 3 frames of a scene (`extra` flags for both commands, `view_only` for the viewer)
+/// and compares the screenshot with `miga render`.
+fn screenshot_matches_render(name: &str, extra: &[&str], view_only: &[&str]) {
     let dir = temp_dir(name);
     let shot = dir.join("shot.png");
     let reference = dir.join("render.png");
@@ -87,6 +89,7 @@ fn screenshot_matches_render(name: &str, extra: &[&str]) {
     view.push(shot_arg);
     view.extend_from_slice(&SIZE);
     view.extend_from_slice(extra);
+    view.extend_from_slice(view_only);
     let viewed = under_xvfb(&view);
     assert_clean(&viewed);
     let err = stderr(&viewed);
@@ -98,6 +101,7 @@ fn screenshot_matches_render(name: &str, extra: &[&str]) {
     let rendered = render(&args);
     assert_clean(&rendered);
     let e = rmse8(&shot, &reference);
+    eprintln!("{name}: screenshot vs render RMSE {e:.6} of full scale");
     assert!(
         e < 1.0 / 255.0,
         "screenshot differs from miga render: RMSE {e}"
@@ -105,14 +109,18 @@ fn screenshot_matches_render(name: &str, extra: &[&str]) {
 }
 
 #[test]
-fn precomputed_shadows_screenshot_matches_render_and_the_light_pass_runs_once() {
-    screenshot_matches_render("precomputed", &["--shadows", "precomputed"]);
+fn precomputed_shadows_screenshot_matches_render() {
+    screenshot_matches_render("precomputed", &["--shadows", "precomputed"], &[]);
 }
 
 #[test]
 fn naive_and_unshadowed_screenshots_match_render() {
-    screenshot_matches_render("naive", &["--shadows", "naive", "--shadow-steps", "16"]);
-    screenshot_matches_render("none", &["--shadows", "none", "--no-vsync"]);
+    screenshot_matches_render(
+        "naive",
+        &["--shadows", "naive", "--shadow-steps", "16"],
+        &[],
+    );
+    screenshot_matches_render("none", &["--shadows", "none"], &["--no-vsync"]);
 }
 
 #[test]
