@@ -164,3 +164,103 @@ fn no_display_is_a_clear_error() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("xvfb-run"), "{}", stderr(&o));
 }
+
+#[test]
+fn keys_and_a_resize_give_what_render_gives_with_those_settings() {
+    let dir = temp_dir("script");
+    let shot = dir.join("shot.png");
+    let reference = dir.join("render.png");
+    let o = under_xvfb(&[
+        "view",
+        "--frames",
+        "6",
+        "--screenshot",
+        shot.to_str().unwrap(),
+        "--size",
+        "32",
+        "--width",
+        "160",
+        "--height",
+        "120",
+        "--steps",
+        "40",
+        "--shadow-steps",
+        "32",
+        "--script",
+        "key=Digit2 resize=200x150 key=Semicolon key=BracketRight",
+    ]);
+    assert_clean(&o);
+    let err = stderr(&o);
+    assert!(err.contains("presented 6 frame(s) of 200x150"), "{err}");
+    assert!(err.contains("swapchains created: 2"), "{err}");
+    let r = render(&[
+        "-o",
+        reference.to_str().unwrap(),
+        "--size",
+        "32",
+        "--width",
+        "200",
+        "--height",
+        "150",
+        "--steps",
+        "80",
+        "--shadow-steps",
+        "16",
+        "--shadows",
+        "naive",
+    ]);
+    assert_clean(&r);
+    let e = rmse8(&shot, &reference);
+    assert!(e < 1.0 / 255.0, "RMSE {e}");
+}
+
+#[test]
+fn orbiting_changes_the_view_and_moving_the_light_reruns_only_the_light_pass_it_needs() {
+    let dir = temp_dir("orbit");
+    let (there, back) = (dir.join("there.png"), dir.join("back.png"));
+    let reference = dir.join("render.png");
+    let base = ["--size", "32", "--width", "96", "--height", "72"];
+    let view = |shot: &Path, script: &str, frames: &str| {
+        let mut args = vec![
+            "view",
+            "--frames",
+            frames,
+            "--screenshot",
+            shot.to_str().unwrap(),
+        ];
+        args.extend_from_slice(&base);
+        args.extend_from_slice(&["--script", script]);
+        let o = under_xvfb(&args);
+        assert_clean(&o);
+        stderr(&o)
+    };
+    // The camera moves: the cached light volume is reused.
+    let err = view(&there, "drag=60,0 zoom=1", "3");
+    assert!(err.contains("light passes run: 1"), "{err}");
+    // The light moves away and back: two more light passes.
+    let err = view(
+        &back,
+        "drag=60,0 drag=-60,0 key=ArrowLeft key=ArrowRight",
+        "5",
+    );
+    assert!(err.contains("light passes run: 3"), "{err}");
+    let mut args = vec!["-o", reference.to_str().unwrap()];
+    args.extend_from_slice(&base);
+    assert_clean(&render(&args));
+    assert!(
+        rmse8(&there, &reference) > 4.0 / 255.0,
+        "orbiting did not change the image"
+    );
+    let e = rmse8(&back, &reference);
+    assert!(e < 1.0 / 255.0, "orbit and light there and back: RMSE {e}");
+}
+
+#[test]
+fn a_bad_script_is_refused_with_exit_code_2() {
+    let o = Command::new(env!("CARGO_BIN_EXE_miga"))
+        .args(["view", "--script", "key=KeyZ"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--script"), "{}", stderr(&o));
+}

@@ -3,7 +3,7 @@
 use super::common::{load_volume, SceneArgs};
 use anyhow::Context as _;
 use miga::scene::ShadowMode;
-use miga::viewer::{self, ViewOptions, ViewReport};
+use miga::viewer::{self, controls, ViewOptions, ViewReport};
 use miga::vk::ContextOptions;
 use std::path::{Path, PathBuf};
 
@@ -41,6 +41,10 @@ pub struct Args {
     /// Present at once (MAILBOX) instead of waiting for the display's refresh (FIFO).
     #[arg(long)]
     pub no_vsync: bool,
+    /// Inputs to replay, one after each presented frame, e.g. "key=Tab drag=40,0 zoom=1
+    /// resize=320x240" (keys by name: Digit2, BracketRight, ArrowLeft, ...).
+    #[arg(long)]
+    pub script: Option<String>,
 }
 
 /// Runs `miga view`.
@@ -53,6 +57,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         )
         .into());
     }
+    let script = match &args.script {
+        Some(text) => controls::parse_script(text)?,
+        None => Vec::new(),
+    };
     let mut scene = args.scene.load()?;
     let r = &mut scene.render;
     r.steps = args.steps.unwrap_or(r.steps);
@@ -70,6 +78,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         },
         frames: args.frames,
         vsync: !args.no_vsync,
+        script,
     };
     let report = viewer::run(scene, volume, options)?;
     if report.validation_errors > 0 {
@@ -88,6 +97,10 @@ fn print_report(report: &ViewReport) {
     eprintln!(
         "miga: presented {} frame(s) of {}x{} on {}; light passes run: {}",
         report.frames, frame.width, frame.height, report.device_name, report.light_passes
+    );
+    eprintln!(
+        "  swapchains created: {} ({} frame(s) refused as out of date and drawn again)",
+        report.swapchains, report.stale_frames
     );
     let mut later: Vec<f64> = report.frame_ms.iter().skip(1).copied().collect();
     later.sort_by(f64::total_cmp);

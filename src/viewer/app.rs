@@ -2,7 +2,7 @@
 //! whenever the scene or the window changed (the renderer reuses its light volume when only
 //! the camera or colours changed).
 
-use super::controls::{self, Action};
+use super::controls::{self, Action, ScriptEvent};
 use super::pixels;
 use super::present::{Presented, Presenter};
 use crate::error::{Error, Result};
@@ -12,6 +12,7 @@ use crate::vk::debug::DebugState;
 use crate::vk::{swapchain, Context, ContextOptions, Extensions};
 use crate::vol::Volume;
 use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
+use std::collections::VecDeque;
 use std::sync::Arc;
 use std::time::Instant;
 use winit::application::ApplicationHandler;
@@ -29,6 +30,8 @@ pub struct ViewOptions {
     pub frames: Option<u32>,
     /// Wait for the display's refresh (FIFO) rather than presenting at once (MAILBOX).
     pub vsync: bool,
+    /// Inputs to replay, one after each presented frame.
+    pub script: Vec<ScriptEvent>,
 }
 
 /// What a viewer session did.
@@ -38,6 +41,10 @@ pub struct ViewReport {
     pub frames: u32,
     /// Wall time of each presented frame: render, conversion, copy and present.
     pub frame_ms: Vec<f64>,
+    /// Frames the swapchain refused as out of date (drawn again on a new one).
+    pub stale_frames: u32,
+    /// Swapchains created: 1, plus one per resize or out-of-date swapchain.
+    pub swapchains: u32,
     /// The last frame rendered (size and GPU time per pass).
     pub last: Option<Frame>,
     pub light_passes: u32,
@@ -56,6 +63,7 @@ pub fn run(scene: Scene, volume: Volume, options: ViewOptions) -> Result<ViewRep
     })?;
     event_loop.set_control_flow(ControlFlow::Wait);
     let mut app = App {
+        script: options.script.iter().copied().collect(),
         initial: scene.clone(),
         scene,
         volume: Some(volume),
@@ -92,6 +100,7 @@ struct Gpu {
 }
 
 struct App {
+    script: VecDeque<ScriptEvent>,
     scene: Scene,
     initial: Scene,
     volume: Option<Volume>,
@@ -175,6 +184,7 @@ impl App {
         let last = self.options.frames == Some(self.report.frames + 1);
         match gpu.presenter.present(bytes, last)? {
             Presented::Stale => {
+                self.report.stale_frames += 1;
                 window.request_redraw();
                 return Ok(());
             }
@@ -188,15 +198,46 @@ impl App {
         self.report.frames += 1;
         self.report.frame_ms.push(ms);
         self.report.light_passes = gpu.renderer.light_passes_run();
+        self.report.swapchains = gpu.presenter.swapchains_created();
         if let Some(frame) = &self.report.last {
             window.set_title(&controls::title(&self.scene, frame, ms));
         }
         if last {
             event_loop.exit();
-        } else if self.options.frames.is_some() {
+            return Ok(());
+        }
+        if self.options.frames.is_some() {
             window.request_redraw();
         }
+        if let Some(event) = self.script.pop_front() {
+            self.replay(event, event_loop);
+        }
         Ok(())
+    }
+
+    fn replay(&mut self, event: ScriptEvent, event_loop: &ActiveEventLoop) {
+        match event {
+            ScriptEvent::Key(code) => {
+                if let Some(action) = controls::key_action(code) {
+                    self.act(action, event_loop);
+                }
+            }
+            ScriptEvent::Drag(dx, dy) => {
+                controls::orbit(&mut self.scene, dx, dy, 0.0);
+                self.changed();
+            }
+            ScriptEvent::Zoom(steps) => {
+                controls::orbit(&mut self.scene, 0.0, 0.0, steps);
+                self.changed();
+            }
+            ScriptEvent::Resize(w, h) => {
+                if let Some(window) = &self.window {
+                    // Applied when the window system confirms it (a Resized event).
+                    let _ = window.request_inner_size(PhysicalSize::new(w, h));
+                }
+                self.changed();
+            }
+        }
     }
 
     fn act(&mut self, action: Action, event_loop: &ActiveEventLoop) {
@@ -217,12 +258,8 @@ impl App {
     fn handle(&mut self, event_loop: &ActiveEventLoop, event: WindowEvent) -> Result<()> {
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
-            WindowEvent::Resized(_) => {
-                if let Some(gpu) = &mut self.gpu {
-                    gpu.presenter.invalidate();
-                }
-                self.changed();
-            }
+            // The next frame's `prepare` fits the swapchain to the new size.
+            WindowEvent::Resized(_) => self.changed(),
             WindowEvent::RedrawRequested => self.draw(event_loop)?,
             WindowEvent::KeyboardInput { event, .. } if event.state == ElementState::Pressed => {
                 if let PhysicalKey::Code(code) = event.physical_key {

@@ -32,6 +32,27 @@ pub enum Action {
     Quit,
 }
 
+/// Every bound key, in the order the README lists them.
+pub const BOUND_KEYS: [KeyCode; 17] = [
+    KeyCode::ArrowLeft,
+    KeyCode::ArrowRight,
+    KeyCode::ArrowUp,
+    KeyCode::ArrowDown,
+    KeyCode::Digit1,
+    KeyCode::Digit2,
+    KeyCode::Digit3,
+    KeyCode::Tab,
+    KeyCode::BracketLeft,
+    KeyCode::BracketRight,
+    KeyCode::Semicolon,
+    KeyCode::Quote,
+    KeyCode::Comma,
+    KeyCode::Period,
+    KeyCode::KeyR,
+    KeyCode::KeyQ,
+    KeyCode::Escape,
+];
+
 /// The key bindings, by physical key (the same places on any keyboard layout).
 pub fn key_action(key: KeyCode) -> Option<Action> {
     Some(match key {
@@ -156,6 +177,59 @@ pub fn orbit(scene: &mut Scene, dx: f32, dy: f32, zoom: f32) {
     c.up = [0.0, 1.0, 0.0];
 }
 
+/// One scripted input (`miga view --script`), applied after a presented frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ScriptEvent {
+    /// A key press, by the key's name (`key=Tab`, `key=Digit2`, `key=ArrowLeft`).
+    Key(KeyCode),
+    /// A mouse drag with the left button, in pixels (`drag=40,-10`).
+    Drag(f32, f32),
+    /// Wheel steps toward the target (`zoom=2`, `zoom=-1`).
+    Zoom(f32),
+    /// A new window size (`resize=200x150`).
+    Resize(u32, u32),
+}
+
+/// Parses a script: events separated by spaces or `;`.
+pub fn parse_script(text: &str) -> crate::Result<Vec<ScriptEvent>> {
+    let bad = |event: &str| {
+        crate::Error::invalid(
+            "--script",
+            format!("{event:?}"),
+            "events key=NAME (a bound key such as Tab, Digit2, ArrowLeft, BracketRight), \
+             drag=DX,DY, zoom=STEPS or resize=WxH, separated by spaces or `;`",
+        )
+    };
+    text.split([' ', ';'])
+        .filter(|e| !e.is_empty())
+        .map(|event| {
+            let (name, value) = event.split_once('=').ok_or_else(|| bad(event))?;
+            let pair = |sep: char| -> Option<(&str, &str)> { value.split_once(sep) };
+            let parsed = match name {
+                "key" => BOUND_KEYS
+                    .into_iter()
+                    .find(|k| format!("{k:?}") == value)
+                    .map(ScriptEvent::Key),
+                "drag" => pair(',')
+                    .and_then(|(x, y)| Some(ScriptEvent::Drag(x.parse().ok()?, y.parse().ok()?))),
+                "zoom" => value.parse().ok().map(ScriptEvent::Zoom),
+                "resize" => pair('x').and_then(|(w, h)| {
+                    let (w, h) = (w.parse().ok()?, h.parse().ok()?);
+                    (w > 0 && h > 0 && w <= 16384 && h <= 16384)
+                        .then_some(ScriptEvent::Resize(w, h))
+                }),
+                _ => None,
+            };
+            parsed
+                .filter(
+                    |e| !matches!(e, ScriptEvent::Drag(x, y) if !x.is_finite() || !y.is_finite()),
+                )
+                .filter(|e| !matches!(e, ScriptEvent::Zoom(z) if !z.is_finite()))
+                .ok_or_else(|| bad(event))
+        })
+        .collect()
+}
+
 /// The window title: GPU time per pass, frame time and the settings.
 pub fn title(scene: &Scene, frame: &Frame, frame_ms: f64) -> String {
     let r = &scene.render;
@@ -262,26 +336,33 @@ mod tests {
 
     #[test]
     fn every_listed_key_is_bound() {
-        let keys = [
-            KeyCode::ArrowLeft,
-            KeyCode::ArrowRight,
-            KeyCode::ArrowUp,
-            KeyCode::ArrowDown,
-            KeyCode::Digit1,
-            KeyCode::Digit2,
-            KeyCode::Digit3,
-            KeyCode::Tab,
-            KeyCode::BracketLeft,
-            KeyCode::BracketRight,
-            KeyCode::Semicolon,
-            KeyCode::Quote,
-            KeyCode::Comma,
-            KeyCode::Period,
-            KeyCode::KeyR,
-            KeyCode::KeyQ,
-        ];
-        let actions: Vec<_> = keys.iter().filter_map(|&k| key_action(k)).collect();
-        assert_eq!(actions.len(), keys.len());
+        let actions: Vec<_> = BOUND_KEYS.iter().filter_map(|&k| key_action(k)).collect();
+        assert_eq!(actions.len(), BOUND_KEYS.len());
         assert_eq!(key_action(KeyCode::KeyZ), None);
+    }
+
+    #[test]
+    fn scripts_parse_and_bad_events_name_the_flag() {
+        let events = parse_script("key=Tab; drag=40,-10  zoom=2 resize=200x150").unwrap();
+        assert_eq!(
+            events,
+            vec![
+                ScriptEvent::Key(KeyCode::Tab),
+                ScriptEvent::Drag(40.0, -10.0),
+                ScriptEvent::Zoom(2.0),
+                ScriptEvent::Resize(200, 150),
+            ]
+        );
+        for bad in [
+            "key=KeyZ",
+            "drag=1",
+            "zoom=inf",
+            "resize=0x10",
+            "jump=1",
+            "key",
+        ] {
+            let e = parse_script(bad).unwrap_err().to_string();
+            assert!(e.contains("--script"), "{bad}: {e}");
+        }
     }
 }

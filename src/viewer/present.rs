@@ -50,6 +50,7 @@ pub struct Presenter {
     finished: Vec<vk::Semaphore>,
     vsync: bool,
     stale: bool,
+    created: u32,
 }
 
 impl Presenter {
@@ -85,6 +86,7 @@ impl Presenter {
             finished: Vec::new(),
             vsync,
             stale: true,
+            created: 0,
         };
         let signalled = vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED);
         // SAFETY: valid device; on failure Drop destroys what was made.
@@ -98,26 +100,29 @@ impl Presenter {
         self.swapchain.as_ref().map_or(ByteOrder::Bgra, |s| s.order)
     }
 
-    /// Asks for a new swapchain before the next frame (the window was resized).
-    pub fn invalidate(&mut self) {
-        self.stale = true;
+    /// How many swapchains were created (1 + recreations after resizes or out-of-date).
+    pub fn swapchains_created(&self) -> u32 {
+        self.created
     }
 
-    /// Makes sure the swapchain fits the window of `width`×`height`; returns its extent, or
-    /// `None` when the window has no area (minimised): skip the frame then.
+    /// Makes sure the swapchain fits the window of `width`×`height` (recreating it after a
+    /// resize or when it went out of date); returns its extent, or `None` when the window has
+    /// no area (minimised): skip the frame then.
     pub fn prepare(&mut self, width: u32, height: u32) -> Result<Option<vk::Extent2D>> {
         let caps = self.surface.capabilities()?;
-        if width == 0 || height == 0 || caps.current_extent.width == 0 {
+        let current = caps.current_extent;
+        if width == 0 || height == 0 || current.width == 0 || current.height == 0 {
             return Ok(None);
         }
-        if caps.current_extent.height == 0 {
-            return Ok(None);
-        }
-        let fits = self.swapchain.as_ref().is_some_and(|s| {
-            caps.current_extent.width == u32::MAX || s.extent == caps.current_extent
-        });
+        // Where the surface does not dictate its size, the window's size is the target.
+        let target = if current.width == u32::MAX {
+            vk::Extent2D { width, height }
+        } else {
+            current
+        };
+        let fits = self.swapchain.as_ref().is_some_and(|s| s.extent == target);
         if self.stale || !fits {
-            self.recreate(vk::Extent2D { width, height })?;
+            self.recreate(target)?;
         }
         Ok(self.swapchain.as_ref().map(|s| s.extent))
     }
@@ -132,6 +137,7 @@ impl Presenter {
             self.swapchain.as_ref(),
         )?;
         self.swapchain = Some(new);
+        self.created += 1;
         self.destroy_finished();
         for i in 0..self.swapchain.as_ref().map_or(0, |s| s.images.len()) {
             let s = semaphore(&self.ctx, &format!("present ready {i}"))?;
