@@ -107,8 +107,12 @@ fn print_report(report: &ViewReport) {
     if let (Some(first), Some(median)) = (report.frame_ms.first(), later.get(later.len() / 2)) {
         eprintln!("  frame time: first {first:.1} ms, median of the rest {median:.1} ms");
     }
-    for t in &frame.timings {
-        eprintln!("  {:<14} {:>10.3} ms (last frame)", t.name, t.gpu_ms);
+    for (when, timings) in [("first", &report.first_timings), ("last", &frame.timings)] {
+        let passes: Vec<String> = timings
+            .iter()
+            .map(|t| format!("{} {:.1} ms", t.name, t.gpu_ms))
+            .collect();
+        eprintln!("  GPU, {when} frame: {}", passes.join(", "));
     }
 }
 

@@ -45,6 +45,8 @@ pub struct ViewReport {
     pub stale_frames: u32,
     /// Swapchains created: 1, plus one per resize or out-of-date swapchain.
     pub swapchains: u32,
+    /// GPU time per pass of the first frame (which runs the light pass, if any).
+    pub first_timings: Vec<crate::vk::profiler::PassTiming>,
     /// The last frame rendered (size and GPU time per pass).
     pub last: Option<Frame>,
     pub light_passes: u32,
@@ -173,6 +175,9 @@ impl App {
             self.scene.image.width = extent.width;
             self.scene.image.height = extent.height;
             let frame = gpu.renderer.render(&self.scene)?;
+            if self.report.last.is_none() {
+                self.report.first_timings = frame.timings.clone();
+            }
             let bytes = pixels::swapchain_bytes(&frame, gpu.presenter.order());
             self.shown = Some((extent.width, extent.height, bytes));
             self.report.last = Some(frame);
