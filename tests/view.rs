@@ -21,28 +21,30 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-/// Runs `miga ARGS` inside a fresh virtual X display, with validation required.
+/// Runs `miga ARGS` inside a fresh virtual X display, with validation required, killed after
+/// two minutes so that a viewer that hangs fails the test instead of the CI run.
 fn under_xvfb(args: &[&str]) -> Output {
     let _one = XVFB.lock().unwrap_or_else(|e| e.into_inner());
+    if Command::new("xvfb-run").arg("--help").output().is_err() {
+        panic!(
+            "xvfb-run is missing: the viewer tests need a virtual display; \
+             install the packages `xvfb` and `xauth` (apt-get install xvfb xauth)"
+        );
+    }
     let mut all = vec![
+        "120",
+        "xvfb-run",
         "-a",
         "-s",
         "-screen 0 640x480x24",
         env!("CARGO_BIN_EXE_miga"),
     ];
     all.extend_from_slice(args);
-    match Command::new("xvfb-run")
+    Command::new("timeout")
         .args(&all)
         .env("MIGA_VALIDATION", "1")
         .output()
-    {
-        Ok(o) => o,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => panic!(
-            "xvfb-run is missing: the viewer tests need a virtual display; \
-             install the packages `xvfb` and `xauth` (apt-get install xvfb xauth)"
-        ),
-        Err(e) => panic!("xvfb-run could not be started: {e}"),
-    }
+        .expect("timeout (coreutils) runs xvfb-run")
 }
 
 fn render(args: &[&str]) -> Output {
@@ -94,6 +96,10 @@ fn screenshot_matches_render(name: &str, extra: &[&str], view_only: &[&str]) {
     assert_clean(&viewed);
     let err = stderr(&viewed);
     assert!(err.contains("presented 3 frame(s) of 160x120"), "{err}");
+    assert!(
+        err.contains("read back from the presented swapchain image"),
+        "{err}"
+    );
 
     let mut args = vec!["-o", reference.to_str().unwrap()];
     args.extend_from_slice(&SIZE);

@@ -87,7 +87,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     print_report(&report);
     if let Some(path) = &args.screenshot {
         save_screenshot(&report, path)?;
-        eprintln!("miga: wrote {}", path.display());
+        let source = if report.screenshot_read_back {
+            "read back from the presented swapchain image"
+        } else {
+            "the bytes copied into the swapchain image (its images cannot be read back)"
+        };
+        eprintln!("miga: wrote {} ({source})", path.display());
     }
     Ok(())
 }

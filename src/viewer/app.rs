@@ -52,6 +52,8 @@ pub struct ViewReport {
     pub light_passes: u32,
     /// The last presented image's bytes, RGB, row 0 at the top (with `--frames`).
     pub screenshot: Option<Vec<u8>>,
+    /// The screenshot was read back from the presented swapchain image (not the upload).
+    pub screenshot_read_back: bool,
     pub validation_errors: u32,
 }
 
@@ -196,6 +198,7 @@ impl App {
             Presented::Shown { captured } => {
                 if let Some(c) = captured {
                     self.report.screenshot = Some(pixels::rgb_bytes(&c, gpu.presenter.order()));
+                    self.report.screenshot_read_back = gpu.presenter.reads_back();
                 }
             }
         }

@@ -100,6 +100,12 @@ impl Presenter {
         self.swapchain.as_ref().map_or(ByteOrder::Bgra, |s| s.order)
     }
 
+    /// True when screenshots are read back from the swapchain image itself (its images allow
+    /// TRANSFER_SRC); otherwise they are the bytes that were copied into it.
+    pub fn reads_back(&self) -> bool {
+        self.swapchain.as_ref().is_some_and(|s| s.readable)
+    }
+
     /// How many swapchains were created (1 + recreations after resizes or out-of-date).
     pub fn swapchains_created(&self) -> u32 {
         self.created
