@@ -169,22 +169,15 @@ impl App {
         let Some(extent) = gpu.presenter.prepare(size.width, size.height)? else {
             return Ok(()); // minimised: nothing to draw into
         };
-        let same_size = self
-            .shown
-            .as_ref()
-            .is_some_and(|(w, h, _)| (*w, *h) == (extent.width, extent.height));
-        if self.dirty || !same_size || self.options.frames.is_some() {
-            self.scene.image.width = extent.width;
-            self.scene.image.height = extent.height;
-            let frame = gpu.renderer.render(&self.scene)?;
-            if self.report.last.is_none() {
-                self.report.first_timings = frame.timings.clone();
-            }
-            let bytes = pixels::swapchain_bytes(&frame, gpu.presenter.order());
-            self.shown = Some((extent.width, extent.height, bytes));
-            self.report.last = Some(frame);
-            self.dirty = false;
-        }
+        render_if_needed(
+            gpu,
+            &mut self.scene,
+            &mut self.shown,
+            &mut self.report,
+            self.dirty || self.options.frames.is_some(),
+            extent,
+        )?;
+        self.dirty = false;
         let Some((_, _, bytes)) = &self.shown else {
             return Ok(());
         };
@@ -309,6 +302,33 @@ impl App {
         self.error.get_or_insert(error);
         event_loop.exit();
     }
+}
+
+/// Renders the scene at `extent` into `shown` when `changed` or the size differs.
+fn render_if_needed(
+    gpu: &mut Gpu,
+    scene: &mut Scene,
+    shown: &mut Option<(u32, u32, Vec<u8>)>,
+    report: &mut ViewReport,
+    changed: bool,
+    extent: ash::vk::Extent2D,
+) -> Result<()> {
+    let same_size = shown
+        .as_ref()
+        .is_some_and(|(w, h, _)| (*w, *h) == (extent.width, extent.height));
+    if !changed && same_size {
+        return Ok(());
+    }
+    scene.image.width = extent.width;
+    scene.image.height = extent.height;
+    let frame = gpu.renderer.render(scene)?;
+    if report.last.is_none() {
+        report.first_timings = frame.timings.clone();
+    }
+    let bytes = pixels::swapchain_bytes(&frame, gpu.presenter.order());
+    *shown = Some((extent.width, extent.height, bytes));
+    report.last = Some(frame);
+    Ok(())
 }
 
 impl ApplicationHandler for App {

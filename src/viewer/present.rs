@@ -172,30 +172,7 @@ impl Presenter {
                 extent.height
             )));
         }
-        // SAFETY: the fence belongs to this device; the last submission signals it.
-        unsafe { ctx.device.wait_for_fences(&[self.fence], true, u64::MAX) }
-            .vk("vkWaitForFences")?;
-        if self.staging.is_none() {
-            self.staging = Some(Buffer::new(
-                &ctx,
-                "present staging",
-                bytes,
-                vk::BufferUsageFlags::TRANSFER_SRC,
-                MemoryLocation::CpuToGpu,
-            )?);
-        }
-        if capture && readable && self.readback.is_none() {
-            self.readback = Some(Buffer::new(
-                &ctx,
-                "present readback",
-                bytes,
-                vk::BufferUsageFlags::TRANSFER_DST,
-                MemoryLocation::GpuToCpu,
-            )?);
-        }
-        if let Some(staging) = &mut self.staging {
-            staging.write(pixels)?;
-        }
+        self.upload(pixels, bytes, capture && readable)?;
         let Some(sc) = &self.swapchain else {
             return Ok(Presented::Stale);
         };
@@ -224,6 +201,37 @@ impl Presenter {
             Some(pixels.to_vec())
         };
         Ok(Presented::Shown { captured })
+    }
+
+    /// Waits for the last frame's copy, then fills the staging buffer (and makes sure a
+    /// readback buffer exists when one is needed).
+    fn upload(&mut self, pixels: &[u8], bytes: u64, read_back: bool) -> Result<()> {
+        let ctx = &self.ctx;
+        // SAFETY: the fence belongs to this device; the last submission signals it.
+        unsafe { ctx.device.wait_for_fences(&[self.fence], true, u64::MAX) }
+            .vk("vkWaitForFences")?;
+        if self.staging.is_none() {
+            self.staging = Some(Buffer::new(
+                ctx,
+                "present staging",
+                bytes,
+                vk::BufferUsageFlags::TRANSFER_SRC,
+                MemoryLocation::CpuToGpu,
+            )?);
+        }
+        if read_back && self.readback.is_none() {
+            self.readback = Some(Buffer::new(
+                ctx,
+                "present readback",
+                bytes,
+                vk::BufferUsageFlags::TRANSFER_DST,
+                MemoryLocation::GpuToCpu,
+            )?);
+        }
+        if let Some(staging) = &mut self.staging {
+            staging.write(pixels)?;
+        }
+        Ok(())
     }
 
     fn record(&self, image: vk::Image, extent: vk::Extent2D, read_back: bool) -> Result<()> {
@@ -262,39 +270,50 @@ impl Presenter {
                 )
             };
         }
-        let mut last = Access::TRANSFER_WRITE;
-        if let Some(readback) = self.readback.as_ref().filter(|_| read_back) {
-            // The copy back reads what was just written.
-            barrier(
-                ctx,
-                cmd,
-                Some(image),
-                Access::TRANSFER_WRITE,
-                Access::TRANSFER_READ,
-            );
-            // SAFETY: recording; the buffer is as large as the image.
-            unsafe {
-                device.cmd_copy_image_to_buffer(
-                    cmd,
-                    image,
-                    vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                    readback.handle,
-                    &[region],
-                )
-            };
-            // The host reads the buffer after the fence.
-            let written = Access {
-                layout: vk::ImageLayout::UNDEFINED,
-                ..Access::TRANSFER_WRITE
-            };
-            barrier(ctx, cmd, None, written, Access::HOST_READ);
-            last = Access::TRANSFER_READ;
-        }
+        let last = match self.readback.as_ref().filter(|_| read_back) {
+            Some(readback) => self.record_read_back(image, region, readback),
+            None => Access::TRANSFER_WRITE,
+        };
         // The presentation engine reads the image after the present's semaphore wait.
         barrier(ctx, cmd, Some(image), last, PRESENT);
         ctx.labels.end(cmd);
         // SAFETY: recording.
         unsafe { device.end_command_buffer(cmd) }.vk("vkEndCommandBuffer")
+    }
+
+    /// Copies the image just written into `readback`; returns the image's last access.
+    fn record_read_back(
+        &self,
+        image: vk::Image,
+        region: vk::BufferImageCopy,
+        readback: &Buffer,
+    ) -> Access {
+        let (ctx, cmd) = (&self.ctx, self.cmd);
+        // The copy back reads what was just written.
+        barrier(
+            ctx,
+            cmd,
+            Some(image),
+            Access::TRANSFER_WRITE,
+            Access::TRANSFER_READ,
+        );
+        // SAFETY: recording; the buffer is as large as the image.
+        unsafe {
+            ctx.device.cmd_copy_image_to_buffer(
+                cmd,
+                image,
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                readback.handle,
+                &[region],
+            )
+        };
+        // The host reads the buffer after the fence.
+        let written = Access {
+            layout: vk::ImageLayout::UNDEFINED,
+            ..Access::TRANSFER_WRITE
+        };
+        barrier(ctx, cmd, None, written, Access::HOST_READ);
+        Access::TRANSFER_READ
     }
 
     fn submit(&self, signal: vk::Semaphore) -> Result<()> {

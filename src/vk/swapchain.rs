@@ -126,22 +126,7 @@ impl Swapchain {
         let (format, order) = pick_format(surface, ctx)?;
         let present_mode = pick_present_mode(surface, ctx, vsync)?;
         let extent = clamp_extent(&caps, extent);
-        let readable = caps
-            .supported_usage_flags
-            .contains(vk::ImageUsageFlags::TRANSFER_SRC);
-        if !caps
-            .supported_usage_flags
-            .contains(vk::ImageUsageFlags::TRANSFER_DST)
-        {
-            return Err(Error::NoDevice(format!(
-                "{}: swapchain images cannot be copied into (no TRANSFER_DST usage)",
-                ctx.device_name
-            )));
-        }
-        let mut usage = vk::ImageUsageFlags::TRANSFER_DST;
-        if readable {
-            usage |= vk::ImageUsageFlags::TRANSFER_SRC;
-        }
+        let (usage, readable) = pick_usage(&caps, ctx)?;
         let mut count = caps.min_image_count + 1;
         if caps.max_image_count > 0 {
             count = count.min(caps.max_image_count);
@@ -229,6 +214,27 @@ impl Drop for Swapchain {
             self.loader.destroy_swapchain(self.handle, None);
         }
     }
+}
+
+/// Copies go into the images (TRANSFER_DST, required) and, where allowed, out of them for
+/// screenshots (TRANSFER_SRC); the flag says whether they can be read back.
+fn pick_usage(
+    caps: &vk::SurfaceCapabilitiesKHR,
+    ctx: &Context,
+) -> Result<(vk::ImageUsageFlags, bool)> {
+    let supported = caps.supported_usage_flags;
+    if !supported.contains(vk::ImageUsageFlags::TRANSFER_DST) {
+        return Err(Error::NoDevice(format!(
+            "{}: swapchain images cannot be copied into (no TRANSFER_DST usage)",
+            ctx.device_name
+        )));
+    }
+    let readable = supported.contains(vk::ImageUsageFlags::TRANSFER_SRC);
+    let mut usage = vk::ImageUsageFlags::TRANSFER_DST;
+    if readable {
+        usage |= vk::ImageUsageFlags::TRANSFER_SRC;
+    }
+    Ok((usage, readable))
 }
 
 fn pick_format(surface: &Surface, ctx: &Context) -> Result<(vk::Format, ByteOrder)> {
