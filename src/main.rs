@@ -23,6 +23,14 @@ enum Command {
     Stats(cli::stats::Args),
     /// Work–precision table of the ODE solvers on stiff and classic test problems.
     OdeBench(cli::ode_bench::Args),
+    /// Check the renderer's invariants on a scene (finite, bounded, monotone, convergent).
+    Check(cli::check::Args),
+    /// Time per pass and error against the CPU reference; --compare: naive vs precomputed.
+    Bench(cli::bench::Args),
+    /// Every shadow method over steps, resolution and format: error against time, frontier.
+    Sweep(cli::sweep::Args),
+    /// Table 2 of the paper for miga and a fitted cost model (ns per sample kind).
+    Profile(cli::profile::Args),
     /// Open the scene in a window: orbit, zoom, move the light, change the settings.
     View(cli::view::Args),
 }
@@ -34,6 +42,10 @@ fn main() -> ExitCode {
         Command::Generate(args) => cli::generate::run(args),
         Command::Stats(args) => cli::stats::run(args),
         Command::OdeBench(args) => cli::ode_bench::run(args),
+        Command::Check(args) => cli::check::run(args),
+        Command::Bench(args) => cli::bench::run(args),
+        Command::Sweep(args) => cli::sweep::run(args),
+        Command::Profile(args) => cli::profile::run(args),
         Command::View(args) => cli::view::run(args),
     };
     match result {

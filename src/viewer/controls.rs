@@ -2,7 +2,7 @@
 //! changing the render settings. Plain Rust, no Vulkan, testable without a window.
 
 use crate::renderer::Frame;
-use crate::scene::{LightKind, Scene, ShadowMode};
+use crate::scene::{LightKind, LightMethod, Scene, ShadowMode};
 use winit::keyboard::KeyCode;
 
 /// Radians of orbit per pixel of mouse drag.
@@ -27,13 +27,17 @@ pub enum Action {
     ShadowSteps(bool),
     /// Halve or double the light-volume resolution.
     LightRes(bool),
+    /// Switch how the light volume is filled: per-voxel march or slice-by-slice sweep.
+    CycleLightMethod,
+    /// Switch empty-space skipping on or off (the image stays the same; the time does not).
+    ToggleSkipping,
     /// Back to the scene as loaded.
     Reset,
     Quit,
 }
 
 /// Every bound key, in the order the README lists them.
-pub const BOUND_KEYS: [KeyCode; 17] = [
+pub const BOUND_KEYS: [KeyCode; 19] = [
     KeyCode::ArrowLeft,
     KeyCode::ArrowRight,
     KeyCode::ArrowUp,
@@ -48,6 +52,8 @@ pub const BOUND_KEYS: [KeyCode; 17] = [
     KeyCode::Quote,
     KeyCode::Comma,
     KeyCode::Period,
+    KeyCode::KeyM,
+    KeyCode::KeyE,
     KeyCode::KeyR,
     KeyCode::KeyQ,
     KeyCode::Escape,
@@ -70,13 +76,16 @@ pub fn key_action(key: KeyCode) -> Option<Action> {
         KeyCode::Quote => Action::ShadowSteps(true),
         KeyCode::Comma => Action::LightRes(false),
         KeyCode::Period => Action::LightRes(true),
+        KeyCode::KeyM => Action::CycleLightMethod,
+        KeyCode::KeyE => Action::ToggleSkipping,
         KeyCode::KeyR => Action::Reset,
         KeyCode::Escape | KeyCode::KeyQ => Action::Quit,
         _ => return None,
     })
 }
 
-/// Applies `action` to `scene`; false when nothing changed (a limit was reached, no light).
+/// Applies `action` to `scene`; false when nothing changed (a limit was reached, no light, or
+/// the change would make the scene invalid, such as a sweep with a point light: it is undone).
 /// `initial` is the scene as loaded, for [`Action::Reset`].
 pub fn apply(scene: &mut Scene, initial: &Scene, action: Action) -> bool {
     let before = scene.clone();
@@ -95,8 +104,19 @@ pub fn apply(scene: &mut Scene, initial: &Scene, action: Action) -> bool {
         Action::Steps(up) => r.steps = scale(r.steps, up, 4, 8192),
         Action::ShadowSteps(up) => r.shadow_steps = scale(r.shadow_steps, up, 4, 8192),
         Action::LightRes(up) => r.light_res = scale(r.light_res, up, 8, 512),
+        Action::CycleLightMethod => {
+            r.light_method = match r.light_method {
+                LightMethod::March => LightMethod::Sweep,
+                LightMethod::Sweep => LightMethod::March,
+            }
+        }
+        Action::ToggleSkipping => r.empty_space_skipping = !r.empty_space_skipping,
         Action::Reset => *scene = initial.clone(),
         Action::Quit => return false,
+    }
+    if scene.validate().is_err() {
+        *scene = before;
+        return false;
     }
     *scene != before
 }
@@ -250,8 +270,11 @@ pub fn title(scene: &Scene, frame: &Frame, frame_ms: f64) -> String {
         };
         format!("shadows {}{cached}", r.shadows.name())
     };
+    let method = r.light_method.name();
+    let skip = if r.empty_space_skipping { "on" } else { "off" };
     format!(
-        "miga {}x{} | GPU ms: {} | frame {:.0} ms | {light}, steps {}, shadow steps {}, light res {}",
+        "miga {}x{} | GPU ms: {} | frame {:.0} ms | {light}, steps {}, shadow steps {}, \
+         light res {}, light method {method}, skipping {skip}",
         frame.width,
         frame.height,
         passes.join(", "),
@@ -323,6 +346,21 @@ mod tests {
         scene.validate().unwrap();
         assert!(apply(&mut scene, &initial, Action::Reset));
         assert_eq!(scene, initial);
+    }
+
+    #[test]
+    fn a_change_that_makes_the_scene_invalid_is_undone() {
+        let initial = Scene::default();
+        let mut scene = initial.clone();
+        scene.light.kind = LightKind::Point;
+        scene.render.shadows = ShadowMode::Precomputed;
+        let before = scene.clone();
+        assert!(!apply(&mut scene, &initial, Action::CycleLightMethod));
+        assert_eq!(scene, before);
+        scene.light.kind = LightKind::Directional;
+        assert!(apply(&mut scene, &initial, Action::CycleLightMethod));
+        assert_eq!(scene.render.light_method, LightMethod::Sweep);
+        assert!(apply(&mut scene, &initial, Action::ToggleSkipping));
     }
 
     #[test]

@@ -60,6 +60,7 @@ mod tests {
                 0.0,
             ],
             timings: vec![],
+            samples: None,
         };
         for order in [ByteOrder::Bgra, ByteOrder::Rgba] {
             let bytes = swapchain_bytes(&frame, order);
