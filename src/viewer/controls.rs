@@ -261,7 +261,8 @@ pub fn title(scene: &Scene, frame: &Frame, frame_ms: f64) -> String {
     let light = if scene.light.kind == LightKind::None {
         "no light".to_string()
     } else {
-        let cached = if frame.timings.iter().any(|t| t.name == "light_volume") {
+        // The light pass is named after its method (light_volume, light_sweep).
+        let cached = if frame.timings.iter().any(|t| t.name.starts_with("light_")) {
             ""
         } else if r.shadows == ShadowMode::Precomputed {
             " (cached)"
