@@ -33,6 +33,8 @@ enum Command {
     Profile(cli::profile::Args),
     /// List the preset scenes (breads, pound cake, cake, sponge, backlit sponge).
     Presets(cli::presets::Args),
+    /// Open the scene in a window: orbit, zoom, move the light, change the settings.
+    View(cli::view::Args),
 }
 
 fn main() -> ExitCode {
@@ -47,6 +49,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => cli::sweep::run(args),
         Command::Profile(args) => cli::profile::run(args),
         Command::Presets(args) => cli::presets::run(args),
+        Command::View(args) => cli::view::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

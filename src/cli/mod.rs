@@ -13,3 +13,4 @@ pub mod progress;
 pub mod render;
 pub mod stats;
 pub mod sweep;
+pub mod view;
