@@ -1,5 +1,6 @@
-//! Empty-space skipping plus early termination against marching the whole box: GPU ms of the
-//! primary pass on the default bread slice (1440×990, 140 steps, median of 3 frames each,
+//! Empty-space skipping (ray clipping to the cuts and crust outline, then empty bricks) plus
+//! early termination against marching the whole box: GPU ms of the primary pass on the
+//! default bread slice (1440×990, 140 steps, median of 3 frames each,
 //! the light volume cached so only the march runs), and the samples each takes; then a camera
 //! move with the cached light volume, which must run no light pass.
 //! Run: `cargo bench --bench skipping`.
@@ -51,6 +52,7 @@ fn main() {
     let mut whole_box = fast.clone();
     whole_box.render.empty_space_skipping = false;
     whole_box.render.min_transmittance = 0.0;
+    whole_box.render.clip_to_material = false;
     renderer.render(&fast).expect("warm-up and light volume");
     renderer.render(&whole_box).expect("warm-up");
     let (t_fast, s_fast) = march_ms(&mut renderer, &fast);
@@ -62,7 +64,7 @@ fn main() {
     );
     println!(
         "{:<36} {:>10.1} {:>16}",
-        "whole box (no skipping, no early stop)", t_box, s_box
+        "whole box (no clipping, skipping, stop)", t_box, s_box
     );
     println!(
         "{:<36} {:>10.1} {:>16}",
@@ -73,6 +75,9 @@ fn main() {
         t_box / t_fast,
         s_box as f64 / s_fast.max(1) as f64
     );
+    renderer
+        .render(&fast)
+        .expect("the light volume of the default slice again");
     let before = renderer.light_passes_run();
     let mut moved = fast.clone();
     moved.camera.position[0] -= 0.4;

@@ -166,6 +166,10 @@ fn features(scene: &Scene, f: &Features, left_out: &mut Vec<String>) -> Vec<Plan
     if !f.skip_empty {
         left_out.push("empty-space skipping: render.empty_space_skipping = false".into());
     }
+    if !f.clip {
+        left_out
+            .push("ray clipping to cuts and crust outline: render.clip_to_material = false".into());
+    }
     vec![
         feature("shadows", f.shadow_mode != 0, shadows.into()),
         feature("light", f.light_kind != 0, light.into()),
@@ -191,6 +195,11 @@ fn features(scene: &Scene, f: &Features, left_out: &mut Vec<String>) -> Vec<Plan
             "empty skipping",
             f.skip_empty,
             format!("bricks of {BRICK}^3 voxels"),
+        ),
+        feature(
+            "ray clipping",
+            f.clip,
+            "rays start and end where material can be".into(),
         ),
     ]
 }
@@ -307,6 +316,7 @@ mod tests {
             "specular",
             "backlight",
             "empty skipping",
+            "ray clipping",
         ] {
             assert!(compiled(&plan, f), "{f}");
         }

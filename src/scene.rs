@@ -227,6 +227,9 @@ pub struct RenderCfg {
     pub min_transmittance: f32,
     /// Jump over bricks of the volume that hold no material (the image is unchanged).
     pub empty_space_skipping: bool,
+    /// Clip rays to the box, the cuts and the crust outline before marching; false marches
+    /// the whole box (a baseline for measuring what clipping and skipping save).
+    pub clip_to_material: bool,
 }
 
 impl Default for ImageCfg {
@@ -321,6 +324,7 @@ impl Default for RenderCfg {
             light_method: LightMethod::March,
             min_transmittance: 0.003,
             empty_space_skipping: true,
+            clip_to_material: true,
         }
     }
 }

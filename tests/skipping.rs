@@ -135,3 +135,38 @@ fn sample_counts_match_the_geometry_of_a_simple_march() {
     let per_ray = (1.0 / h).ceil() as u64;
     assert_eq!(frame.samples.unwrap().primary, 16 * 16 * per_ray);
 }
+
+#[test]
+fn marching_the_whole_box_takes_more_samples_for_a_close_image() {
+    let s = Scene::builtin_default();
+    let volume = miga::crumb::generate(&s.crumb, 32, 3, &mut |_| {}).unwrap();
+    let mut scene = s.clone();
+    scene.image.width = 64;
+    scene.image.height = 44;
+    scene.render.light_res = 32;
+    let mut whole = scene.clone();
+    whole.render.clip_to_material = false;
+    whole.render.empty_space_skipping = false;
+    let ctx = Context::new(&ContextOptions {
+        device: None,
+        validation: Validation::On,
+    })
+    .unwrap();
+    let debug = ctx.debug_state();
+    let (clipped, unclipped) = {
+        let mut r = Renderer::new(&ctx, &volume).unwrap();
+        r.set_count_samples(true);
+        (r.render(&scene).unwrap(), r.render(&whole).unwrap())
+    };
+    drop(ctx);
+    assert_eq!(debug.errors(), 0, "{:#?}", debug.messages());
+    let (a, b) = (
+        clipped.samples.unwrap().primary,
+        unclipped.samples.unwrap().primary,
+    );
+    // Half the box is cut away and the corners lie outside the crust cylinder.
+    assert!(b > 2 * a, "primary samples {a} clipped vs {b} whole box");
+    // Same integral, only the step grid's phase at the cut face differs.
+    let e = miga::check::rms(&clipped, &unclipped);
+    assert!(e < 0.05, "RMS difference {e}");
+}

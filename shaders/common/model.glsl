@@ -135,6 +135,9 @@ vec2 unit_box_interval(vec3 o, vec3 d) {
 // removes the banding a fixed step grid would leave there.
 vec2 material_interval(vec3 o, vec3 d) {
     vec2 span = unit_box_interval(o, d);
+    if (!CLIP_TO_MATERIAL) {
+        return span;
+    }
     for (uint i = 0u; i < NUM_CUTS; ++i) {
         vec3 n = P.cuts[i].xyz;
         float dn = dot(n, d);

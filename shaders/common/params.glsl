@@ -11,6 +11,8 @@ layout(constant_id = 6) const bool COUNT_SAMPLES = false;
 layout(constant_id = 7) const bool BACKLIGHT = false;   // a non-black background to add
 layout(constant_id = 8) const uint NUM_BITES = 0u;      // ellipsoids taken out
 layout(constant_id = 9) const bool SLICES = false;      // gaps between slices
+// Clip rays to where material can be (box, cuts, crust outline); false marches the whole box.
+layout(constant_id = 10) const bool CLIP_TO_MATERIAL = true;
 
 const uint SHADOWS_NONE = 0u;
 const uint SHADOWS_PRECOMPUTED = 1u;

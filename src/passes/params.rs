@@ -78,7 +78,7 @@ impl GpuParams {
     }
 }
 
-/// Feature switches compiled into the shaders (specialization constants 0..=9).
+/// Feature switches compiled into the shaders (specialization constants 0..=10).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Features {
     pub shadow_mode: u32,
@@ -87,6 +87,8 @@ pub struct Features {
     pub num_cuts: u32,
     pub specular: bool,
     pub skip_empty: bool,
+    /// Rays clipped to where material can be (the default), or marched across the whole box.
+    pub clip: bool,
     /// A non-black background seen through the volume.
     pub backlight: bool,
     /// Count samples per row into a counters buffer (set by the renderer, not the scene).
@@ -120,6 +122,7 @@ impl Features {
             num_cuts: scene.cut.len() as u32,
             specular: scene.material.specular > 0.0 && light_kind != 0,
             skip_empty: scene.render.empty_space_skipping,
+            clip: scene.render.clip_to_material,
             backlight: scene.image.background.iter().any(|&c| c > 0.0),
             count_samples: false,
             num_bites: scene.bite.len() as u32,
@@ -127,8 +130,8 @@ impl Features {
         }
     }
 
-    /// The values of specialization constants 0..=9.
-    pub fn constants(&self) -> [u32; 10] {
+    /// The values of specialization constants 0..=10.
+    pub fn constants(&self) -> [u32; 11] {
         [
             self.shadow_mode,
             self.light_kind,
@@ -140,6 +143,7 @@ impl Features {
             self.backlight as u32,
             self.num_bites,
             self.slices as u32,
+            self.clip as u32,
         ]
     }
 
@@ -171,6 +175,7 @@ pub struct LightKey {
     light_res: u32,
     light_format: LightFormat,
     light_method: LightMethod,
+    clip: bool,
 }
 
 impl LightKey {
@@ -227,6 +232,7 @@ impl LightKey {
             light_res: r.light_res,
             light_format: r.light_format,
             light_method: r.light_method,
+            clip: r.clip_to_material,
         }
     }
 }
@@ -374,6 +380,7 @@ mod tests {
             |s| s.render.light_res = 64,
             |s| s.render.light_format = LightFormat::R32f,
             |s| s.render.light_method = LightMethod::Sweep,
+            |s| s.render.clip_to_material = false,
             |s| s.bite.push(crate::shape::Bite::default()),
             |s| s.slices.count = 3,
             |s| {
@@ -395,11 +402,12 @@ mod tests {
         s.crust.shape = CrustShape::None;
         s.render.empty_space_skipping = false;
         s.image.background = [0.0; 3];
+        s.render.clip_to_material = false;
         let f = Features::of(&s);
-        assert_eq!(f.constants(), [0; 10]);
+        assert_eq!(f.constants(), [0; 11]);
         assert!(!f.needs_light_volume());
         let f = Features::of(&Scene::builtin_default());
-        assert_eq!(f.constants(), [1, 1, 1, 1, 1, 1, 0, 1, 0, 0]);
+        assert_eq!(f.constants(), [1, 1, 1, 1, 1, 1, 0, 1, 0, 0, 1]);
         assert!(f.needs_light_volume());
     }
 }
