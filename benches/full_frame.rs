@@ -1,39 +1,36 @@
-//! The foundation's performance target, in one run: the default bread slice at full size
-//! (1440×990, 140 steps), GPU ms per pass with precomputed shadows (median of 5 frames after
-//! a warm-up) and with naive shadow rays (median of 2), and their ratio.
-//! Run: `cargo bench --bench full_frame` (set MIGA_BENCH_NAIVE_FRAMES=1 to save time).
+//! The foundation's performance target, in one run: GPU ms per pass at full size (1440×990,
+//! 140 steps) with precomputed shadows (median of 5 frames after a warm-up), naive shadow rays
+//! (median of 2) and no shadows, and the naive/precomputed ratio; first on the default bread
+//! slice, then on the toolchain prototype's workload (uniform random 128³ density, no crust or
+//! cut, extinction 4), where rays are long and every primary step pays a long shadow ray.
+//! Run: `cargo bench --bench full_frame` (MIGA_BENCH_NAIVE_FRAMES=1 saves time).
 
 use miga::renderer::Renderer;
-use miga::scene::{Scene, ShadowMode};
+use miga::scene::{CrustShape, Scene, ShadowMode};
 use miga::vk::{Context, ContextOptions, Validation};
+use miga::vol::Volume;
+use std::sync::Arc;
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
 }
 
-fn main() {
-    if std::env::args().any(|a| a == "--list") {
-        return; // `cargo bench -- --list` asks every bench for its names
+fn random_volume(n: usize) -> Volume {
+    let mut v = Volume::filled([n; 3], 0.0);
+    let mut x = 0x9E37_79B9u32;
+    for d in &mut v.data {
+        x ^= x << 13;
+        x ^= x >> 17;
+        x ^= x << 5;
+        *d = (x >> 8) as f32 / (1u32 << 24) as f32;
     }
-    let ctx = Context::new(&ContextOptions {
-        device: None,
-        validation: Validation::Off,
-    })
-    .expect("Vulkan device");
-    let base = Scene::builtin_default();
-    let volume = miga::crumb::generate(
-        &base.crumb,
-        base.volume.size as usize,
-        base.volume.seed,
-        &mut |_| {},
-    )
-    .expect("crumb");
-    let mut renderer = Renderer::new(&ctx, &volume).expect("renderer");
-    let naive_frames: usize = std::env::var("MIGA_BENCH_NAIVE_FRAMES")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(2);
+    v
+}
+
+/// Prints one table: total and light-pass GPU ms per shadow mode, and the ratio.
+fn measure(ctx: &Arc<Context>, title: &str, base: &Scene, volume: &Volume, naive_frames: usize) {
+    let mut renderer = Renderer::new(ctx, volume).expect("renderer");
     let mut results = Vec::new();
     for (mode, frames) in [
         (ShadowMode::Precomputed, 5),
@@ -46,30 +43,75 @@ fn main() {
         small.image.width = 64;
         small.image.height = 44;
         renderer.render(&small).expect("warm-up"); // pipelines compile lazily on first dispatch
-        let mut totals = Vec::new();
-        let mut light = Vec::new();
+        let (mut totals, mut light) = (Vec::new(), Vec::new());
         for i in 0..frames {
-            scene.light.direction[0] = base.light.direction[0] + 1e-6 * (i as f32 + 1.0); // force the light pass
+            renderer.invalidate_light(); // every precomputed frame pays its light pass
             let f = renderer.render(&scene).expect("frame");
             light.push(
                 f.timings
                     .iter()
-                    .filter(|t| t.name == "light_volume")
+                    .filter(|t| t.name != "march")
                     .map(|t| t.gpu_ms)
                     .sum(),
             );
             totals.push(f.total_gpu_ms());
-            eprintln!("{:<12} frame {i}: {:.1} ms", mode.name(), f.total_gpu_ms());
+            eprintln!(
+                "{title}: {:<12} frame {i}: {:.1} ms",
+                mode.name(),
+                f.total_gpu_ms()
+            );
         }
         results.push((mode, median(totals), median(light)));
     }
-    println!("device: {}", ctx.device_name);
+    println!("{title}");
     println!(
-        "{:<12} {:>12} {:>14}",
+        "  {:<12} {:>12} {:>14}",
         "shadows", "total ms", "light pass ms"
     );
     for (mode, total, light) in &results {
-        println!("{:<12} {:>12.1} {:>14.1}", mode.name(), total, light);
+        println!("  {:<12} {:>12.1} {:>14.1}", mode.name(), total, light);
     }
-    println!("naive / precomputed: {:.1}x", results[1].1 / results[0].1);
+    println!("  naive / precomputed: {:.1}x", results[1].1 / results[0].1);
+}
+
+fn main() {
+    if std::env::args().any(|a| a == "--list") {
+        return; // `cargo bench -- --list` asks every bench for its names
+    }
+    let ctx = Context::new(&ContextOptions {
+        device: None,
+        validation: Validation::Off,
+    })
+    .expect("Vulkan device");
+    println!("device: {}", ctx.device_name);
+    let naive_frames = std::env::var("MIGA_BENCH_NAIVE_FRAMES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(2);
+    let base = Scene::builtin_default();
+    let crumb = miga::crumb::generate(
+        &base.crumb,
+        base.volume.size as usize,
+        base.volume.seed,
+        &mut |_| {},
+    )
+    .expect("crumb");
+    measure(
+        &ctx,
+        "default bread slice, 1440x990, 140 steps",
+        &base,
+        &crumb,
+        naive_frames,
+    );
+    let mut proto = base.clone();
+    proto.crust.shape = CrustShape::None;
+    proto.cut.clear();
+    proto.material.extinction = 4.0;
+    measure(
+        &ctx,
+        "random 128^3 density, 1440x990, 140 steps",
+        &proto,
+        &random_volume(128),
+        naive_frames,
+    );
 }
