@@ -1,0 +1,157 @@
+//! Tests of scene parsing, defaults and validation.
+use super::*;
+
+fn parse(text: &str) -> Result<Scene> {
+    Scene::from_toml(text, Path::new("s.toml"))
+}
+
+#[test]
+fn empty_file_gives_every_default() {
+    assert_eq!(parse("").unwrap(), Scene::default());
+    Scene::builtin_default().validate().unwrap();
+}
+
+#[test]
+fn keys_are_read() {
+    let s = parse(
+        "[image]\nwidth = 64\nheight = 32\n[render]\nshadows = \"naive\"\nsteps = 9\n\
+         [[cut]]\nnormal = [1, 0, 0]\noffset = 0.25\n[light]\nkind = \"point\"\n",
+    )
+    .unwrap();
+    assert_eq!((s.image.width, s.image.height), (64, 32));
+    assert_eq!(s.render.shadows, ShadowMode::Naive);
+    assert_eq!(s.render.steps, 9);
+    assert_eq!(
+        s.cut,
+        vec![Cut {
+            normal: [1.0, 0.0, 0.0],
+            offset: 0.25
+        }]
+    );
+    assert_eq!(s.light.kind, LightKind::Point);
+}
+
+#[test]
+fn syntax_errors_give_line_and_column() {
+    let err = parse("[image]\nwidth = 64\nheight = = 3\n")
+        .unwrap_err()
+        .to_string();
+    assert!(err.starts_with("s.toml:3:"), "{err}");
+}
+
+#[test]
+fn unknown_keys_are_named_with_their_place() {
+    let err = parse("[image]\nwidth = 64\nwidht = 3\n")
+        .unwrap_err()
+        .to_string();
+    assert!(err.starts_with("s.toml:3:1"), "{err}");
+    assert!(err.contains("widht"), "{err}");
+    let err = parse("[imag]\n").unwrap_err().to_string();
+    assert!(err.contains("imag"), "{err}");
+}
+
+#[test]
+fn wrong_enum_values_are_rejected() {
+    let err = parse("[render]\nshadows = \"soft\"\n")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("soft") && err.contains("precomputed"), "{err}");
+}
+
+#[test]
+fn out_of_range_values_name_key_value_and_range() {
+    let cases = [
+        ("[image]\nwidth = 0", "image.width", "0", "[1, 16384]"),
+        ("[render]\nsteps = 0", "render.steps", "0", "[1, 100000]"),
+        (
+            "[render]\nlight_res = 1",
+            "render.light_res",
+            "1",
+            "[2, 2048]",
+        ),
+        (
+            "[render]\nmin_transmittance = 2.0",
+            "render.min_transmittance",
+            "2",
+            "[0, 1]",
+        ),
+        (
+            "[material]\nextinction = -1.0",
+            "material.extinction",
+            "-1",
+            "[0, 1000000]",
+        ),
+        (
+            "[material]\ncrumb_color = [1, 2, 0]",
+            "material.crumb_color",
+            "[1, 2, 0]",
+            "[0, 1]",
+        ),
+        (
+            "[camera]\nfov_deg = 180.0",
+            "camera.fov_deg",
+            "180",
+            "[0.01, 179]",
+        ),
+        (
+            "[camera]\nup = [0, 0, 0]",
+            "camera.up",
+            "[0, 0, 0]",
+            "non-zero",
+        ),
+        (
+            "[camera]\nposition = [0, 0, 0]\ntarget = [0, 0, 0]",
+            "camera.target",
+            "[0, 0, 0]",
+            "different",
+        ),
+        (
+            "[volume]\nextent = [1, 0, 1]",
+            "volume.extent[1]",
+            "0",
+            "(0, 1e6]",
+        ),
+        (
+            "[volume]\nsource = \"file\"",
+            "volume.path",
+            "missing",
+            ".vol",
+        ),
+        (
+            "[crust]\nthickness = 0.7",
+            "crust.thickness",
+            "0.7",
+            "[0, 0.5]",
+        ),
+        (
+            "[light]\ndirection = [0, 0, 0]",
+            "light.direction",
+            "[0, 0, 0]",
+            "non-zero",
+        ),
+        (
+            "[crumb]\nrandomness = 1.5",
+            "crumb.randomness",
+            "1.5",
+            "[0, 1]",
+        ),
+        (
+            "[[cut]]\nnormal = [0, 0, 0]",
+            "cut[0].normal",
+            "[0, 0, 0]",
+            "non-zero",
+        ),
+    ];
+    for (text, key, value, allowed) in cases {
+        let err = parse(text).unwrap_err().to_string();
+        assert!(err.contains(&format!("`{key}`")), "{text}: {err}");
+        assert!(err.contains(value), "{text}: {err}");
+        assert!(err.contains(allowed), "{text}: {err}");
+    }
+}
+
+#[test]
+fn too_many_cuts_are_refused() {
+    let text = "[[cut]]\n".repeat(MAX_CUTS + 1);
+    assert!(parse(&text).unwrap_err().to_string().contains("at most 8"));
+}
