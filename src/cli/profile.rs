@@ -1,7 +1,8 @@
 //! `miga profile`: the paper's Table 2 for miga (time of the primary rays and of the shadow
 //! work per method at 128 and 256 steps) and a least-squares cost model
 //! time ≈ a + b · primary + c · secondary + d · light-volume samples, with its R².
-//! Sample counts come from the CPU replay in `miga::reference::SampleCounts`.
+//! Sample counts come from the GPU counters of an extra, untimed frame (the sweep's light-volume
+//! samples from the CPU replay in `miga::reference::SampleCounts`, which its shader does not count).
 
 use super::common::{load_volume, open_context, SceneArgs};
 use super::measure::{measure, method_label, MeasureArgs, Measured, Reference};
@@ -18,7 +19,7 @@ pub struct Args {
     pub scene: SceneArgs,
     #[command(flatten)]
     pub measure: MeasureArgs,
-    /// Count samples on every n-th pixel in x and y (scaled up).
+    /// For the sweep's CPU-replayed light-volume samples: every n-th voxel row (scaled up).
     #[arg(long, default_value_t = 4)]
     pub count_stride: u32,
     /// Print one JSON object on stdout.
@@ -84,6 +85,34 @@ fn fit(x: &[[f64; 3]], y: &[f64]) -> Option<([f64; 4], f64)> {
     Some((coef, 1.0 - ss_res / ss_tot.max(1e-30)))
 }
 
+/// Samples of one frame of `s`: counted exactly on the GPU in an extra, untimed frame (the
+/// counters' atomics stay out of the timed ones), except the sweep's light-volume samples,
+/// which its shader does not count: those come from the CPU replay of its loops.
+fn count_samples(
+    renderer: &mut Renderer,
+    s: &Scene,
+    volume: &miga::vol::Volume,
+    stride: u32,
+) -> miga::Result<SampleCounts> {
+    renderer.set_count_samples(true);
+    renderer.invalidate_light();
+    let frame = renderer.render(s);
+    renderer.set_count_samples(false);
+    let gpu = frame?.samples.unwrap_or_default();
+    let light_volume = if s.render.light_method == LightMethod::Sweep
+        && s.render.shadows == ShadowMode::Precomputed
+    {
+        Model::new(s, volume).sample_counts(s, stride).light_volume
+    } else {
+        gpu.light_volume as f64
+    };
+    Ok(SampleCounts {
+        primary: gpu.primary as f64,
+        secondary: gpu.shadow as f64,
+        light_volume,
+    })
+}
+
 /// Runs `miga profile`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let mut scene = args.scene.load()?;
@@ -111,7 +140,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     continue;
                 }
                 let measured = measure(&mut renderer, &s, args.measure.frames, &reference)?;
-                let samples = Model::new(&s, &volume).sample_counts(&s, args.count_stride);
+                let samples = count_samples(&mut renderer, &s, &volume, args.count_stride)?;
                 eprintln!(
                     "miga: {:<6} {:>4} steps {:>10.2} ms  ({:.3e} primary, {:.3e} secondary, {:.3e} light-volume samples)",
                     method_label(&s), steps, measured.total_gpu_ms,
