@@ -351,3 +351,53 @@ fn check_reports_every_invariant_on_a_stiff_scene() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_generated_vol_renders_like_the_crumb_it_was_grown_from() {
+    let dir = temp_dir("genvol");
+    let vol = dir.join("crumb.vol");
+    let out = miga(&[
+        "generate",
+        "--size",
+        "24",
+        "--seed",
+        "9",
+        "-o",
+        vol.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let (a, b) = (dir.join("from_vol.png"), dir.join("grown.png"));
+    let size = ["--width", "40", "--height", "28"];
+    let out = miga(
+        &[
+            &[
+                "render",
+                "--volume",
+                vol.to_str().unwrap(),
+                "-o",
+                a.to_str().unwrap(),
+            ],
+            &size[..],
+        ]
+        .concat(),
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let out = miga(
+        &[
+            &[
+                "render",
+                "--size",
+                "24",
+                "--seed",
+                "9",
+                "-o",
+                b.to_str().unwrap(),
+            ],
+            &size[..],
+        ]
+        .concat(),
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
