@@ -118,37 +118,38 @@ fn precomputed_shadows_agree_with_naive_shadow_rays() {
 #[test]
 fn camera_move_reuses_the_cached_light_volume() {
     let volume = small_crumb_volume();
-    let ctx = miga::vk::Context::new(&Default::default()).unwrap();
-    let mut renderer = miga::renderer::Renderer::new(&ctx, &volume).unwrap();
-    let mut scene = Scene::builtin_default();
-    scene.image.width = 32;
-    scene.image.height = 24;
-    scene.render.light_res = 32;
-    let first = renderer.render(&scene).unwrap();
-    assert_eq!(
-        first
-            .timings
-            .iter()
-            .map(|t| t.name.as_str())
-            .collect::<Vec<_>>(),
-        ["light_volume", "march"]
-    );
-    scene.camera.position[0] += 0.3;
-    scene.material.crumb_color = [0.5, 0.5, 0.5];
-    let moved = renderer.render(&scene).unwrap();
-    assert_eq!(
-        moved.timings.len(),
-        1,
-        "a camera move must not rerun the light pass"
-    );
-    assert_eq!(renderer.light_passes_run(), 1);
-    scene.light.direction = [0.0, -1.0, 0.0];
-    renderer.render(&scene).unwrap();
-    assert_eq!(
-        renderer.light_passes_run(),
-        2,
-        "a light change must recompute the light volume"
-    );
+    common::with_validated_context(|ctx| {
+        let mut renderer = miga::renderer::Renderer::new(ctx, &volume).unwrap();
+        let mut scene = Scene::builtin_default();
+        scene.image.width = 32;
+        scene.image.height = 24;
+        scene.render.light_res = 32;
+        let first = renderer.render(&scene).unwrap();
+        assert_eq!(
+            first
+                .timings
+                .iter()
+                .map(|t| t.name.as_str())
+                .collect::<Vec<_>>(),
+            ["light_volume", "march"]
+        );
+        scene.camera.position[0] += 0.3;
+        scene.material.crumb_color = [0.5, 0.5, 0.5];
+        let moved = renderer.render(&scene).unwrap();
+        assert_eq!(
+            moved.timings.len(),
+            1,
+            "a camera move must not rerun the light pass"
+        );
+        assert_eq!(renderer.light_passes_run(), 1);
+        scene.light.direction = [0.0, -1.0, 0.0];
+        renderer.render(&scene).unwrap();
+        assert_eq!(
+            renderer.light_passes_run(),
+            2,
+            "a light change must recompute the light volume"
+        );
+    });
 }
 
 #[test]

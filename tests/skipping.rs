@@ -122,18 +122,15 @@ fn sample_counts_match_the_geometry_of_a_simple_march() {
     s.camera.target = [0.0, 0.0, 0.0];
     s.camera.fov_deg = 0.5; // nearly parallel rays through the front face only
     s.render.steps = 20;
-    let ctx = Context::new(&ContextOptions {
-        device: None,
-        validation: Validation::On,
-    })
-    .unwrap();
-    let mut r = Renderer::new(&ctx, &volume).unwrap();
-    r.set_count_samples(true);
-    let frame = r.render(&s).unwrap();
-    // Each ray crosses depth ≈ 1 along z; h = √3 / 20, so ceil(1 / h) = 12 samples per ray.
-    let h = 3f64.sqrt() / 20.0;
-    let per_ray = (1.0 / h).ceil() as u64;
-    assert_eq!(frame.samples.unwrap().primary, 16 * 16 * per_ray);
+    common::with_validated_context(|ctx| {
+        let mut r = Renderer::new(ctx, &volume).unwrap();
+        r.set_count_samples(true);
+        let frame = r.render(&s).unwrap();
+        // Each ray crosses depth ≈ 1 along z; h = √3 / 20, so ceil(1 / h) = 12 samples per ray.
+        let h = 3f64.sqrt() / 20.0;
+        let per_ray = (1.0 / h).ceil() as u64;
+        assert_eq!(frame.samples.unwrap().primary, 16 * 16 * per_ray);
+    });
 }
 
 #[test]

@@ -135,14 +135,15 @@ fn the_image_converges_as_steps_grow() {
 #[test]
 fn transmittance_never_increases_along_rays() {
     let volume = noise_volume([16, 16, 16], 5);
-    let ctx = context();
-    let mut r = Renderer::new(&ctx, &volume).unwrap();
-    for k in [0.5, 15.0, 1e5] {
-        let mut s = small_scene();
-        s.material.extinction = k;
-        let c = monotone_check(&mut r, &s).unwrap();
-        assert!(c.passed, "k = {k}: {}", c.detail);
-    }
+    common::with_validated_context(|ctx| {
+        let mut r = Renderer::new(ctx, &volume).unwrap();
+        for k in [0.5, 15.0, 1e5] {
+            let mut s = small_scene();
+            s.material.extinction = k;
+            let c = monotone_check(&mut r, &s).unwrap();
+            assert!(c.passed, "k = {k}: {}", c.detail);
+        }
+    });
 }
 
 #[test]
@@ -300,30 +301,31 @@ fn the_256x64x16_volume_of_the_issue_renders() {
 
 #[test]
 fn images_and_volumes_beyond_the_device_are_refused_before_allocation() {
-    let ctx = context();
-    let max3 = ctx.properties.limits.max_image_dimension3_d as usize;
-    let too_long = Volume::filled([max3 + 1, 1, 1], 0.5);
-    let err = Renderer::new(&ctx, &too_long)
-        .err()
-        .expect("refused")
-        .to_string();
-    assert!(
-        err.contains("exceeds the device limit") && err.contains(&max3.to_string()),
-        "{err}"
-    );
-    let mut r = Renderer::new(&ctx, &Volume::filled([2, 2, 2], 0.5)).unwrap();
-    let mut s = small_scene();
-    s.render.light_res = 2048;
-    s.render.light_format = LightFormat::R32f;
-    let heap = ctx.memory_properties.memory_heaps[0].size;
-    if 4 * 2048u64.pow(3) > heap {
-        let err = r.render(&s).expect_err("refused").to_string();
-        assert!(err.contains("light volume") && err.contains("MiB"), "{err}");
-    }
-    let mut zero = small_scene();
-    zero.image.width = 0;
-    let err = r.render(&zero).expect_err("refused").to_string();
-    assert!(err.contains("image.width"), "{err}");
+    common::with_validated_context(|ctx| {
+        let max3 = ctx.properties.limits.max_image_dimension3_d as usize;
+        let too_long = Volume::filled([max3 + 1, 1, 1], 0.5);
+        let err = Renderer::new(ctx, &too_long)
+            .err()
+            .expect("refused")
+            .to_string();
+        assert!(
+            err.contains("exceeds the device limit") && err.contains(&max3.to_string()),
+            "{err}"
+        );
+        let mut r = Renderer::new(ctx, &Volume::filled([2, 2, 2], 0.5)).unwrap();
+        let mut s = small_scene();
+        s.render.light_res = 2048;
+        s.render.light_format = LightFormat::R32f;
+        let heap = ctx.memory_properties.memory_heaps[0].size;
+        if 4 * 2048u64.pow(3) > heap {
+            let err = r.render(&s).expect_err("refused").to_string();
+            assert!(err.contains("light volume") && err.contains("MiB"), "{err}");
+        }
+        let mut zero = small_scene();
+        zero.image.width = 0;
+        let err = r.render(&zero).expect_err("refused").to_string();
+        assert!(err.contains("image.width"), "{err}");
+    });
 }
 
 #[test]

@@ -52,3 +52,24 @@ pub fn rmse(a: &Frame, b: &Frame) -> f64 {
     assert_eq!((a.width, a.height), (b.width, b.height));
     miga::check::rms(a, b)
 }
+
+/// Runs `f` with a context that has validation required, then drops the context and asserts
+/// that validation reported nothing, leaks at shutdown included.
+pub fn with_validated_context<T>(f: impl FnOnce(&std::sync::Arc<Context>) -> T) -> T {
+    let ctx = Context::new(&ContextOptions {
+        device: None,
+        validation: Validation::On,
+    })
+    .expect("a Vulkan device with validation layers");
+    assert!(ctx.validation_enabled());
+    let debug = ctx.debug_state();
+    let value = f(&ctx);
+    drop(ctx);
+    assert_eq!(
+        debug.errors(),
+        0,
+        "validation errors: {:#?}",
+        debug.messages()
+    );
+    value
+}
