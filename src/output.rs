@@ -2,7 +2,7 @@
 
 use crate::error::{Error, Result};
 use crate::renderer::Frame;
-use crate::vol::write_atomic;
+use crate::vol::{write_all_atomic, write_atomic};
 use std::io::Cursor;
 use std::path::Path;
 
@@ -49,6 +49,18 @@ pub fn exr_bytes(frame: &Frame, path: &Path) -> Result<Vec<u8>> {
 /// Writes a PNG atomically.
 pub fn write_png(frame: &Frame, path: &Path) -> Result<()> {
     write_atomic(path, &png_bytes(frame, path)?)
+}
+
+/// Writes a PNG and, if asked, an EXR of the same frame: both or neither.
+pub fn write_outputs(frame: &Frame, png: &Path, exr: Option<&Path>) -> Result<()> {
+    let png_data = png_bytes(frame, png)?;
+    match exr {
+        Some(exr) => {
+            let exr_data = exr_bytes(frame, exr)?;
+            write_all_atomic(&[(png, &png_data), (exr, &exr_data)])
+        }
+        None => write_atomic(png, &png_data),
+    }
 }
 
 /// Writes an EXR atomically.

@@ -203,26 +203,49 @@ fn sanitize_densities(
 
 /// Writes `bytes` to `path` through a temporary sibling file and a rename.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let io = |source| Error::Io {
-        path: path.to_path_buf(),
-        source,
+    write_all_atomic(&[(path, bytes)])
+}
+
+/// Writes several files all or nothing: every temporary sibling is written first, and only
+/// when all succeeded are they renamed into place; on failure none of them is left behind.
+pub fn write_all_atomic(files: &[(&Path, &[u8])]) -> Result<()> {
+    let mut temps = Vec::with_capacity(files.len());
+    let cleanup = |temps: &[std::path::PathBuf]| {
+        for t in temps {
+            let _ = std::fs::remove_file(t);
+        }
     };
-    let file_name = path
-        .file_name()
-        .ok_or_else(|| io(std::io::Error::other("not a file path")))?;
-    let tmp = path.with_file_name(format!(
-        ".{}.tmp{}",
-        file_name.to_string_lossy(),
-        std::process::id()
-    ));
-    std::fs::write(&tmp, bytes).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        io(e)
-    })?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        io(e)
-    })
+    for (path, bytes) in files {
+        let io = |source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        };
+        let Some(file_name) = path.file_name() else {
+            cleanup(&temps);
+            return Err(io(std::io::Error::other("not a file path")));
+        };
+        let tmp = path.with_file_name(format!(
+            ".{}.tmp{}",
+            file_name.to_string_lossy(),
+            std::process::id()
+        ));
+        if let Err(e) = std::fs::write(&tmp, bytes) {
+            let _ = std::fs::remove_file(&tmp);
+            cleanup(&temps);
+            return Err(io(e));
+        }
+        temps.push(tmp);
+    }
+    for (i, (path, _)) in files.iter().enumerate() {
+        if let Err(source) = std::fs::rename(&temps[i], path) {
+            cleanup(&temps[i..]);
+            return Err(Error::Io {
+                path: path.to_path_buf(),
+                source,
+            });
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

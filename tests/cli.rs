@@ -401,3 +401,27 @@ fn a_generated_vol_renders_like_the_crumb_it_was_grown_from() {
     assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_failing_exr_leaves_no_png_behind() {
+    let dir = temp_dir("exrfail");
+    let png = dir.join("ok.png");
+    let exr = dir.join("missing-dir").join("x.exr");
+    let out = miga(&[
+        "render",
+        "--width",
+        "16",
+        "--height",
+        "12",
+        "--size",
+        "8",
+        "-o",
+        png.to_str().unwrap(),
+        "--exr",
+        exr.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(stderr(&out).contains("x.exr"), "{}", stderr(&out));
+    assert!(files_in(&dir).is_empty(), "left {:?}", files_in(&dir));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

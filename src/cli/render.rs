@@ -80,10 +80,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if debug.errors() > 0 {
         return Err(miga::Error::Validation(debug.errors()).into());
     }
-    output::write_png(&frame, &args.output)?;
-    if let Some(exr) = &args.exr {
-        output::write_exr(&frame, exr)?;
-    }
+    output::write_outputs(&frame, &args.output, args.exr.as_deref())?;
     if args.timings || !args.json {
         for t in &frame.timings {
             eprintln!("  {:<14} {:>10.3} ms", t.name, t.gpu_ms);
