@@ -109,3 +109,42 @@ pub fn noise_volume(scene: &Scene) -> miga::Result<Volume> {
     );
     Ok(volume)
 }
+
+/// Image size and sampling flags shared by `render` and `view`; each overrides the scene.
+#[derive(clap::Args)]
+pub struct RenderFlags {
+    /// Image (or window) width in pixels.
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// Image (or window) height in pixels.
+    #[arg(long)]
+    pub height: Option<u32>,
+    /// Primary steps across the volume box's diagonal.
+    #[arg(long)]
+    pub steps: Option<u32>,
+    #[arg(long, value_enum)]
+    pub shadows: Option<miga::scene::ShadowMode>,
+    /// Shadow steps across the box's diagonal (light pass and naive rays alike).
+    #[arg(long)]
+    pub shadow_steps: Option<u32>,
+    /// Light-volume resolution per axis.
+    #[arg(long)]
+    pub light_res: Option<u32>,
+    #[arg(long, value_enum)]
+    pub light_format: Option<miga::scene::LightFormat>,
+}
+
+impl RenderFlags {
+    /// Applies the flags given to `scene` and validates the result.
+    pub fn apply(&self, scene: &mut Scene) -> miga::Result<()> {
+        let r = &mut scene.render;
+        r.steps = self.steps.unwrap_or(r.steps);
+        r.shadows = self.shadows.unwrap_or(r.shadows);
+        r.shadow_steps = self.shadow_steps.unwrap_or(r.shadow_steps);
+        r.light_res = self.light_res.unwrap_or(r.light_res);
+        r.light_format = self.light_format.unwrap_or(r.light_format);
+        scene.image.width = self.width.unwrap_or(scene.image.width);
+        scene.image.height = self.height.unwrap_or(scene.image.height);
+        scene.validate()
+    }
+}

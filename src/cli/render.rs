@@ -1,9 +1,8 @@
 //! `miga render`: one frame of a scene to PNG (and EXR), with per-pass GPU timings.
 
-use super::common::{load_volume, open_context, SceneArgs};
+use super::common::{load_volume, open_context, RenderFlags, SceneArgs};
 use miga::output;
 use miga::renderer::Renderer;
-use miga::scene::{LightFormat, ShadowMode};
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -18,23 +17,8 @@ pub struct Args {
     /// Also write linear float RGBA OpenEXR here (alpha = 1 − camera transmittance).
     #[arg(long)]
     pub exr: Option<PathBuf>,
-    #[arg(long)]
-    pub width: Option<u32>,
-    #[arg(long)]
-    pub height: Option<u32>,
-    /// Primary steps across the volume box's diagonal.
-    #[arg(long)]
-    pub steps: Option<u32>,
-    #[arg(long, value_enum)]
-    pub shadows: Option<ShadowMode>,
-    /// Shadow steps across the box's diagonal (light pass and naive rays alike).
-    #[arg(long)]
-    pub shadow_steps: Option<u32>,
-    /// Light-volume resolution per axis.
-    #[arg(long)]
-    pub light_res: Option<u32>,
-    #[arg(long, value_enum)]
-    pub light_format: Option<LightFormat>,
+    #[command(flatten)]
+    pub flags: RenderFlags,
     /// Print GPU time per pass on stderr.
     #[arg(long)]
     pub timings: bool,
@@ -49,15 +33,7 @@ pub struct Args {
 /// Runs `miga render`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let mut scene = args.scene.load()?;
-    let r = &mut scene.render;
-    r.steps = args.steps.unwrap_or(r.steps);
-    r.shadows = args.shadows.unwrap_or(r.shadows);
-    r.shadow_steps = args.shadow_steps.unwrap_or(r.shadow_steps);
-    r.light_res = args.light_res.unwrap_or(r.light_res);
-    r.light_format = args.light_format.unwrap_or(r.light_format);
-    scene.image.width = args.width.unwrap_or(scene.image.width);
-    scene.image.height = args.height.unwrap_or(scene.image.height);
-    scene.validate()?;
+    args.flags.apply(&mut scene)?;
     let ctx = open_context(&args.scene)?;
     let volume = load_volume(&scene, &args.scene)?;
     let plan = miga::plan::Plan::of(&scene, volume.dims);

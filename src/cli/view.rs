@@ -1,8 +1,7 @@
 //! `miga view`: the scene in a window, re-rendered as the camera, light and settings change.
 
-use super::common::{load_volume, SceneArgs};
+use super::common::{load_volume, RenderFlags, SceneArgs};
 use anyhow::Context as _;
-use miga::scene::ShadowMode;
 use miga::viewer::{self, controls, ViewOptions, ViewReport};
 use miga::vk::ContextOptions;
 use std::path::{Path, PathBuf};
@@ -12,23 +11,8 @@ use std::path::{Path, PathBuf};
 pub struct Args {
     #[command(flatten)]
     pub scene: SceneArgs,
-    /// Window width in pixels (the scene's image width by default).
-    #[arg(long)]
-    pub width: Option<u32>,
-    /// Window height in pixels.
-    #[arg(long)]
-    pub height: Option<u32>,
-    /// Primary steps across the volume box's diagonal.
-    #[arg(long)]
-    pub steps: Option<u32>,
-    #[arg(long, value_enum)]
-    pub shadows: Option<ShadowMode>,
-    /// Shadow steps across the box's diagonal.
-    #[arg(long)]
-    pub shadow_steps: Option<u32>,
-    /// Light-volume resolution per axis.
-    #[arg(long)]
-    pub light_res: Option<u32>,
+    #[command(flatten)]
+    pub flags: RenderFlags,
     /// Present this many frames (rendering each one), print their timings and exit.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     pub frames: Option<u32>,
@@ -51,14 +35,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         None => Vec::new(),
     };
     let mut scene = args.scene.load()?;
-    let r = &mut scene.render;
-    r.steps = args.steps.unwrap_or(r.steps);
-    r.shadows = args.shadows.unwrap_or(r.shadows);
-    r.shadow_steps = args.shadow_steps.unwrap_or(r.shadow_steps);
-    r.light_res = args.light_res.unwrap_or(r.light_res);
-    scene.image.width = args.width.unwrap_or(scene.image.width);
-    scene.image.height = args.height.unwrap_or(scene.image.height);
-    scene.validate()?;
+    args.flags.apply(&mut scene)?;
     let volume = load_volume(&scene, &args.scene)?;
     let options = ViewOptions {
         context: ContextOptions {
