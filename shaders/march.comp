@@ -79,12 +79,20 @@ void main() {
         if (sigma <= 0.0) {
             continue;
         }
-        float alpha = 1.0 - exp(-sigma * seg);
-        float tl = light_transmittance(p);
+        float x = sigma * seg;
+        float alpha = 1.0 - exp(-x);
+        // Light and shading are taken at the segment's emission-weighted depth
+        // s̄ = ∫ s σ e^(−σs) ds / ∫ σ e^(−σs) ds = 1/σ − seg/(e^x − 1): the midpoint for thin
+        // segments (s̄ = seg (1/2 − x/12 + …)), 1/σ for stiff ones, where all the light a
+        // segment sends back comes from its first 1/σ. This one-point rule is exact for
+        // shading that varies linearly across the segment.
+        float depth = x < 1e-3 ? 0.5 * seg * (1.0 - x / 6.0) : 1.0 / sigma - seg / (exp(min(x, 80.0)) - 1.0);
+        vec3 q = o + d * (ta + depth);
+        float tl = light_transmittance(q);
         vec3 albedo = albedo_at(crust);
         vec3 c = albedo * (P.crumb_color.w + P.crust_color.w * tl * P.light_color.rgb);
         if (SPECULAR && LIGHT_KIND != LIGHT_NONE) {
-            c += specular_term(p, dir, tl);
+            c += specular_term(q, dir, tl);
         }
         radiance += exp(-tau) * alpha * c;
         tau += sigma * seg;

@@ -316,10 +316,16 @@ fn no_vulkan_driver_is_a_clear_error_with_exit_code_2() {
 }
 
 #[test]
-fn check_reports_every_invariant_on_a_stiff_scene() {
+fn check_reports_every_invariant_and_catches_an_unresolved_light_volume() {
     let dir = temp_dir("check");
     let scene = dir.join("stiff.toml");
-    std::fs::write(&scene, "[material]\nextinction = 100000.0\n[render]\nsteps = 3\n[[cut]]\nnormal = [0, 0, 1]\noffset = 0.5\n").unwrap();
+    // Extinction 1e5: the lit layer is 1e-5 deep, far below a 128³ light voxel, so the light
+    // volume cannot agree with naive shadow rays, and `check` must say so (exit code 1).
+    std::fs::write(
+        &scene,
+        "[material]\nextinction = 100000.0\n[render]\nsteps = 3\n[[cut]]\nnormal = [0, 0, 1]\noffset = 0.5\n",
+    )
+    .unwrap();
     let out = miga(&[
         "check",
         scene.to_str().unwrap(),
@@ -329,15 +335,11 @@ fn check_reports_every_invariant_on_a_stiff_scene() {
         "32",
         "--json",
     ]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(v["passed"], true);
-    let names: Vec<&str> = v["checks"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|c| c["name"].as_str().unwrap())
-        .collect();
+    assert_eq!(v["passed"], false);
+    let checks = v["checks"].as_array().unwrap();
+    let names: Vec<&str> = checks.iter().map(|c| c["name"].as_str().unwrap()).collect();
     assert_eq!(
         names,
         [
@@ -349,6 +351,17 @@ fn check_reports_every_invariant_on_a_stiff_scene() {
             "shadow modes agree"
         ]
     );
+    let failed: Vec<&str> = checks
+        .iter()
+        .filter(|c| c["passed"] == false)
+        .map(|c| c["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(failed, ["shadow modes agree"]);
+    // At the default extinction every invariant holds.
+    let out = miga(&["check", "--size", "24", "--width", "32", "--json"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["passed"], true);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -306,3 +306,25 @@ fn the_reference_refuses_materials_it_does_not_model() {
         .to_string()
         .contains("crust.browning"));
 }
+
+/// The stiff case the README shows: extinction 1e4 at 140 steps (σh ≈ 124) on the crumb,
+/// with naive shadows. The lit layer is 1/σ = 1e-4 deep, far below a step; shading at the
+/// segment's emission-weighted depth instead of its midpoint keeps the error bounded.
+#[test]
+fn a_stiff_crumb_stays_close_to_the_exact_reference() {
+    let base = Scene::builtin_default();
+    let v = miga::crumb::generate(&base.crumb, 32, 4, &mut |_| {}).unwrap();
+    let mut s = base.clone();
+    s.image.width = 40;
+    s.image.height = 28;
+    s.material.extinction = 1e4;
+    s.material.specular = 0.0;
+    s.render.shadows = ShadowMode::Naive;
+    let frames = render_validated(&v, std::slice::from_ref(&s));
+    let pixels = stratified_pixels(40, 28, 40 * 28, 3);
+    let reference = Model::new(&s, &v).evaluate(&pixels);
+    let e = error_stats(&frames[0], &pixels, &reference);
+    eprintln!("stiff, naive shadows: {e:?}");
+    // Measured 0.071; shading at the midpoint instead gives 0.129.
+    assert!(e.rmse < 0.1, "{e:?}");
+}
