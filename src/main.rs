@@ -53,12 +53,16 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(err) => {
-            eprintln!("error: {err:#}");
-            let code = err
-                .downcast_ref::<miga::Error>()
-                .map_or(1, miga::Error::exit_code);
-            ExitCode::from(code)
-        }
+        Err(err) => match err.downcast_ref::<miga::Error>() {
+            // miga's own messages already name their cause; `{:#}` would repeat it.
+            Some(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(e.exit_code())
+            }
+            None => {
+                eprintln!("error: {err:#}");
+                ExitCode::from(1)
+            }
+        },
     }
 }

@@ -79,7 +79,12 @@ fn write_slice(v: &Volume, path: &std::path::Path) -> anyhow::Result<()> {
         let (x, y) = (x as usize / k, y as usize / k);
         image::Luma([(v.data[x + nx * (y + ny * z)].clamp(0.0, 1.0) * 255.0) as u8])
     });
-    img.save(path)
-        .with_context(|| format!("writing {}", path.display()))?;
+    let mut png = std::io::Cursor::new(Vec::new());
+    img.write_to(&mut png, image::ImageFormat::Png)
+        .map_err(|e| miga::Error::Image {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+    miga::vol::write_atomic(path, &png.into_inner())?;
     Ok(())
 }
