@@ -100,6 +100,11 @@ fn screenshot_matches_render(name: &str, extra: &[&str], view_only: &[&str]) {
         err.contains("read back from the presented swapchain image"),
         "{err}"
     );
+    // lavapipe under Xvfb offers B8G8R8A8_SRGB swapchains: the rendered image is blitted.
+    assert!(
+        err.contains("presented by a GPU blit of the rendered image"),
+        "{err}"
+    );
 
     let mut args = vec!["-o", reference.to_str().unwrap()];
     args.extend_from_slice(&SIZE);

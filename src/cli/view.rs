@@ -73,6 +73,12 @@ fn print_report(report: &ViewReport) {
         "  swapchains created: {} ({} frame(s) refused as out of date and drawn again)",
         report.swapchains, report.stale_frames
     );
+    let how = if report.blitted {
+        "a GPU blit of the rendered image into the swapchain image"
+    } else {
+        "host sRGB bytes copied into the swapchain image (no blit into its format here)"
+    };
+    eprintln!("  presented by {how}");
     let mut later: Vec<f64> = report.frame_ms.iter().skip(1).copied().collect();
     later.sort_by(f64::total_cmp);
     if let (Some(first), Some(median)) = (report.frame_ms.first(), later.get(later.len() / 2)) {

@@ -72,6 +72,9 @@ pub struct Renderer {
     light_passes_run: u32,
     volume: Volume,
     occupancy: Option<(crate::scene::Crust, Buffer)>,
+    /// The last two frames' images (linear RGBA32F, TRANSFER_SRC_OPTIMAL): the newest for
+    /// presenting by blit, the one before it while a present may still be reading it.
+    kept_frames: std::collections::VecDeque<Image>,
     count_samples: bool,
 }
 
@@ -144,6 +147,7 @@ impl Renderer {
             light_passes_run: 0,
             volume: volume.clone(),
             occupancy: None,
+            kept_frames: std::collections::VecDeque::new(),
             count_samples: false,
         })
     }
@@ -156,6 +160,13 @@ impl Renderer {
     /// Forgets the cached light volume, so that the next frame runs its light pass (to time it).
     pub fn invalidate_light(&mut self) {
         self.light = None;
+    }
+
+    /// The image the last frame was rendered into (linear RGBA32F, in TRANSFER_SRC_OPTIMAL
+    /// layout, its writes visible to transfers): a presenter may blit it into a swapchain
+    /// image. It stays valid until the second render after this one.
+    pub fn last_frame_image(&self) -> Option<&Image> {
+        self.kept_frames.back()
     }
 
     /// How many times a light pass has run (a cached light volume is reused, not rerun).
@@ -253,6 +264,10 @@ impl Renderer {
         } else {
             None
         };
+        self.kept_frames.push_back(out.target);
+        while self.kept_frames.len() > 2 {
+            self.kept_frames.pop_front();
+        }
         Ok(Frame {
             width,
             height,

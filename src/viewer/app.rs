@@ -54,6 +54,9 @@ pub struct ViewReport {
     pub screenshot: Option<Vec<u8>>,
     /// The screenshot was read back from the presented swapchain image (not the upload).
     pub screenshot_read_back: bool,
+    /// The last frame reached the swapchain by a GPU blit of the rendered image (not by
+    /// copying host bytes).
+    pub blitted: bool,
     pub validation_errors: u32,
 }
 
@@ -182,13 +185,17 @@ impl App {
             return Ok(());
         };
         let last = self.options.frames == Some(self.report.frames + 1);
-        match gpu.presenter.present(bytes, last)? {
+        match gpu
+            .presenter
+            .present(bytes, gpu.renderer.last_frame_image(), last)?
+        {
             Presented::Stale => {
                 self.report.stale_frames += 1;
                 window.request_redraw();
                 return Ok(());
             }
             Presented::Shown { captured } => {
+                self.report.blitted = gpu.presenter.blitted();
                 if let Some(c) = captured {
                     self.report.screenshot = Some(pixels::rgb_bytes(&c, gpu.presenter.order()));
                     self.report.screenshot_read_back = gpu.presenter.reads_back();

@@ -1,10 +1,12 @@
-//! Presenting 8-bit frames: host pixels go into a staging buffer, are copied into the acquired
-//! swapchain image and presented; on request the presented image is copied back for a
-//! screenshot. One frame in flight (the renderer waits on its own work anyway).
+//! Presenting frames: the renderer's linear RGBA32F image is blitted into the acquired sRGB
+//! swapchain image (the blit encodes sRGB) and presented. Where the device cannot blit into
+//! the swapchain's format, host sRGB bytes go through a staging buffer instead. On request the
+//! presented image is copied back for a screenshot. One frame in flight (the renderer waits on
+//! its own work anyway).
 
 use crate::error::{Error, Result, VkContext};
 use crate::vk::commands::{barrier, Access};
-use crate::vk::memory::Buffer;
+use crate::vk::memory::{Buffer, Image};
 use crate::vk::swapchain::{ByteOrder, Surface, Swapchain};
 use crate::vk::Context;
 use ash::vk;
@@ -51,6 +53,7 @@ pub struct Presenter {
     vsync: bool,
     stale: bool,
     created: u32,
+    blitted: bool,
 }
 
 impl Presenter {
@@ -87,6 +90,7 @@ impl Presenter {
             vsync,
             stale: true,
             created: 0,
+            blitted: false,
         };
         let signalled = vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED);
         // SAFETY: valid device; on failure Drop destroys what was made.
@@ -157,7 +161,12 @@ impl Presenter {
 
     /// Copies `pixels` (the swapchain's extent, 4 bytes each in its byte order) into the next
     /// image and presents it; with `capture`, also reads the image back before presenting.
-    pub fn present(&mut self, pixels: &[u8], capture: bool) -> Result<Presented> {
+    pub fn present(
+        &mut self,
+        pixels: &[u8],
+        source: Option<&Image>,
+        capture: bool,
+    ) -> Result<Presented> {
         let ctx = Arc::clone(&self.ctx);
         let Some(sc) = &self.swapchain else {
             return Ok(Presented::Stale);
@@ -182,7 +191,14 @@ impl Presenter {
         };
         let image = sc.images[index as usize];
         let read_back = capture && readable;
-        self.record(image, extent, read_back)?;
+        // The frame's own image, blitted (with the sRGB encoding done by the swapchain
+        // format) when the device can; else the host bytes, copied.
+        let blit = source.filter(|src| {
+            self.can_blit(sc.format)
+                && (src.extent.width, src.extent.height) == (extent.width, extent.height)
+        });
+        self.blitted = blit.is_some();
+        self.record(image, extent, read_back, blit)?;
         let finished = self.finished[index as usize];
         self.submit(finished)?;
         let presented = sc.present(index, finished)?;
@@ -234,7 +250,36 @@ impl Presenter {
         Ok(())
     }
 
-    fn record(&self, image: vk::Image, extent: vk::Extent2D, read_back: bool) -> Result<()> {
+    /// Whether frames can be blitted from RGBA32F into swapchain images of `format`: only
+    /// into an sRGB format (so the blit encodes) and where both formats support blits.
+    fn can_blit(&self, format: vk::Format) -> bool {
+        let srgb = matches!(
+            format,
+            vk::Format::B8G8R8A8_SRGB | vk::Format::R8G8B8A8_SRGB
+        );
+        // SAFETY: the physical device belongs to the instance.
+        let features = |f| unsafe {
+            self.ctx
+                .instance
+                .get_physical_device_format_properties(self.ctx.physical, f)
+                .optimal_tiling_features
+        };
+        srgb && features(vk::Format::R32G32B32A32_SFLOAT).contains(vk::FormatFeatureFlags::BLIT_SRC)
+            && features(format).contains(vk::FormatFeatureFlags::BLIT_DST)
+    }
+
+    /// True when the last frame was presented by a GPU blit of the rendered image.
+    pub fn blitted(&self) -> bool {
+        self.blitted
+    }
+
+    fn record(
+        &self,
+        image: vk::Image,
+        extent: vk::Extent2D,
+        read_back: bool,
+        blit: Option<&Image>,
+    ) -> Result<()> {
         let (ctx, cmd) = (&self.ctx, self.cmd);
         let device = &ctx.device;
         let begin = vk::CommandBufferBeginInfo::default()
@@ -258,7 +303,36 @@ impl Presenter {
                 height: extent.height,
                 depth: 1,
             });
-        if let Some(staging) = &self.staging {
+        if let Some(src) = blit {
+            let layers = vk::ImageSubresourceLayers::default()
+                .aspect_mask(vk::ImageAspectFlags::COLOR)
+                .layer_count(1);
+            let corner = vk::Offset3D {
+                x: extent.width as i32,
+                y: extent.height as i32,
+                z: 1,
+            };
+            let region = vk::ImageBlit::default()
+                .src_subresource(layers)
+                .src_offsets([vk::Offset3D::default(), corner])
+                .dst_subresource(layers)
+                .dst_offsets([vk::Offset3D::default(), corner]);
+            // SAFETY: recording; the renderer left `src` in TRANSFER_SRC_OPTIMAL with its
+            // writes visible to transfers, and keeps it alive until this copy has finished
+            // (the fence is waited on before the next present, two renders before it is
+            // dropped); the swapchain image is in TRANSFER_DST_OPTIMAL.
+            unsafe {
+                device.cmd_blit_image(
+                    cmd,
+                    src.handle,
+                    vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                    image,
+                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                    &[region],
+                    vk::Filter::NEAREST,
+                )
+            };
+        } else if let Some(staging) = &self.staging {
             // SAFETY: recording; the buffer holds exactly the image's texels.
             unsafe {
                 device.cmd_copy_buffer_to_image(

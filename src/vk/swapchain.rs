@@ -245,13 +245,13 @@ fn pick_format(surface: &Surface, ctx: &Context) -> Result<(vk::Format, ByteOrde
             .get_physical_device_surface_formats(ctx.physical, surface.handle)
     }
     .vk("vkGetPhysicalDeviceSurfaceFormatsKHR")?;
-    // The bytes copied in are already sRGB-encoded, so UNORM and SRGB formats store them
-    // alike; only the byte order matters.
+    // sRGB formats first: a blit of the linear frame into them encodes sRGB on write, and
+    // host bytes copied in (already sRGB-encoded) are stored as they are by either kind.
     let wanted = [
-        (vk::Format::B8G8R8A8_UNORM, ByteOrder::Bgra),
         (vk::Format::B8G8R8A8_SRGB, ByteOrder::Bgra),
-        (vk::Format::R8G8B8A8_UNORM, ByteOrder::Rgba),
         (vk::Format::R8G8B8A8_SRGB, ByteOrder::Rgba),
+        (vk::Format::B8G8R8A8_UNORM, ByteOrder::Bgra),
+        (vk::Format::R8G8B8A8_UNORM, ByteOrder::Rgba),
     ];
     wanted
         .into_iter()
