@@ -4,7 +4,7 @@
 
 use crate::occupancy::BRICK;
 use crate::passes::params::Features;
-use crate::scene::{CrustShape, LightFormat, LightKind, Scene, ShadowMode};
+use crate::scene::{CrustShape, LightKind, Scene, ShadowMode};
 use serde::Serialize;
 
 /// One pass and whether it runs.
@@ -235,10 +235,8 @@ fn resources(scene: &Scene, dims: [usize; 3], f: &Features) -> Vec<PlannedResour
     }];
     if f.needs_light_volume() {
         let n = u64::from(scene.render.light_res);
-        let (format, texel) = match scene.render.light_format {
-            LightFormat::R16f => ("r16f", 2),
-            LightFormat::R32f => ("r32f", 4),
-        };
+        let lf = scene.render.light_format;
+        let (format, texel) = (lf.name(), lf.texel_bytes());
         out.push(PlannedResource {
             name: "light volume",
             size: format!("{n}^3"),
@@ -288,7 +286,7 @@ fn human_bytes(b: u64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::Cut;
+    use crate::scene::{Cut, LightFormat};
 
     fn runs(plan: &Plan, name: &str) -> bool {
         plan.passes.iter().any(|p| p.name == name && p.runs)

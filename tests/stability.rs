@@ -6,32 +6,12 @@ mod common;
 use miga::check::{color_bound, frame_checks, monotone_check};
 use miga::renderer::{Frame, Renderer};
 use miga::scene::{CrustShape, Cut, LightFormat, LightKind, Scene, ShadowMode};
-use miga::vk::{Context, ContextOptions, Validation};
 use miga::vol::Volume;
 use proptest::prelude::*;
-use std::sync::Arc;
-
-fn context() -> Arc<Context> {
-    Context::new(&ContextOptions {
-        device: None,
-        validation: Validation::On,
-    })
-    .expect("Vulkan device")
-}
 
 /// Renders every scene with `volume`, asserts the frame invariants and zero validation errors.
 fn render_checked(volume: &Volume, scenes: &[Scene]) -> Vec<Frame> {
-    let ctx = context();
-    let debug = ctx.debug_state();
-    let frames: Vec<Frame> = {
-        let mut r = Renderer::new(&ctx, volume).expect("renderer");
-        scenes
-            .iter()
-            .map(|s| r.render(s).expect("render"))
-            .collect()
-    };
-    drop(ctx);
-    assert_eq!(debug.errors(), 0, "{:#?}", debug.messages());
+    let frames = common::render_validated(volume, scenes);
     for (s, f) in scenes.iter().zip(&frames) {
         for c in frame_checks(s, f) {
             assert!(c.passed, "{}: {}", c.name, c.detail);

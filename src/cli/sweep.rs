@@ -165,7 +165,7 @@ fn table(rows: &[Row]) -> String {
             r.steps,
             r.shadow_steps,
             r.light_res,
-            format_name(r.light_format),
+            r.light_format.name(),
             m.light_ms,
             m.march_ms,
             m.total_gpu_ms,
@@ -175,13 +175,6 @@ fn table(rows: &[Row]) -> String {
         );
     }
     t
-}
-
-fn format_name(f: LightFormat) -> &'static str {
-    match f {
-        LightFormat::R16f => "r16f",
-        LightFormat::R32f => "r32f",
-    }
 }
 
 fn csv(rows: &[Row]) -> String {
@@ -197,7 +190,7 @@ fn csv(rows: &[Row]) -> String {
             r.steps,
             r.shadow_steps,
             r.light_res,
-            format_name(r.light_format),
+            r.light_format.name(),
             m.light_ms,
             m.march_ms,
             m.total_gpu_ms,

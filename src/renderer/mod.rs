@@ -304,10 +304,11 @@ impl Renderer {
             return Ok(false);
         }
         self.light = None;
-        let (format, texel) = match r.light_format {
-            LightFormat::R16f => (vk::Format::R16_SFLOAT, 2),
-            LightFormat::R32f => (vk::Format::R32_SFLOAT, 4),
+        let format = match r.light_format {
+            LightFormat::R16f => vk::Format::R16_SFLOAT,
+            LightFormat::R32f => vk::Format::R32_SFLOAT,
         };
+        let texel = r.light_format.texel_bytes();
         let n = r.light_res;
         let max3 = self.ctx.properties.limits.max_image_dimension3_d;
         if n > max3 {

@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::vk::commands::{barrier, Access};
-use crate::vk::memory::{Buffer, Image};
+use crate::vk::memory::{whole_copy, Buffer, Image};
 use crate::vk::Context;
 use ash::vk;
 use gpu_allocator::MemoryLocation;
@@ -46,13 +46,7 @@ pub(super) fn upload(ctx: &Context, cmd: vk::CommandBuffer, staging: &Buffer, im
         Access::UNDEFINED,
         Access::TRANSFER_WRITE,
     );
-    let region = vk::BufferImageCopy::default()
-        .image_subresource(
-            vk::ImageSubresourceLayers::default()
-                .aspect_mask(vk::ImageAspectFlags::COLOR)
-                .layer_count(1),
-        )
-        .image_extent(image.extent);
+    let region = whole_copy(image.extent);
     // SAFETY: `cmd` is recording; the buffer holds exactly the image's texels.
     unsafe {
         ctx.device.cmd_copy_buffer_to_image(
@@ -110,13 +104,7 @@ pub(super) fn copy_to_buffer(
     image: &Image,
     buffer: &Buffer,
 ) {
-    let region = vk::BufferImageCopy::default()
-        .image_subresource(
-            vk::ImageSubresourceLayers::default()
-                .aspect_mask(vk::ImageAspectFlags::COLOR)
-                .layer_count(1),
-        )
-        .image_extent(image.extent);
+    let region = whole_copy(image.extent);
     // SAFETY: `cmd` is recording; the image was moved to TRANSFER_SRC_OPTIMAL by the march.
     unsafe {
         ctx.device.cmd_copy_image_to_buffer(

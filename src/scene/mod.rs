@@ -212,6 +212,24 @@ impl LightMethod {
     }
 }
 
+impl LightFormat {
+    /// The name used in scene files, on the command line and in tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            LightFormat::R16f => "r16f",
+            LightFormat::R32f => "r32f",
+        }
+    }
+
+    /// Bytes per light-volume voxel.
+    pub fn texel_bytes(self) -> u64 {
+        match self {
+            LightFormat::R16f => 2,
+            LightFormat::R32f => 4,
+        }
+    }
+}
+
 /// `[render]`: sampling of the march and of the shadows.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]

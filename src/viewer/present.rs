@@ -6,7 +6,7 @@
 
 use crate::error::{Error, Result, VkContext};
 use crate::vk::commands::{barrier, Access};
-use crate::vk::memory::{Buffer, Image};
+use crate::vk::memory::{color_layers, whole_copy, Buffer, Image};
 use crate::vk::swapchain::{ByteOrder, Surface, Swapchain};
 use crate::vk::Context;
 use ash::vk;
@@ -292,21 +292,13 @@ impl Presenter {
         ctx.labels.begin(cmd, "present");
         // The copy overwrites the whole image, once the acquire semaphore has been waited on.
         barrier(ctx, cmd, Some(image), ACQUIRED, Access::TRANSFER_WRITE);
-        let region = vk::BufferImageCopy::default()
-            .image_subresource(
-                vk::ImageSubresourceLayers::default()
-                    .aspect_mask(vk::ImageAspectFlags::COLOR)
-                    .layer_count(1),
-            )
-            .image_extent(vk::Extent3D {
-                width: extent.width,
-                height: extent.height,
-                depth: 1,
-            });
+        let region = whole_copy(vk::Extent3D {
+            width: extent.width,
+            height: extent.height,
+            depth: 1,
+        });
         if let Some(src) = blit {
-            let layers = vk::ImageSubresourceLayers::default()
-                .aspect_mask(vk::ImageAspectFlags::COLOR)
-                .layer_count(1);
+            let layers = color_layers();
             let corner = vk::Offset3D {
                 x: extent.width as i32,
                 y: extent.height as i32,

@@ -256,6 +256,20 @@ pub fn color_range() -> vk::ImageSubresourceRange {
         .layer_count(1)
 }
 
+/// The single colour mip and layer, for copies and blits.
+pub fn color_layers() -> vk::ImageSubresourceLayers {
+    vk::ImageSubresourceLayers::default()
+        .aspect_mask(vk::ImageAspectFlags::COLOR)
+        .layer_count(1)
+}
+
+/// A buffer–image copy of a whole tightly packed image of `extent`.
+pub fn whole_copy(extent: vk::Extent3D) -> vk::BufferImageCopy {
+    vk::BufferImageCopy::default()
+        .image_subresource(color_layers())
+        .image_extent(extent)
+}
+
 /// A linear, clamp-to-edge sampler with unnormalised-free (normalised) coordinates: texel
 /// centres at (i + 0.5) / n, trilinear interpolation between them.
 pub struct Sampler {

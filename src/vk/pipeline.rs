@@ -158,22 +158,15 @@ impl ComputePipeline {
 
     /// Points binding `binding` at a uniform buffer.
     pub fn bind_uniform(&self, binding: u32, buffer: vk::Buffer) {
-        let info = [vk::DescriptorBufferInfo {
-            buffer,
-            offset: 0,
-            range: vk::WHOLE_SIZE,
-        }];
-        let w = vk::WriteDescriptorSet::default()
-            .dst_set(self.set)
-            .dst_binding(binding)
-            .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
-            .buffer_info(&info);
-        // SAFETY: the set is not in use by a pending command buffer.
-        unsafe { self.ctx.device.update_descriptor_sets(&[w], &[]) };
+        self.bind_buffer(binding, buffer, vk::DescriptorType::UNIFORM_BUFFER);
     }
 
     /// Points binding `binding` at a whole storage buffer.
     pub fn bind_storage(&self, binding: u32, buffer: vk::Buffer) {
+        self.bind_buffer(binding, buffer, vk::DescriptorType::STORAGE_BUFFER);
+    }
+
+    fn bind_buffer(&self, binding: u32, buffer: vk::Buffer, ty: vk::DescriptorType) {
         let info = [vk::DescriptorBufferInfo {
             buffer,
             offset: 0,
@@ -182,7 +175,7 @@ impl ComputePipeline {
         let w = vk::WriteDescriptorSet::default()
             .dst_set(self.set)
             .dst_binding(binding)
-            .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+            .descriptor_type(ty)
             .buffer_info(&info);
         // SAFETY: the set is not in use by a pending command buffer.
         unsafe { self.ctx.device.update_descriptor_sets(&[w], &[]) };
