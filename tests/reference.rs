@@ -233,6 +233,53 @@ fn gpu_converges_to_the_reference_at_second_order() {
     assert!(errs[3] < 2e-3, "{errs:?}");
 }
 
+/// The specular term alone (no ambient, no diffuse): the GPU's tetrahedral gradient and
+/// Blinn lobe against the reference's, which computes them apart from the shader. A gradient
+/// with a wrong sign, scale or tap pattern fails this; so does a lobe at the wrong point.
+#[test]
+fn specular_matches_the_reference() {
+    let v = smooth_volume(12);
+    let mut s = Scene::default();
+    s.image.width = 24;
+    s.image.height = 16;
+    s.cut.clear();
+    s.crust.shape = CrustShape::None;
+    s.material.extinction = 4.0;
+    s.material.ambient = 0.0;
+    s.material.diffuse = 0.0;
+    s.material.specular = 1.0;
+    s.light.direction = [0.3, -0.5, -0.8];
+    s.render.min_transmittance = 0.0;
+    s.render.shadows = ShadowMode::Naive;
+    let steps = [24u32, 96];
+    let scenes: Vec<Scene> = steps
+        .iter()
+        .map(|&n| {
+            let mut s = s.clone();
+            s.render.steps = n;
+            s.render.shadow_steps = n;
+            s
+        })
+        .collect();
+    let frames = render_validated(&v, &scenes);
+    let pixels = stratified_pixels(24, 16, 24 * 16, 1);
+    let reference = Model::new(&s, &v).evaluate(&pixels);
+    let rms = (reference.iter().flatten().map(|c| c * c).sum::<f64>()
+        / (3 * reference.len()) as f64)
+        .sqrt();
+    let errs: Vec<f64> = frames
+        .iter()
+        .map(|f| error_stats(f, &pixels, &reference).rmse)
+        .collect();
+    eprintln!("specular: reference RMS {rms}, GPU RMSE at steps {steps:?}: {errs:?}");
+    assert!(rms > 0.02, "the scene must show specular light: RMS {rms}");
+    // Four times the steps: the march's error falls by about 16 (order 2) when the GPU
+    // computes the same term; a different gradient leaves a floor (central differences at
+    // ± half a voxel instead of the tetrahedron: 2% of the RMS, flat).
+    assert!(errs[1] < errs[0] / 4.0, "{errs:?}");
+    assert!(errs[1] < 0.005 * rms, "{errs:?} against RMS {rms}");
+}
+
 #[test]
 fn sweep_light_volume_matches_the_reference_like_the_march() {
     let v = smooth_volume(16);

@@ -1,6 +1,8 @@
 //! `miga profile`: the paper's Table 2 for miga (time of the primary rays and of the shadow
-//! work per method at 128 and 256 steps) and a least-squares cost model
-//! time ≈ a + b · primary + c · secondary + d · light-volume samples, with its R².
+//! work per method at 128 and 256 steps) and least-squares cost models on each pass's own GPU
+//! time, with their R²: march ≈ a + b · primary + c · secondary samples, and per light method
+//! light pass ≈ a + e · voxels + d · light-volume samples (extra runs vary the light volume's
+//! resolution and shadow steps so that voxels and samples vary apart).
 //! Sample counts come from the GPU counters of an extra, untimed frame (the sweep's light-volume
 //! samples from the CPU replay in `miga::reference::SampleCounts`, which its shader does not count).
 
@@ -31,54 +33,64 @@ pub struct Args {
 struct Run {
     method: &'static str,
     steps: u32,
+    light_res: u32,
+    shadow_steps: u32,
     #[serde(flatten)]
     measured: Measured,
     samples: SampleCounts,
 }
 
-/// Least squares of y on the columns of x (with an intercept first); coefficients and R².
-fn fit(x: &[[f64; 3]], y: &[f64]) -> Option<([f64; 4], f64)> {
-    let rows: Vec<[f64; 4]> = x.iter().map(|r| [1.0, r[0], r[1], r[2]]).collect();
-    // Columns are scaled to unit maximum so the normal equations stay well conditioned.
-    let scale: [f64; 4] = std::array::from_fn(|j| {
-        rows.iter()
-            .map(|r| r[j].abs())
-            .fold(0.0, f64::max)
-            .max(1e-30)
-    });
-    let mut a = [[0.0f64; 5]; 4];
+/// Least squares of y on the columns of `x` plus an intercept (coefficient 0); the
+/// coefficients and R². Columns are scaled to unit maximum so the normal equations stay well
+/// conditioned; a column of zeros (no such samples) gets coefficient 0.
+fn fit(x: &[Vec<f64>], y: &[f64]) -> Option<(Vec<f64>, f64)> {
+    let rows: Vec<Vec<f64>> = x
+        .iter()
+        .map(|r| std::iter::once(1.0).chain(r.iter().copied()).collect())
+        .collect();
+    let k = rows.first()?.len();
+    let scale: Vec<f64> = (0..k)
+        .map(|j| {
+            rows.iter()
+                .map(|r| r[j].abs())
+                .fold(0.0, f64::max)
+                .max(1e-30)
+        })
+        .collect();
+    // The normal equations, augmented with the right-hand side, by Gauss–Jordan with pivoting.
+    let mut a = vec![vec![0.0f64; k + 1]; k];
     for (r, &yi) in rows.iter().zip(y) {
-        for i in 0..4 {
-            for j in 0..4 {
+        for i in 0..k {
+            for j in 0..k {
                 a[i][j] += r[i] / scale[i] * r[j] / scale[j];
             }
-            a[i][4] += r[i] / scale[i] * yi;
+            a[i][k] += r[i] / scale[i] * yi;
         }
     }
     for (i, row) in a.iter_mut().enumerate() {
-        row[i] += 1e-12; // a column of zeros (no such samples) gets coefficient 0
+        row[i] += 1e-12;
     }
-    for col in 0..4 {
-        let pivot = (col..4).max_by(|&p, &q| a[p][col].abs().total_cmp(&a[q][col].abs()))?;
+    for col in 0..k {
+        let pivot = (col..k).max_by(|&p, &q| a[p][col].abs().total_cmp(&a[q][col].abs()))?;
         a.swap(col, pivot);
         if a[col][col].abs() < 1e-300 {
             return None;
         }
-        for row in 0..4 {
+        let pivot_row = a[col].clone();
+        for (row, r) in a.iter_mut().enumerate() {
             if row != col {
-                let f = a[row][col] / a[col][col];
-                let pivot_row = a[col];
-                for (x, p) in a[row].iter_mut().zip(pivot_row).skip(col) {
+                let f = r[col] / pivot_row[col];
+                for (x, p) in r.iter_mut().zip(&pivot_row).skip(col) {
                     *x -= f * p;
                 }
             }
         }
     }
-    let coef: [f64; 4] = std::array::from_fn(|i| a[i][4] / a[i][i] / scale[i]);
+    let coef: Vec<f64> = (0..k).map(|i| a[i][k] / a[i][i] / scale[i]).collect();
     let mean = y.iter().sum::<f64>() / y.len() as f64;
     let (mut ss_res, mut ss_tot) = (0.0, 0.0);
     for (r, &yi) in rows.iter().zip(y) {
-        let pred: f64 = (0..4).map(|j| coef[j] * r[j]).sum();
+        let pred: f64 = r.iter().zip(&coef).map(|(x, c)| x * c).sum();
         ss_res += (yi - pred).powi(2);
         ss_tot += (yi - mean).powi(2);
     }
@@ -127,71 +139,57 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         (ShadowMode::Precomputed, LightMethod::March),
         (ShadowMode::Precomputed, LightMethod::Sweep),
     ];
+    // Table 2's runs, then light passes at other resolutions and shadow steps (at the
+    // cheapest primary steps): voxels and light-volume samples must vary apart for the light
+    // model to tell a voxel's fixed cost (invocation, clipping, store) from a sample's.
+    let (res, shadow) = (scene.render.light_res, scene.render.shadow_steps);
+    let mut configs: Vec<(u32, ShadowMode, LightMethod, u32, u32)> = Vec::new();
+    for steps in [64u32, 128, 256] {
+        for (mode, method) in methods {
+            configs.push((steps, mode, method, res, shadow));
+        }
+    }
+    for method in [LightMethod::March, LightMethod::Sweep] {
+        for (r, sh) in [(res / 2, shadow), (res, shadow / 2), (res, 2 * shadow)] {
+            configs.push((64, ShadowMode::Precomputed, method, r.max(2), sh.max(1)));
+        }
+    }
     let mut runs = Vec::new();
     {
         let mut renderer = Renderer::new(&ctx, &volume)?;
-        for steps in [64u32, 128, 256] {
-            for (mode, method) in methods {
-                let mut s: Scene = scene.clone();
-                s.render.steps = steps;
-                s.render.shadows = mode;
-                s.render.light_method = method;
-                if s.validate().is_err() {
-                    continue;
-                }
-                let measured = measure(&mut renderer, &s, args.measure.frames, &reference)?;
-                let samples = count_samples(&mut renderer, &s, &volume, args.count_stride)?;
-                eprintln!(
-                    "miga: {:<6} {:>4} steps {:>10.2} ms  ({:.3e} primary, {:.3e} secondary, {:.3e} light-volume samples)",
-                    method_label(&s), steps, measured.total_gpu_ms,
-                    samples.primary, samples.secondary, samples.light_volume
-                );
-                runs.push(Run {
-                    method: method_label(&s),
-                    steps,
-                    measured,
-                    samples,
-                });
+        for (steps, mode, method, light_res, shadow_steps) in configs {
+            let mut s: Scene = scene.clone();
+            s.render.steps = steps;
+            s.render.shadows = mode;
+            s.render.light_method = method;
+            s.render.light_res = light_res;
+            s.render.shadow_steps = shadow_steps;
+            if s.validate().is_err() {
+                continue;
             }
+            let measured = measure(&mut renderer, &s, args.measure.frames, &reference)?;
+            let samples = count_samples(&mut renderer, &s, &volume, args.count_stride)?;
+            eprintln!(
+                "miga: {:<6} {:>4} steps, light {:>4}^3 x {:>4} {:>10.2} ms  ({:.3e} primary, {:.3e} secondary, {:.3e} light-volume samples)",
+                method_label(&s), steps, light_res, shadow_steps, measured.total_gpu_ms,
+                samples.primary, samples.secondary, samples.light_volume
+            );
+            runs.push(Run {
+                method: method_label(&s),
+                steps,
+                light_res,
+                shadow_steps,
+                measured,
+                samples,
+            });
         }
     }
     drop(ctx);
     if debug.errors() > 0 {
         return Err(miga::Error::Validation(debug.errors()).into());
     }
-    let table = table2(&runs);
-    let x: Vec<[f64; 3]> = runs
-        .iter()
-        .map(|r| {
-            [
-                r.samples.primary,
-                r.samples.secondary,
-                r.samples.light_volume,
-            ]
-        })
-        .collect();
-    let y: Vec<f64> = runs.iter().map(|r| r.measured.total_gpu_ms).collect();
-    let model = fit(&x, &y).map(|(c, r2)| {
-        json!({
-            "intercept_ms": c[0],
-            "ns_per_primary_sample": c[1] * 1e6,
-            "ns_per_secondary_sample": c[2] * 1e6,
-            "ns_per_light_volume_sample": c[3] * 1e6,
-            "r2": r2,
-            "runs": runs.len(),
-        })
-    });
-    if let Some(m) = &model {
-        eprintln!("miga: cost model, time = a + b primary + c secondary + d light-volume samples:");
-        eprintln!(
-            "  a = {:.2} ms, b = {:.3} ns/primary, c = {:.3} ns/secondary, d = {:.3} ns/light-volume sample, R² = {:.4}",
-            m["intercept_ms"].as_f64().unwrap_or(0.0),
-            m["ns_per_primary_sample"].as_f64().unwrap_or(0.0),
-            m["ns_per_secondary_sample"].as_f64().unwrap_or(0.0),
-            m["ns_per_light_volume_sample"].as_f64().unwrap_or(0.0),
-            m["r2"].as_f64().unwrap_or(0.0)
-        );
-    }
+    let table = table2(&runs, res, shadow);
+    let model = cost_model(&runs);
     if args.json {
         let value = json!({
             "width": scene.image.width,
@@ -208,16 +206,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 
 /// The paper's Table 2: per method and steps, the frame, the primary rays (the march without
 /// shadows at the same steps) and the shadow work (the rest), on stderr and as JSON rows.
-fn table2(runs: &[Run]) -> Vec<serde_json::Value> {
+fn table2(runs: &[Run], res: u32, shadow: u32) -> Vec<serde_json::Value> {
     eprintln!(
         "  {:<6} {:>5} {:>10} {:>12} {:>11} {:>8}",
         "method", "steps", "total ms", "primary ms", "shadow ms", "shadow%"
     );
     let mut rows = Vec::new();
-    for r in runs.iter().filter(|r| r.steps == 128 || r.steps == 256) {
+    let standard = |r: &&Run| r.light_res == res && r.shadow_steps == shadow;
+    for r in runs
+        .iter()
+        .filter(standard)
+        .filter(|r| r.steps == 128 || r.steps == 256)
+    {
         let primary = runs
             .iter()
-            .find(|p| p.method == "none" && p.steps == r.steps)
+            .find(|p| p.method == "none" && p.steps == r.steps && standard(p))
             .map_or(r.measured.march_ms, |p| p.measured.march_ms);
         let total = r.measured.total_gpu_ms;
         let shadow = (total - primary).max(0.0);
@@ -232,4 +235,87 @@ fn table2(runs: &[Run]) -> Vec<serde_json::Value> {
         }));
     }
     rows
+}
+
+/// The cost model, fitted per pass on the passes' own timestamps: the march as
+/// a + b · primary + c · secondary samples over every run, and each light method's pass as
+/// a + e · voxels + d · light-volume samples over the runs that have it. On stderr and as JSON.
+fn cost_model(runs: &[Run]) -> serde_json::Value {
+    let x: Vec<Vec<f64>> = runs
+        .iter()
+        .map(|r| vec![r.samples.primary, r.samples.secondary])
+        .collect();
+    let y: Vec<f64> = runs.iter().map(|r| r.measured.march_ms).collect();
+    let march = fit(&x, &y).map(|(c, r2)| {
+        eprintln!(
+            "miga: march ≈ {:.2} ms + {:.2} ns/primary + {:.2} ns/secondary sample (R² {:.4}, {} runs)",
+            c[0], c[1] * 1e6, c[2] * 1e6, r2, runs.len()
+        );
+        json!({
+            "intercept_ms": c[0],
+            "ns_per_primary_sample": c[1] * 1e6,
+            "ns_per_secondary_sample": c[2] * 1e6,
+            "r2": r2,
+            "runs": runs.len(),
+        })
+    });
+    let mut light = serde_json::Map::new();
+    for method in ["march", "sweep"] {
+        let lit: Vec<&Run> = runs.iter().filter(|r| r.method == method).collect();
+        let x: Vec<Vec<f64>> = lit
+            .iter()
+            .map(|r| vec![f64::from(r.light_res).powi(3), r.samples.light_volume])
+            .collect();
+        let y: Vec<f64> = lit.iter().map(|r| r.measured.light_ms).collect();
+        if let Some((c, r2)) = fit(&x, &y) {
+            eprintln!(
+                "miga: light pass ({method}) ≈ {:.2} ms + {:.2} ns/voxel + {:.2} ns/light-volume sample (R² {:.4}, {} runs)",
+                c[0], c[1] * 1e6, c[2] * 1e6, r2, lit.len()
+            );
+            light.insert(
+                method.into(),
+                json!({
+                    "intercept_ms": c[0],
+                    "ns_per_voxel": c[1] * 1e6,
+                    "ns_per_light_volume_sample": c[2] * 1e6,
+                    "r2": r2,
+                    "runs": lit.len(),
+                }),
+            );
+        }
+    }
+    json!({ "march": march, "light": light })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fit;
+
+    #[test]
+    fn fit_recovers_an_exact_linear_model() {
+        // y = 2 + 3 a + 0.5 b on points where a and b vary apart, at very different scales.
+        let x: Vec<Vec<f64>> = (0..6)
+            .map(|i| {
+                let i = f64::from(i);
+                vec![1e6 * (i + 1.0), 1e3 * (i * i - 2.0 * i + 3.0)]
+            })
+            .collect();
+        let y: Vec<f64> = x.iter().map(|r| 2.0 + 3.0 * r[0] + 0.5 * r[1]).collect();
+        let (c, r2) = fit(&x, &y).unwrap();
+        // The intercept to the data's precision (y reaches 1.8e7), the slopes to 1e-6.
+        let y_max = y.iter().copied().fold(0.0, f64::max);
+        assert!((c[0] - 2.0).abs() < 1e-9 * y_max, "{c:?}");
+        for (got, want) in c[1..].iter().zip([3.0, 0.5]) {
+            assert!((got - want).abs() < 1e-6 * want, "{c:?}");
+        }
+        assert!((r2 - 1.0).abs() < 1e-12, "{r2}");
+    }
+
+    #[test]
+    fn a_column_without_samples_gets_coefficient_zero() {
+        let x: Vec<Vec<f64>> = (1..5).map(|i| vec![f64::from(i), 0.0]).collect();
+        let y: Vec<f64> = x.iter().map(|r| 1.0 + 4.0 * r[0]).collect();
+        let (c, _) = fit(&x, &y).unwrap();
+        assert!((c[1] - 4.0).abs() < 1e-6 && c[2].abs() < 1e-9, "{c:?}");
+    }
 }

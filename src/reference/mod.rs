@@ -10,9 +10,9 @@
 //!   adaptive Gauss–Kronrod (3/7 points) to an absolute tolerance spread over the ray, with the
 //!   exact T(t) and the exact light transmittance T_L at every node.
 //! - Everything else is the GPU's model: crust and cuts, ambient + diffuse · T_L · light, the
-//!   specular term from the raw density gradient by central differences at ± half a voxel
-//!   (Blinn exponent 32), and the march stopping where T reaches `min_transmittance` (the limit
-//!   of the GPU's test as the step goes to 0). The specular term is matched exactly; its kinks
+//!   specular term from the raw density gradient by the tetrahedral difference with taps at
+//!   ± half a voxel on every axis (Blinn exponent 32), and the march stopping where T reaches
+//!   `min_transmittance` (the limit of the GPU's test as the step goes to 0). The specular term is matched exactly; its kinks
 //!   (on the half-voxel lattice) are extra break points when it is on.
 //! - It does not model the GPU's shadow approximations: T_L is always the exact transmittance
 //!   to the light, whatever `render.shadows` says (none, naive and precomputed all approximate
@@ -57,6 +57,14 @@ fn cross(a: V3, b: V3) -> V3 {
 fn f3(v: [f32; 3]) -> V3 {
     v.map(f64::from)
 }
+
+/// Alternate corners of the cube [−1, 1]³: the taps of the specular gradient.
+const TETRAHEDRON: [V3; 4] = [
+    [1.0, 1.0, 1.0],
+    [1.0, -1.0, -1.0],
+    [-1.0, 1.0, -1.0],
+    [-1.0, -1.0, 1.0],
+];
 
 /// The light as the reference sees it.
 #[derive(Clone, Copy, Debug)]
@@ -365,13 +373,16 @@ impl<'a> Model<'a> {
         });
         if self.specular > 0.0 {
             let e: V3 = std::array::from_fn(|a| 0.5 / self.grid.n[a] as f64);
-            let g: V3 = std::array::from_fn(|a| {
-                let mut hi = p;
-                let mut lo = p;
-                hi[a] += e[a];
-                lo[a] -= e[a];
-                self.grid.density(hi) - self.grid.density(lo)
-            });
+            // The tetrahedral difference: ½ Σ v ρ(p + e·v) over the cube's alternate corners.
+            let mut g = [0.0; 3];
+            for v in TETRAHEDRON {
+                let f = self
+                    .grid
+                    .density(std::array::from_fn(|a| p[a] + e[a] * v[a]));
+                for a in 0..3 {
+                    g[a] += 0.5 * v[a] * f;
+                }
+            }
             let len = dot(g, g).sqrt();
             if len >= 1e-4 {
                 let (l, _) = self.toward_light(p);

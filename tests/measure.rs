@@ -1,0 +1,151 @@
+//! `miga sweep`, `miga bench --compare` and `miga profile` as a user runs them, on a tiny
+//! scene: every one exits 0 under validation, prints one JSON object whose numbers hang
+//! together (the frontier, the speedup, the fits), and writes what it was asked to.
+
+use serde_json::Value;
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn miga(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_miga"))
+        .args(args)
+        .env("MIGA_VALIDATION", "1")
+        .output()
+        .expect("the miga binary runs")
+}
+
+/// A small bread slice: the built-in scene's cut, crust and light at toy sizes.
+fn tiny_scene(name: &str) -> (PathBuf, PathBuf) {
+    let dir = std::env::temp_dir().join(format!("miga-measure-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = dir.join("tiny.toml");
+    std::fs::write(
+        &scene,
+        "[image]\nwidth = 48\nheight = 32\n[volume]\nsize = 20\n\
+         [render]\nsteps = 24\nshadow_steps = 12\nlight_res = 12\n",
+    )
+    .unwrap();
+    (dir, scene)
+}
+
+fn json_of(out: &Output) -> Value {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(!stderr.contains("validation error"), "{stderr}");
+    serde_json::from_slice(&out.stdout).expect("stdout is one JSON object")
+}
+
+fn num(v: &Value, key: &str) -> f64 {
+    v[key]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{key} is not a number in {v}"))
+}
+
+#[test]
+fn sweep_marks_the_pareto_frontier_and_writes_csv_and_plot() {
+    let (dir, scene) = tiny_scene("sweep");
+    let (csv, png) = (dir.join("s.csv"), dir.join("s.png"));
+    let out = miga(&[
+        "sweep",
+        scene.to_str().unwrap(),
+        "--quick",
+        "--pixels",
+        "48",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--plot",
+        png.to_str().unwrap(),
+        "--json",
+    ]);
+    let v = json_of(&out);
+    let rows = v["configs"].as_array().expect("configs");
+    let methods: std::collections::BTreeSet<&str> =
+        rows.iter().filter_map(|r| r["method"].as_str()).collect();
+    assert_eq!(
+        methods.into_iter().collect::<Vec<_>>(),
+        ["march", "naive", "none", "sweep"]
+    );
+    // Sorted by time; on the frontier exactly when no faster row is as accurate.
+    let mut best = f64::INFINITY;
+    let mut last_time = 0.0;
+    for r in rows {
+        let (t, e) = (num(r, "total_gpu_ms"), num(r, "rmse"));
+        assert!(t >= last_time && t > 0.0, "{r}");
+        assert!(e.is_finite() && e >= 0.0 && num(r, "max_err") >= e, "{r}");
+        assert_eq!(r["frontier"].as_bool(), Some(e < best), "{r}");
+        best = best.min(e);
+        last_time = t;
+    }
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.starts_with("method,steps,"), "{text}");
+    assert_eq!(text.lines().count(), rows.len() + 1);
+    let plot = image::open(&png).expect("the plot is a PNG");
+    assert!(plot.width() > 100 && plot.height() > 100);
+}
+
+#[test]
+fn bench_compare_reports_both_methods_and_their_ratio() {
+    let (_dir, scene) = tiny_scene("bench");
+    let out = miga(&[
+        "bench",
+        scene.to_str().unwrap(),
+        "--compare",
+        "--frames",
+        "1",
+        "--pixels",
+        "48",
+        "--json",
+    ]);
+    let v = json_of(&out);
+    let (naive, pre) = (&v["naive"], &v["precomputed"]);
+    for m in [naive, pre] {
+        assert!(num(m, "total_gpu_ms") > 0.0, "{m}");
+        let (rmse, max) = (num(m, "rmse"), num(m, "max_err"));
+        assert!(rmse.is_finite() && rmse >= 0.0 && max >= rmse, "{m}");
+    }
+    let ratio = num(naive, "total_gpu_ms") / num(pre, "total_gpu_ms");
+    assert!((num(&v, "speedup") - ratio).abs() < 1e-9 * ratio, "{v}");
+    let fraction = num(&v, "light_pass_fraction");
+    assert!(fraction > 0.0 && fraction < 1.0, "{v}");
+}
+
+#[test]
+fn profile_fits_a_cost_model_per_pass() {
+    let (_dir, scene) = tiny_scene("profile");
+    let out = miga(&[
+        "profile",
+        scene.to_str().unwrap(),
+        "--frames",
+        "1",
+        "--pixels",
+        "16",
+        "--json",
+    ]);
+    let v = json_of(&out);
+    let table = v["table2"].as_array().expect("table2");
+    // Four methods at 128 and 256 steps; the shadow work is the frame less the primary rays.
+    assert_eq!(table.len(), 8, "{v}");
+    for row in table {
+        let (total, primary, shadow) = (
+            num(row, "total_ms"),
+            num(row, "primary_ms"),
+            num(row, "shadow_ms"),
+        );
+        assert!((shadow - (total - primary).max(0.0)).abs() < 1e-9, "{row}");
+    }
+    let model = &v["cost_model"];
+    let r2 = num(&model["march"], "r2");
+    assert!(r2.is_finite() && r2 <= 1.0 + 1e-12, "{model}");
+    for method in ["march", "sweep"] {
+        let light = &model["light"][method];
+        assert!(num(light, "runs") >= 4.0, "{model}");
+        assert!(num(light, "ns_per_voxel").is_finite(), "{model}");
+    }
+    // Every run carries the samples it took.
+    let runs = v["runs"].as_array().expect("runs");
+    assert!(runs.iter().any(|r| num(&r["samples"], "secondary") > 0.0));
+    assert!(runs
+        .iter()
+        .any(|r| num(&r["samples"], "light_volume") > 0.0));
+}
