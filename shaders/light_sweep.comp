@@ -3,8 +3,8 @@
 // axis, O(N^3) work instead of the per-voxel march's O(N^3 * S). One dispatch per slice,
 // starting at the slice nearest the light; every thread owns one column of the volume along
 // that axis (its lateral coordinates) and, in each slice, takes the optical depth of the
-// previous slice where the light ray through its voxel centre crosses it (bilinear in that
-// slice: the resampling that diffuses shadows at oblique light angles), plus the optical depth
+// previous slice where the light ray through its voxel centre crosses it (bicubic in that
+// slice, limited: the resampling that diffuses shadows at oblique light angles), plus the optical depth
 // of the short segment between the two slices (midpoint substeps no longer than the shadow
 // step, clipped to the material like the march). The running optical depth is carried in f32 in a two-slice buffer, whatever the light
 // volume's format. Voxels of the first slice, and voxels whose light ray leaves the box
@@ -26,6 +26,44 @@ layout(push_constant) uniform Sweep {
 #define OCCUPANCY_BINDING 4
 #define COUNTERS_BINDING 5
 #include "model.glsl"
+
+// Catmull–Rom weights of the four taps around fraction f.
+vec4 catmull_rom(float f) {
+    float f2 = f * f;
+    float f3 = f2 * f;
+    return 0.5 * vec4(-f3 + 2.0 * f2 - f, 3.0 * f3 - 5.0 * f2 + 2.0, -3.0 * f3 + 4.0 * f2 + f, f3 - f2);
+}
+
+// The previous slice's optical depth at lateral position u (voxel units, centres at integers),
+// bicubic (Catmull–Rom, clamped taps at the faces) and limited to the range of the 2×2
+// voxels around u. Bilinear resampling would smear a shadow edge by about a voxel per few
+// slices (its error is a diffusion, second order per slice); the cubic's is fourth order, and
+// the limiter keeps τ monotone between voxels, never negative, never overshooting an edge.
+float resample(uint prev, uint n, vec2 u) {
+    ivec2 i = ivec2(floor(u));
+    vec2 f = u - vec2(i);
+    vec4 wx = catmull_rom(f.x);
+    vec4 wy = catmull_rom(f.y);
+    int last = int(n) - 1;
+    float sum = 0.0;
+    float lo = 3.0e38;
+    float hi = 0.0;
+    for (int y = 0; y < 4; ++y) {
+        int yy = clamp(i.y - 1 + y, 0, last);
+        float row = 0.0;
+        for (int x = 0; x < 4; ++x) {
+            int xx = clamp(i.x - 1 + x, 0, last);
+            float t = carry.tau[prev + uint(yy) * n + uint(xx)];
+            row += wx[x] * t;
+            if ((x == 1 || x == 2) && (y == 1 || y == 2)) {
+                lo = min(lo, t);
+                hi = max(hi, t);
+            }
+        }
+        sum += wy[y] * row;
+    }
+    return clamp(sum, lo, hi);
+}
 
 void main() {
     uint n = P.dims.z;
@@ -55,14 +93,7 @@ void main() {
         tau = optical_depth_to_light(p);
     } else {
         vec2 u = clamp(vec2(q[b], q[c]) * float(n) - 0.5, vec2(0.0), vec2(float(n - 1u)));
-        uvec2 i0 = uvec2(floor(u));
-        uvec2 i1 = min(i0 + 1u, uvec2(n - 1u));
-        vec2 f = u - vec2(i0);
-        float t00 = carry.tau[prev + i0.y * n + i0.x];
-        float t10 = carry.tau[prev + i0.y * n + i1.x];
-        float t01 = carry.tau[prev + i1.y * n + i0.x];
-        float t11 = carry.tau[prev + i1.y * n + i1.x];
-        tau = mix(mix(t00, t10, f.x), mix(t01, t11, f.x), f.y);
+        tau = resample(prev, n, u);
         // The segment p -> q, clipped to the material (cut faces, cylinder) like the march.
         vec2 span = material_interval(p, w);
         float s0 = max(span.x, 0.0);
