@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{absorption_scene, render_validated};
+use common::{absorption_scene, render_validated, smooth_volume};
 use miga::reference::{error_stats, stratified_pixels, Model};
 use miga::scene::{CrustShape, LightKind, LightMethod, Scene, ShadowMode};
 use miga::vol::Volume;
@@ -180,21 +180,6 @@ fn ray(s: &Scene, x: u32, y: u32) -> ([f64; 3], [f64; 3]) {
     (o, d)
 }
 
-/// A smooth field (no jumps: the midpoint rule's order is 2 only without them).
-fn smooth_volume(n: usize) -> Volume {
-    let mut v = Volume::filled([n; 3], 0.0);
-    for z in 0..n {
-        for y in 0..n {
-            for x in 0..n {
-                let c = |i: usize| (i as f32 + 0.5) / n as f32 * std::f32::consts::TAU;
-                let idx = v.index(x, y, z);
-                v.data[idx] = 0.5 + 0.3 * (c(x)).sin() * (1.3 * c(y)).cos() + 0.15 * c(z).cos();
-            }
-        }
-    }
-    v
-}
-
 #[test]
 fn gpu_converges_to_the_reference_at_second_order() {
     let v = smooth_volume(12);
@@ -290,21 +275,6 @@ fn light_method_key_parses_and_sweep_refuses_point_lights() {
         .unwrap_err()
         .to_string();
     assert!(err.contains("slices") && err.contains("sweep"), "{err}");
-}
-
-#[test]
-fn the_reference_refuses_materials_it_does_not_model() {
-    let mut s = miga::scene::Scene::builtin_default();
-    assert!(miga::reference::supports(&s).is_ok());
-    s.crust.shape = miga::scene::CrustShape::Loaf;
-    let err = miga::reference::supports(&s).unwrap_err().to_string();
-    assert!(err.contains("crust.shape") && err.contains("loaf"), "{err}");
-    let mut s = miga::scene::Scene::builtin_default();
-    s.crust.browning = 0.3;
-    assert!(miga::reference::supports(&s)
-        .unwrap_err()
-        .to_string()
-        .contains("crust.browning"));
 }
 
 /// The stiff case the README shows: extinction 1e4 at 140 steps (σh ≈ 124) on the crumb,

@@ -46,7 +46,6 @@ pub struct Reference {
 impl Reference {
     /// Evaluates the reference of `scene` on `count` stratified pixels, on all cores.
     pub fn new(scene: &Scene, volume: &Volume, count: u32) -> miga::Result<Self> {
-        miga::reference::supports(scene)?;
         let started = Instant::now();
         let pixels = stratified_pixels(scene.image.width, scene.image.height, count, 7);
         let values = Model::new(scene, volume).evaluate(&pixels);

@@ -2,14 +2,20 @@
 //! the shaders and sharing no code with them, against which every GPU mode is measured.
 //!
 //! - Optical depth of the trilinear grid along a straight ray is exact: the ray is cut where it
-//!   crosses the lattice of voxel centres (a 3D-DDA), the cylinder and crust boundaries and
-//!   where max(ρ, crust density) switches branch, so that σ is one cubic per piece, and each
-//!   piece is integrated with 2-point Gauss–Legendre. Cut planes and the outer cylinder bound
-//!   the ray's interval. This holds for camera rays and for light rays alike.
+//!   crosses the lattice of voxel centres (a 3D-DDA), every surface of the material (bites,
+//!   slice gaps, the crust outline and the crust's inner boundary: planes, ellipsoids and
+//!   elliptic cylinders, see [`material`]) and where max(ρ, crust density) switches branch,
+//!   so that σ is one cubic per piece, and each piece is integrated with 2-point
+//!   Gauss–Legendre. Cut planes and the outer cylinder bound the ray's interval. This holds
+//!   for camera rays and for light rays alike.
 //! - The emission integral ∫ T(t) σ(t) c(t) dt + T_end · background is integrated per piece by
 //!   adaptive Gauss–Kronrod (3/7 points) to an absolute tolerance spread over the ray, with the
-//!   exact T(t) and the exact light transmittance T_L at every node.
-//! - Everything else is the GPU's model: crust and cuts, ambient + diffuse · T_L · light, the
+//!   exact T(t) and the exact light transmittance T_L at every node. Camera rays are also cut
+//!   where the browning's formula changes (its ends, the depths where it crosses an entry of
+//!   the albedo gradient, and where the crust depth's minimum switches pieces), so that the
+//!   albedo is smooth on every piece.
+//! - Everything else is the GPU's model: crust (cylinder, box or loaf, with browning), cuts,
+//!   bites and slices, the albedo gradient table, ambient + diffuse · T_L · light, the
 //!   specular term from the raw density gradient by central differences at ± half a voxel
 //!   (Blinn exponent 32), and the march stopping where T reaches `min_transmittance` (the limit
 //!   of the GPU's test as the step goes to 0). The specular term is matched exactly; its kinks
@@ -20,15 +26,18 @@
 
 mod counts;
 mod grid;
+mod material;
 mod measure;
 
 pub use counts::SampleCounts;
 pub use measure::{error_stats, stratified_pixels, ErrorStats};
 
 pub use grid::{cubic_roots, gauss2, Grid};
+pub use material::Sample;
 
 use crate::scene::{CrustShape, LightKind, Scene};
 use crate::vol::Volume;
+use material::Material;
 
 type V3 = [f64; 3];
 
@@ -68,40 +77,11 @@ enum RefLight {
     Point(V3),
 }
 
-/// Checks that the reference models everything `scene` uses: cylinder and box crusts without
-/// browning, planar cuts. Loaf crusts, browning gradients, bites and slices are rendered by
-/// the GPU but have no exact CPU counterpart yet, so errors against them would be meaningless.
-pub fn supports(scene: &Scene) -> crate::Result<()> {
-    let unsupported = if scene.crust.shape == CrustShape::Loaf {
-        Some(("crust.shape", "\"loaf\"".to_string()))
-    } else if scene.crust.browning > 0.0 {
-        Some(("crust.browning", scene.crust.browning.to_string()))
-    } else if !scene.bite.is_empty() {
-        Some(("bite", format!("{} bites", scene.bite.len())))
-    } else if scene.slices.active() {
-        Some(("slices.count", scene.slices.count.to_string()))
-    } else {
-        None
-    };
-    match unsupported {
-        Some((key, value)) => Err(crate::Error::invalid(
-            key,
-            value,
-            "what the CPU reference models (cylinder, box or no crust, browning 0, no bites or \
-             slices); measure errors on a scene without it",
-        )),
-        None => Ok(()),
-    }
-}
-
 /// One scene and volume, ready to integrate in f64.
 pub struct Model<'a> {
     grid: Grid<'a>,
     k: f64,
-    cuts: Vec<(V3, f64)>,
-    crust: CrustShape,
-    thickness: f64,
-    crust_density: f64,
+    material: Material,
     vol_min: V3,
     vol_size: V3,
     light: RefLight,
@@ -109,8 +89,6 @@ pub struct Model<'a> {
     ambient: f64,
     diffuse: f64,
     specular: f64,
-    crumb_color: V3,
-    crust_color: V3,
     background: V3,
     min_t: f64,
     cam: [V3; 4],
@@ -142,14 +120,7 @@ impl<'a> Model<'a> {
                 data: &volume.data,
             },
             k: f64::from(m.extinction),
-            cuts: scene
-                .cut
-                .iter()
-                .map(|c| (f3(c.normal), f64::from(c.offset)))
-                .collect(),
-            crust: scene.crust.shape,
-            thickness: f64::from(scene.crust.thickness),
-            crust_density: f64::from(scene.crust.density),
+            material: Material::new(scene),
             vol_min: sub(f3(scene.volume.center), scale(extent, 0.5)),
             vol_size: extent,
             light,
@@ -164,8 +135,6 @@ impl<'a> Model<'a> {
             } else {
                 f64::from(m.specular)
             },
-            crumb_color: f3(m.crumb_color),
-            crust_color: f3(m.crust_color),
             background: f3(scene.image.background),
             min_t: f64::from(scene.render.min_transmittance),
             cam: [pos, right, cam_up, fwd],
@@ -175,34 +144,10 @@ impl<'a> Model<'a> {
         }
     }
 
-    /// Density with crust and cuts at volume point p, and whether p is crust.
-    /// Scenes must pass [`supports`] first.
-    pub fn material(&self, p: V3) -> (f64, bool) {
-        if self.cuts.iter().any(|(n, w)| dot(*n, p) > *w) {
-            return (0.0, false);
-        }
-        let rho = self.grid.density(p);
-        let crust = match self.crust {
-            CrustShape::None => false,
-            CrustShape::Cylinder => {
-                let r = ((p[0] - 0.5).powi(2) + (p[1] - 0.5).powi(2)).sqrt();
-                if r > 0.5 {
-                    return (0.0, false);
-                }
-                r > 0.5 - self.thickness
-            }
-            CrustShape::Box => p.iter().any(|&x| x.min(1.0 - x) < self.thickness),
-            // Refused by `supports`: its dome has no exact ray intersection here.
-            CrustShape::Loaf => return (0.0, false),
-        };
-        (
-            if crust {
-                rho.max(self.crust_density)
-            } else {
-                rho
-            },
-            crust,
-        )
+    /// The material (density with crust, cuts, bites and slices; crust flag; browning) at
+    /// volume point p.
+    pub fn material(&self, p: V3) -> Sample {
+        self.material.sample(&self.grid, p)
     }
 
     /// Interval of o + t d (volume space) inside the cube, the cuts and the cylinder.
@@ -219,7 +164,7 @@ impl<'a> Model<'a> {
                 t1 = t1.min(ta.max(tb));
             }
         }
-        for (n, w) in &self.cuts {
+        for (n, w) in &self.material.cuts {
             let (dn, s0) = (dot(*n, d), w - dot(*n, o));
             if dn == 0.0 {
                 if s0 < 0.0 {
@@ -231,7 +176,7 @@ impl<'a> Model<'a> {
                 t0 = t0.max(s0 / dn);
             }
         }
-        if self.crust == CrustShape::Cylinder {
+        if self.material.shape == CrustShape::Cylinder {
             let (lo, hi) = cylinder_hits(o, d, 0.5)?;
             t0 = t0.max(lo);
             t1 = t1.min(hi);
@@ -240,43 +185,24 @@ impl<'a> Model<'a> {
     }
 
     /// Sorted break points of o + t d in [t0, t1] (ends included) between which σ is one
-    /// cubic polynomial; `half` adds the half-voxel lattice of the specular gradient.
-    fn pieces(&self, o: V3, d: V3, t0: f64, t1: f64, half: bool) -> Vec<f64> {
+    /// cubic polynomial; `half` adds the half-voxel lattice of the specular gradient and
+    /// `albedo` the surfaces where the browning's formula changes.
+    fn pieces(&self, o: V3, d: V3, t0: f64, t1: f64, half: bool, albedo: bool) -> Vec<f64> {
         let mut ts = vec![t0];
         ts.extend(self.grid.crossings(o, d, t0, t1, half));
-        let inside = |t: f64| t > t0 && t < t1;
-        match self.crust {
-            CrustShape::Cylinder if self.thickness > 0.0 => {
-                if let Some((a, b)) = cylinder_hits(o, d, 0.5 - self.thickness) {
-                    ts.extend([a, b].into_iter().filter(|&t| inside(t)));
-                }
-            }
-            CrustShape::Box if self.thickness > 0.0 => {
-                for a in 0..3 {
-                    if d[a] != 0.0 {
-                        for plane in [self.thickness, 1.0 - self.thickness] {
-                            let t = (plane - o[a]) / d[a];
-                            if inside(t) {
-                                ts.push(t);
-                            }
-                        }
-                    }
-                }
-            }
-            _ => {}
-        }
+        self.material.breaks(o, d, t0, t1, albedo, &mut ts);
         ts.push(t1);
         ts.sort_by(f64::total_cmp);
         ts.dedup_by(|a, b| (*a - *b).abs() < 1e-14);
-        if self.crust == CrustShape::None || self.crust_density <= 0.0 {
+        let c = self.material.crust_density;
+        if self.material.shape == CrustShape::None || c <= 0.0 {
             return ts;
         }
         // In the crust σ = k max(ρ, c): split where the cubic ρ crosses c.
         let mut out = vec![ts[0]];
         for w in ts.windows(2) {
             let (a, b) = (w[0], w[1]);
-            if self.material(add(o, scale(d, 0.5 * (a + b)))).1 {
-                let c = self.crust_density;
+            if self.material(add(o, scale(d, 0.5 * (a + b)))).crust {
                 out.extend(cubic_roots(a, b, |t| {
                     self.grid.density(add(o, scale(d, t))) - c
                 }));
@@ -286,10 +212,10 @@ impl<'a> Model<'a> {
         out
     }
 
-    /// Extinction σ (per world length) at volume point p, and whether p is crust.
-    fn sigma(&self, p: V3) -> (f64, bool) {
-        let (rho, crust) = self.material(p);
-        (self.k * rho, crust)
+    /// Extinction σ (per world length) at volume point p, and the material there.
+    fn sigma(&self, p: V3) -> (f64, Sample) {
+        let m = self.material(p);
+        (self.k * m.density, m)
     }
 
     /// Exact optical depth of o + t d over [t0, t1] (d in volume units per world length, so
@@ -298,7 +224,7 @@ impl<'a> Model<'a> {
         if t1 <= t0 {
             return 0.0;
         }
-        let ts = self.pieces(o, d, t0, t1, false);
+        let ts = self.pieces(o, d, t0, t1, false, false);
         ts.windows(2)
             .map(|w| gauss2(w[0], w[1], |t| self.sigma(add(o, scale(d, t))).0))
             .sum()
@@ -349,13 +275,10 @@ impl<'a> Model<'a> {
         (o, div(dir, self.vol_size), dir)
     }
 
-    /// Colour emitted per unit extinction at p (c in L += T α c), with exact shadows.
-    fn emitted(&self, p: V3, crust: bool, view: V3) -> V3 {
-        let albedo = if crust {
-            self.crust_color
-        } else {
-            self.crumb_color
-        };
+    /// Colour emitted per unit extinction at p (c in L += T α c) with browning `browning`,
+    /// with exact shadows.
+    fn emitted(&self, p: V3, browning: f64, view: V3) -> V3 {
+        let albedo = self.material.albedo(browning);
         if matches!(self.light, RefLight::None) {
             return scale(albedo, self.ambient);
         }
@@ -394,7 +317,7 @@ impl<'a> Model<'a> {
             return self.background;
         }
         let half = self.specular > 0.0;
-        let ts = self.pieces(o, d, t0, b, half);
+        let ts = self.pieces(o, d, t0, b, half, true);
         let tau_stop = if self.min_t > 0.0 {
             -self.min_t.ln()
         } else {
@@ -414,12 +337,12 @@ impl<'a> Model<'a> {
             let tol = self.tolerance * (pb - pa) / (b - t0);
             let f = |t: f64| {
                 let p = add(o, scale(d, t));
-                let (s, crust) = self.sigma(p);
+                let (s, m) = self.sigma(p);
                 if s <= 0.0 {
                     return [0.0; 3];
                 }
                 let t_cam = (-(tau + gauss2(pa, t, sig))).exp();
-                scale(self.emitted(p, crust, view), t_cam * s)
+                scale(self.emitted(p, m.browning, view), t_cam * s)
             };
             radiance = add(radiance, adaptive(&f, pa, pb, tol, 0));
             tau += piece;

@@ -73,3 +73,18 @@ pub fn with_validated_context<T>(f: impl FnOnce(&std::sync::Arc<Context>) -> T) 
     );
     value
 }
+
+/// A smooth field (no jumps: the midpoint rule's order is 2 only without them).
+pub fn smooth_volume(n: usize) -> Volume {
+    let mut v = Volume::filled([n; 3], 0.0);
+    for z in 0..n {
+        for y in 0..n {
+            for x in 0..n {
+                let c = |i: usize| (i as f32 + 0.5) / n as f32 * std::f32::consts::TAU;
+                let idx = v.index(x, y, z);
+                v.data[idx] = 0.5 + 0.3 * (c(x)).sin() * (1.3 * c(y)).cos() + 0.15 * c(z).cos();
+            }
+        }
+    }
+    v
+}

@@ -1,0 +1,426 @@
+//! The material as the reference sees it: cuts, bites, slice gaps, the crust outline's depth,
+//! the crust's density and browning, and the albedo gradient, in f64 and written apart from
+//! src/shape.rs and the shaders (shaders/common/model.glsl `material_density` is what it
+//! must agree with).
+//!
+//! Every surface where the density, the crust flag or the formula of the albedo changes is a
+//! plane, an ellipsoid or an elliptic cylinder, so its crossings with a ray are roots of
+//! linear or quadratic equations: [`Material::breaks`] lists them as exact break points.
+//! The crust depth is a minimum of linear pieces dot(n, p) + c and at most one curved piece
+//! m (1 − e) with e the elliptic radius about the z axis (the cylinder, the loaf's dome), so
+//! its level sets are planes and scaled elliptic cylinders, and where the minimum switches
+//! from one piece to another is a plane or a quadric too.
+
+use super::{add, dot, scale, Grid, V3};
+use crate::color::GRADIENT_LEN;
+use crate::scene::{CrustShape, Scene};
+
+/// A linear piece of the crust depth: dot(n, p) + c.
+#[derive(Clone, Copy, Debug)]
+struct Lin {
+    n: V3,
+    c: f64,
+}
+
+/// The curved piece of the crust depth, m (1 − e) with e = |((x − cx) / ax, (y − cy) / ay)|,
+/// in effect where y > `above` (−∞ for the cylinder).
+#[derive(Clone, Copy, Debug)]
+struct Round {
+    center: [f64; 2],
+    semi: [f64; 2],
+    m: f64,
+    above: f64,
+}
+
+/// The gaps between slices: slabs |dot(n, p) − (lo + k len / count)| < half for
+/// k = 1 … count − 1, with `half` = min(gap / 2, len / (2 count)) (the GPU rounds u to the
+/// nearest k, so a gap never reaches past half a slice).
+#[derive(Clone, Copy, Debug)]
+struct Gaps {
+    n: V3,
+    lo: f64,
+    len: f64,
+    count: f64,
+    gap: f64,
+}
+
+/// The material at a point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// Density (σ = k · density): 0 outside the outline or cut away, max(ρ, crust density)
+    /// in the crust, ρ in the crumb.
+    pub density: f64,
+    /// Within the crust's thickness of the outline.
+    pub crust: bool,
+    /// 1 in the crust, falling to 0 over the browning depth into the crumb (the GPU's
+    /// `crust` value, which picks the albedo).
+    pub browning: f64,
+}
+
+const AIR: Sample = Sample {
+    density: 0.0,
+    crust: false,
+    browning: 0.0,
+};
+
+/// The scene's material in f64.
+pub(super) struct Material {
+    pub(super) cuts: Vec<(V3, f64)>,
+    bites: Vec<(V3, V3)>,
+    gaps: Option<Gaps>,
+    pub(super) shape: CrustShape,
+    lins: Vec<Lin>,
+    round: Option<Round>,
+    thickness: f64,
+    pub(super) crust_density: f64,
+    browning: f64,
+    gradient: [V3; GRADIENT_LEN],
+}
+
+fn lin(n: V3, c: f64) -> Lin {
+    Lin { n, c }
+}
+
+impl Material {
+    pub(super) fn new(scene: &Scene) -> Self {
+        let f3 = |v: [f32; 3]| v.map(f64::from);
+        let c = &scene.crust;
+        let (x, y, z) = ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]);
+        let neg = |v: V3| scale(v, -1.0);
+        let (lins, round) = match c.shape {
+            CrustShape::None => (Vec::new(), None),
+            CrustShape::Cylinder => (
+                Vec::new(),
+                Some(Round {
+                    center: [0.5, 0.5],
+                    semi: [0.5, 0.5],
+                    m: 0.5,
+                    above: f64::NEG_INFINITY,
+                }),
+            ),
+            CrustShape::Box => (
+                [x, y, z]
+                    .into_iter()
+                    .flat_map(|a| [lin(a, 0.0), lin(neg(a), 1.0)])
+                    .collect(),
+                None,
+            ),
+            CrustShape::Loaf => {
+                let dome = f64::from(c.dome);
+                (
+                    vec![
+                        lin(y, 0.0),
+                        lin(x, 0.0),
+                        lin(neg(x), 1.0),
+                        lin(z, 0.0),
+                        lin(neg(z), 1.0),
+                    ],
+                    Some(Round {
+                        center: [0.5, 1.0 - dome],
+                        semi: [0.5, dome],
+                        m: dome.min(0.5),
+                        above: 1.0 - dome,
+                    }),
+                )
+            }
+        };
+        let s = &scene.slices;
+        let gaps = (s.count >= 2 && s.gap > 0.0).then(|| {
+            let n = f3(s.normal);
+            let n = scale(n, 1.0 / dot(n, n).sqrt());
+            Gaps {
+                n,
+                lo: n.iter().map(|c| c.min(0.0)).sum(),
+                len: n.iter().map(|c| c.abs()).sum(),
+                count: f64::from(s.count),
+                gap: f64::from(s.gap),
+            }
+        });
+        let m = &scene.material;
+        // The table the GPU interpolates (its entries are scene data, uploaded as they are).
+        let table = crate::color::gradient(m.crumb_color, m.crust_color, m.gradient);
+        Material {
+            cuts: scene
+                .cut
+                .iter()
+                .map(|c| (f3(c.normal), f64::from(c.offset)))
+                .collect(),
+            bites: scene
+                .bite
+                .iter()
+                .map(|b| (f3(b.center), f3(b.radii)))
+                .collect(),
+            gaps,
+            shape: c.shape,
+            lins,
+            round,
+            thickness: f64::from(c.thickness),
+            crust_density: f64::from(c.density),
+            browning: f64::from(c.browning),
+            gradient: table.map(f3),
+        }
+    }
+
+    /// Depth of p inside the crust outline (negative outside, +∞ without a crust).
+    pub(super) fn depth(&self, p: V3) -> f64 {
+        let mut d = self
+            .lins
+            .iter()
+            .map(|l| dot(l.n, p) + l.c)
+            .fold(f64::INFINITY, f64::min);
+        if let Some(r) = &self.round {
+            if p[1] > r.above {
+                d = d.min(r.m * (1.0 - r.e2(p).sqrt()));
+            }
+        }
+        d
+    }
+
+    /// Is p inside a bite or a gap between slices?
+    fn carved(&self, p: V3) -> bool {
+        let bitten = self.bites.iter().any(|(c, r)| {
+            let q: V3 = std::array::from_fn(|a| (p[a] - c[a]) / r[a]);
+            dot(q, q) < 1.0
+        });
+        bitten
+            || self.gaps.is_some_and(|g| {
+                let u = (dot(g.n, p) - g.lo) / g.len * g.count;
+                let k = u.round();
+                k >= 1.0 && k <= g.count - 1.0 && (u - k).abs() * g.len / g.count < 0.5 * g.gap
+            })
+    }
+
+    /// The material at volume point p with density field `grid`.
+    pub(super) fn sample(&self, grid: &Grid, p: V3) -> Sample {
+        if self.cuts.iter().any(|(n, w)| dot(*n, p) > *w) || self.carved(p) {
+            return AIR;
+        }
+        let rho = grid.density(p);
+        if self.shape == CrustShape::None {
+            return Sample {
+                density: rho,
+                crust: false,
+                browning: 0.0,
+            };
+        }
+        let depth = self.depth(p);
+        if depth < 0.0 {
+            return AIR;
+        }
+        let (th, br) = (self.thickness, self.browning);
+        if depth < th {
+            return Sample {
+                density: rho.max(self.crust_density),
+                crust: true,
+                browning: 1.0,
+            };
+        }
+        let browning = if br > 0.0 {
+            let s = ((depth - th) / br).clamp(0.0, 1.0);
+            1.0 - s * s * (3.0 - 2.0 * s)
+        } else {
+            0.0
+        };
+        Sample {
+            density: rho,
+            crust: false,
+            browning,
+        }
+    }
+
+    /// Albedo for browning b: the gradient table, linearly interpolated between entries.
+    pub(super) fn albedo(&self, b: f64) -> V3 {
+        if self.shape == CrustShape::None {
+            return self.gradient[0];
+        }
+        let x = b.clamp(0.0, 1.0) * (GRADIENT_LEN - 1) as f64;
+        let i = (x.floor() as usize).min(GRADIENT_LEN - 2);
+        let f = x - i as f64;
+        add(
+            scale(self.gradient[i], 1.0 - f),
+            scale(self.gradient[i + 1], f),
+        )
+    }
+
+    /// Appends the t in (t0, t1) where o + t d crosses a surface of the material: bites, slice
+    /// gaps, the outline and the crust's inner boundary (where density or the crust flag can
+    /// jump) and, with `albedo`, where the browning's formula changes (its end, the depths
+    /// where it crosses a gradient entry, and where the depth's minimum switches pieces
+    /// inside the browning layer), so that between break points the albedo is smooth.
+    pub(super) fn breaks(&self, o: V3, d: V3, t0: f64, t1: f64, albedo: bool, out: &mut Vec<f64>) {
+        let start = out.len();
+        for (c, r) in &self.bites {
+            let q0: V3 = std::array::from_fn(|a| (o[a] - c[a]) / r[a]);
+            let qd: V3 = std::array::from_fn(|a| d[a] / r[a]);
+            quadratic_roots(dot(qd, qd), 2.0 * dot(q0, qd), dot(q0, q0) - 1.0, out);
+        }
+        if let Some(g) = &self.gaps {
+            let (s0, sd) = (dot(g.n, o), dot(g.n, d));
+            let half = (0.5 * g.gap).min(0.5 * g.len / g.count);
+            if sd != 0.0 {
+                for k in 1..g.count as u32 {
+                    let mid = g.lo + f64::from(k) * g.len / g.count;
+                    out.extend([mid - half, mid + half].map(|s| (s - s0) / sd));
+                }
+            }
+        }
+        if self.shape != CrustShape::None {
+            let mut levels = vec![0.0, self.thickness];
+            if albedo && self.browning > 0.0 {
+                levels.extend(browning_kinks().map(|s| self.thickness + self.browning * s));
+            }
+            for &level in &levels {
+                self.level_crossings(o, d, level, out);
+            }
+            if let Some(r) = self.round.filter(|r| r.above.is_finite()) {
+                // Where the dome's piece of the depth switches on (the depth jumps there).
+                if d[1] != 0.0 {
+                    out.push((r.above - o[1]) / d[1]);
+                }
+            }
+            if albedo && self.browning > 0.0 {
+                self.switches(o, d, out);
+            }
+        }
+        let mut k = start;
+        for i in start..out.len() {
+            let t = out[i];
+            if t > t0 && t < t1 {
+                out[k] = t;
+                k += 1;
+            }
+        }
+        out.truncate(k);
+    }
+
+    /// Where the crust depth along o + t d can equal `level`.
+    fn level_crossings(&self, o: V3, d: V3, level: f64, out: &mut Vec<f64>) {
+        for l in &self.lins {
+            let (a, b) = (dot(l.n, o) + l.c, dot(l.n, d));
+            if b != 0.0 {
+                out.push((level - a) / b);
+            }
+        }
+        if let Some(r) = &self.round {
+            // m (1 − e) = level  ⇔  e² = s² with s = 1 − level / m ≥ 0.
+            let s = 1.0 - level / r.m;
+            if s >= 0.0 {
+                let [a2, a1, a0] = r.e2_along(o, d);
+                quadratic_roots(a2, a1, a0 - s * s, out);
+            }
+        }
+    }
+
+    /// Where the depth's minimum can switch from one piece to another inside the browning
+    /// layer (kinks of the browning along the ray).
+    fn switches(&self, o: V3, d: V3, out: &mut Vec<f64>) {
+        let mut found = Vec::new();
+        let line: Vec<(f64, f64)> = self
+            .lins
+            .iter()
+            .map(|l| (dot(l.n, o) + l.c, dot(l.n, d)))
+            .collect();
+        for (i, &(ai, bi)) in line.iter().enumerate() {
+            for &(aj, bj) in &line[i + 1..] {
+                if bi != bj {
+                    found.push((aj - ai) / (bi - bj));
+                }
+            }
+            if let Some(r) = &self.round {
+                // m (1 − e) = a + b t  ⇔  e² = (u + v t)² with u = 1 − a / m, v = −b / m.
+                let (u, v) = (1.0 - ai / r.m, -bi / r.m);
+                let [a2, a1, a0] = r.e2_along(o, d);
+                quadratic_roots(a2 - v * v, a1 - 2.0 * u * v, a0 - u * u, &mut found);
+            }
+        }
+        let (lo, hi) = (self.thickness, self.thickness + self.browning);
+        let slack = 1e-9;
+        out.extend(found.into_iter().filter(|&t| {
+            let depth = self.depth(add(o, scale(d, t)));
+            depth > lo - slack && depth < hi + slack
+        }));
+    }
+}
+
+impl Round {
+    /// e² at p.
+    fn e2(&self, p: V3) -> f64 {
+        let x = (p[0] - self.center[0]) / self.semi[0];
+        let y = (p[1] - self.center[1]) / self.semi[1];
+        x * x + y * y
+    }
+
+    /// e² along o + t d as the coefficients [t², t, 1] of a quadratic.
+    fn e2_along(&self, o: V3, d: V3) -> [f64; 3] {
+        let q0 = [
+            (o[0] - self.center[0]) / self.semi[0],
+            (o[1] - self.center[1]) / self.semi[1],
+        ];
+        let qd = [d[0] / self.semi[0], d[1] / self.semi[1]];
+        [
+            qd[0] * qd[0] + qd[1] * qd[1],
+            2.0 * (q0[0] * qd[0] + q0[1] * qd[1]),
+            q0[0] * q0[0] + q0[1] * q0[1],
+        ]
+    }
+}
+
+/// The fractions s of the browning depth where the albedo's formula changes: where
+/// 1 − smoothstep(s) crosses an entry j / (GRADIENT_LEN − 1) of the table, and s = 1.
+fn browning_kinks() -> impl Iterator<Item = f64> {
+    // smoothstep(s) = 3s² − 2s³ = y on [0, 1] is inverted by s = 1/2 − sin(asin(1 − 2y) / 3).
+    let inverse = |y: f64| 0.5 - ((1.0 - 2.0 * y).asin() / 3.0).sin();
+    (1..GRADIENT_LEN - 1)
+        .map(move |j| inverse(1.0 - j as f64 / (GRADIENT_LEN - 1) as f64))
+        .chain([1.0])
+}
+
+/// Appends the real roots of a t² + b t + c (a linear or no equation when a = 0).
+fn quadratic_roots(a: f64, b: f64, c: f64, out: &mut Vec<f64>) {
+    if a == 0.0 {
+        if b != 0.0 {
+            out.push(-c / b);
+        }
+        return;
+    }
+    let disc = b * b - 4.0 * a * c;
+    if disc < 0.0 {
+        return;
+    }
+    // The stable form: no cancellation between −b and √disc.
+    let q = -0.5 * (b + b.signum() * disc.sqrt());
+    if q != 0.0 {
+        out.extend([q / a, c / q]);
+    } else {
+        out.push(0.0);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn browning_kinks_hit_the_gradient_entries() {
+        for (j, s) in browning_kinks().enumerate().take(GRADIENT_LEN - 2) {
+            let b = 1.0 - s * s * (3.0 - 2.0 * s);
+            let entry = (j + 1) as f64 / (GRADIENT_LEN - 1) as f64;
+            assert!((b - entry).abs() < 1e-12, "{j}: {b} vs {entry}");
+        }
+    }
+
+    #[test]
+    fn quadratic_roots_are_roots() {
+        let mut r = Vec::new();
+        quadratic_roots(2.0, -3.0, 1.0, &mut r);
+        r.sort_by(f64::total_cmp);
+        assert_eq!(r, vec![0.5, 1.0]);
+        r.clear();
+        quadratic_roots(1.0, 1e8, 1.0, &mut r);
+        // The small root without cancellation: −1/1e8 to f64 precision.
+        assert!(r.iter().any(|t| (t * 1e8 + 1.0).abs() < 1e-12), "{r:?}");
+        r.clear();
+        quadratic_roots(0.0, 2.0, -1.0, &mut r);
+        assert_eq!(r, vec![0.5]);
+    }
+}
