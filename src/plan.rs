@@ -4,7 +4,7 @@
 
 use crate::occupancy::BRICK;
 use crate::passes::params::Features;
-use crate::scene::{CrustShape, LightKind, Scene, ShadowMode};
+use crate::scene::{CrustShape, LightKind, LightMethod, Scene, ShadowMode};
 use serde::Serialize;
 
 /// One pass and whether it runs.
@@ -66,13 +66,30 @@ impl Plan {
                 "naive shadow rays instead".to_string()
             }
             (_, ShadowMode::Precomputed) => {
-                "precomputed shadows (skipped when the cached light volume still matches)"
-                    .to_string()
+                let method = scene.light_method();
+                let how = match (scene.render.light_method, method) {
+                    (LightMethod::Auto, LightMethod::Sweep) => {
+                        "the sweep, slice by slice (light_method = \"auto\": a directional light)"
+                    }
+                    (LightMethod::Auto, _) => {
+                        "the per-voxel march (light_method = \"auto\": a point light)"
+                    }
+                    (_, LightMethod::Sweep) => "the sweep, slice by slice",
+                    _ => "the per-voxel march",
+                };
+                format!(
+                    "precomputed shadows by {how} (skipped when the cached light volume still matches)"
+                )
             }
+        };
+        let light_pass = if scene.light_method() == LightMethod::Sweep {
+            "light_sweep"
+        } else {
+            "light_volume"
         };
         let passes = vec![
             PlannedPass {
-                name: "light_volume",
+                name: light_pass,
                 runs: f.needs_light_volume(),
                 why: light_why,
             },
@@ -305,7 +322,11 @@ mod tests {
     #[test]
     fn the_default_slice_runs_everything() {
         let plan = Plan::of(&Scene::builtin_default(), [128; 3]);
-        assert!(runs(&plan, "light_volume") && runs(&plan, "march"));
+        // A directional light: `auto` fills the light volume by the sweep.
+        assert!(runs(&plan, "light_sweep") && runs(&plan, "march"));
+        let mut point = Scene::builtin_default();
+        point.light.kind = LightKind::Point;
+        assert!(runs(&Plan::of(&point, [128; 3]), "light_volume"));
         for f in [
             "shadows",
             "light",

@@ -66,14 +66,15 @@ fn sweep_marks_the_pareto_frontier_and_writes_csv_and_plot() {
         methods.into_iter().collect::<Vec<_>>(),
         ["march", "naive", "none", "sweep"]
     );
-    // Sorted by time; on the frontier exactly when no faster row is as accurate.
+    // Sorted by time; on the frontier exactly when it beats every faster row's error by more
+    // than 0.1% (smaller differences are ties).
     let mut best = f64::INFINITY;
     let mut last_time = 0.0;
     for r in rows {
         let (t, e) = (num(r, "total_gpu_ms"), num(r, "rmse"));
         assert!(t >= last_time && t > 0.0, "{r}");
         assert!(e.is_finite() && e >= 0.0 && num(r, "max_err") >= e, "{r}");
-        assert_eq!(r["frontier"].as_bool(), Some(e < best), "{r}");
+        assert_eq!(r["frontier"].as_bool(), Some(e < best * 0.999), "{r}");
         best = best.min(e);
         last_time = t;
     }

@@ -100,17 +100,25 @@ fn precomputed_shadows_agree_with_naive_shadow_rays() {
     scene.image.height = 84;
     scene.render.shadow_steps = 48;
     scene.render.light_res = 96;
+    // The per-voxel march takes the same steps toward the light as a naive ray.
+    scene.render.light_method = miga::scene::LightMethod::March;
     let mut naive = scene.clone();
     naive.render.shadows = ShadowMode::Naive;
     let mut none = scene.clone();
     none.render.shadows = ShadowMode::None;
-    let frames = render_validated(&volume, &[scene, naive, none]);
+    let mut sweep = scene.clone();
+    sweep.render.light_method = miga::scene::LightMethod::Sweep;
+    let frames = render_validated(&volume, &[scene, naive, none, sweep]);
     let e = rmse(&frames[0], &frames[1]);
     assert!(e < 2e-3, "RMSE precomputed vs naive = {e}");
+    // The sweep resamples slice to slice (diffusion at this oblique light): further from
+    // the naive rays, still far closer than no shadows.
+    let e_sweep = rmse(&frames[3], &frames[1]);
+    assert!(e_sweep < 1e-2, "RMSE sweep vs naive = {e_sweep}");
     // Shadows matter in this scene: turning them off changes the image far more.
     let off = rmse(&frames[0], &frames[2]);
     assert!(
-        off > 10.0 * e.max(1e-4),
+        off > 10.0 * e.max(1e-4) && off > 3.0 * e_sweep,
         "shadows off differs by only {off}"
     );
 }
@@ -131,7 +139,7 @@ fn camera_move_reuses_the_cached_light_volume() {
                 .iter()
                 .map(|t| t.name.as_str())
                 .collect::<Vec<_>>(),
-            ["light_volume", "march"]
+            ["light_sweep", "march"]
         );
         scene.camera.position[0] += 0.3;
         scene.material.crumb_color = [0.5, 0.5, 0.5];

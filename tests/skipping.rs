@@ -65,6 +65,8 @@ fn scene_for(shadows: ShadowMode) -> Scene {
     s.render.shadows = shadows;
     s.render.light_res = 48;
     s.render.shadow_steps = 48;
+    // The per-voxel march counts its samples (the sweep's are replayed on the CPU).
+    s.render.light_method = miga::scene::LightMethod::March;
     s
 }
 
@@ -106,6 +108,9 @@ fn skipping_keeps_the_default_bread_slice_identical() {
     scene.image.width = 80;
     scene.image.height = 56;
     scene.render.light_res = 48;
+    // render_pair nudges the light by 1e-7 to rerun the light pass; in r16f that can flip the
+    // rounding of a stored optical depth, which says nothing about skipping.
+    scene.render.light_format = miga::scene::LightFormat::R32f;
     let (off, on) = render_pair(&volume, &scene);
     let diff = max_abs_diff(&off, &on);
     assert!(diff <= 1e-5, "max |difference| = {diff}");

@@ -78,7 +78,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "shadow_steps": r.shadow_steps,
         "light_res": r.light_res,
         "light_format": r.light_format,
-        "light_method": r.light_method.name(),
+        "light_method": scene.light_method().name(),
         "frames": args.measure.frames,
         "reference_pixels": reference.pixels.len(),
         "reference_seconds": reference.seconds,
@@ -91,8 +91,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let fraction = pre.light_ms / pre.total_gpu_ms.max(1e-9);
         value["speedup"] = json!(speedup);
         value["light_pass_fraction"] = json!(fraction);
+        let verdict = if speedup >= 1.0 {
+            format!("precomputed is {speedup:.2}x faster than naive")
+        } else {
+            format!("precomputed is {:.2}x slower than naive", 1.0 / speedup)
+        };
         eprintln!(
-            "miga: precomputed is {speedup:.2}x faster than naive; light pass {:.1}% of its frame",
+            "miga: {verdict}; light pass {:.1}% of its frame",
             100.0 * fraction
         );
     }

@@ -111,13 +111,12 @@ fn count_samples(
     let frame = renderer.render(s);
     renderer.set_count_samples(false);
     let gpu = frame?.samples.unwrap_or_default();
-    let light_volume = if s.render.light_method == LightMethod::Sweep
-        && s.render.shadows == ShadowMode::Precomputed
-    {
-        Model::new(s, volume).sample_counts(s, stride).light_volume
-    } else {
-        gpu.light_volume as f64
-    };
+    let light_volume =
+        if s.light_method() == LightMethod::Sweep && s.render.shadows == ShadowMode::Precomputed {
+            Model::new(s, volume).sample_counts(s, stride).light_volume
+        } else {
+            gpu.light_volume as f64
+        };
     Ok(SampleCounts {
         primary: gpu.primary as f64,
         secondary: gpu.shadow as f64,

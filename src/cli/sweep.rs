@@ -132,13 +132,18 @@ fn normalize(s: &mut Scene) {
 }
 
 /// Marks the rows (sorted by time) whose error is below every faster row's.
+/// Rows sorted by time are on the frontier when they beat every faster row's error by more
+/// than [`FRONTIER_TIE`] (relative): a difference in the sixth digit is a tie, not a gain.
 fn mark_frontier(rows: &mut [Row]) {
     let mut best = f64::INFINITY;
     for row in rows.iter_mut() {
-        row.frontier = row.measured.rmse < best;
+        row.frontier = row.measured.rmse < best * (1.0 - FRONTIER_TIE);
         best = best.min(row.measured.rmse);
     }
 }
+
+/// Relative error difference below which two configurations tie on the frontier.
+pub const FRONTIER_TIE: f64 = 1e-3;
 
 fn table(rows: &[Row]) -> String {
     let mut t = String::new();

@@ -91,7 +91,7 @@ impl Model<'_> {
         let (p, s) = parallel_sum(&rows, per_row);
         let weight = f64::from(stride * stride);
         let light_volume = if has_light && r.shadows == crate::scene::ShadowMode::Precomputed {
-            self.light_volume_samples(r.light_res, hs, r.light_method)
+            self.light_volume_samples(r.light_res, hs, scene.light_method())
         } else {
             0.0
         };
@@ -108,7 +108,8 @@ impl Model<'_> {
         let stride = if n >= 32 { 2 } else { 1 };
         let ks: Vec<u32> = (0..n).step_by(stride).collect();
         match method {
-            LightMethod::March => {
+            // `method` is resolved (Scene::light_method): Auto never reaches here.
+            LightMethod::March | LightMethod::Auto => {
                 let per_slice = |k: u32| {
                     let mut sum = 0.0;
                     for j in (0..n).step_by(stride) {

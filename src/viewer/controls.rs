@@ -105,9 +105,9 @@ pub fn apply(scene: &mut Scene, initial: &Scene, action: Action) -> bool {
         Action::ShadowSteps(up) => r.shadow_steps = scale(r.shadow_steps, up, 4, 8192),
         Action::LightRes(up) => r.light_res = scale(r.light_res, up, 8, 512),
         Action::CycleLightMethod => {
-            r.light_method = match r.light_method {
-                LightMethod::March => LightMethod::Sweep,
+            r.light_method = match r.light_method.resolve(scene.light.kind) {
                 LightMethod::Sweep => LightMethod::March,
+                _ => LightMethod::Sweep,
             }
         }
         Action::ToggleSkipping => r.empty_space_skipping = !r.empty_space_skipping,
@@ -271,7 +271,7 @@ pub fn title(scene: &Scene, frame: &Frame, frame_ms: f64) -> String {
         };
         format!("shadows {}{cached}", r.shadows.name())
     };
-    let method = r.light_method.name();
+    let method = scene.light_method().name();
     let skip = if r.empty_space_skipping { "on" } else { "off" };
     format!(
         "miga {}x{} | GPU ms: {} | frame {:.0} ms | {light}, steps {}, shadow steps {}, \
@@ -359,6 +359,9 @@ mod tests {
         assert!(!apply(&mut scene, &initial, Action::CycleLightMethod));
         assert_eq!(scene, before);
         scene.light.kind = LightKind::Directional;
+        // `auto` runs the sweep for a directional light: the cycle goes to the march.
+        assert!(apply(&mut scene, &initial, Action::CycleLightMethod));
+        assert_eq!(scene.render.light_method, LightMethod::March);
         assert!(apply(&mut scene, &initial, Action::CycleLightMethod));
         assert_eq!(scene.render.light_method, LightMethod::Sweep);
         assert!(apply(&mut scene, &initial, Action::ToggleSkipping));
