@@ -101,7 +101,10 @@ pub fn preset(name: &str) -> Result<Scene> {
 pub fn make_volume(scene: &Scene, size: usize) -> Result<Volume> {
     match scene.volume.source {
         VolumeSource::Crumb => {
-            crate::crumb::generate(&scene.crumb, size, scene.volume.seed, &mut |_| {})
+            let outline = crate::crumb::Outline::of(&scene.crust);
+            let seed = scene.volume.seed;
+            crate::crumb::generate_against(&scene.crumb, outline, size, seed, &mut |_| {})
+                .map(|(v, _)| v)
         }
         VolumeSource::Noise => crate::noise::generate(&scene.noise, size, scene.volume.seed),
         VolumeSource::File => Err(Error::invalid(
@@ -276,6 +279,8 @@ fn budin() -> Scene {
     s.render.steps = 256;
     s.crumb = crumb(6000, &[160, 60, 20], &[0.2, 0.4, 0.4], "none");
     s.crumb.randomness = 0.7;
+    // A cake's crust holds back less than bread's: milder crust compression.
+    s.crumb.crust_compression = 1.5;
     s.material.crumb_color = [0.9, 0.62, 0.2];
     s.material.crust_color = [0.16, 0.05, 0.01];
     s.material.specular = 0.05;
@@ -294,6 +299,7 @@ fn torta() -> Scene {
     s.volume.extent = [1.0, 0.6, 1.0];
     s.crumb = crumb(4000, &[400, 150, 50], &[0.2, 0.35, 0.45], "none");
     s.crumb.randomness = 0.8;
+    s.crumb.crust_compression = 1.5;
     s.material.crumb_color = [0.95, 0.78, 0.42];
     s.material.crust_color = [0.45, 0.2, 0.05];
     s.crust.shape = CrustShape::Box;

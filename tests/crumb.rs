@@ -30,7 +30,8 @@ fn crumb_cli_generate_json_then_stats() {
     let vol = miga::vol::Volume::read(&out, miga::vol::DensityPolicy::Reject)
         .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(vol.dims, [32; 3]);
-    let por = v["report"]["growth"]["porosity"].as_f64().unwrap_or(-1.0);
+    assert_eq!(v["report"]["crust_outline"], "cylinder");
+    let por = v["report"]["porosity"].as_f64().unwrap_or(-1.0);
     let s = miga()
         .args(["stats", "--json"])
         .arg(&out)
@@ -52,6 +53,12 @@ fn crumb_cli_bad_inputs_exit_2_and_write_nothing() {
         ("[crumb]\nsolver = \"euler\"\n", "crumb.solver"),
         ("[crumb]\ndt = 0\n", "crumb.dt"),
         ("[crumb]\nrtol = 0\n", "crumb.rtol"),
+        (
+            "[crumb]\ncrust_compression = 0.5\n",
+            "crumb.crust_compression",
+        ),
+        ("[crumb]\ncrust_band = 0\n", "crumb.crust_band"),
+        ("[crumb]\ncrust_squash = 2\n", "crust_squash"),
     ];
     for (text, key) in cases {
         std::fs::write(&scene, text).unwrap_or_else(|e| panic!("{e}"));

@@ -76,9 +76,12 @@ pub fn load_volume(scene: &Scene, args: &SceneArgs) -> miga::Result<Volume> {
             let size = scene.volume.size as usize;
             let started = std::time::Instant::now();
             let mut progress = super::progress::Bar::new("growing crumb");
-            let volume = miga::crumb::generate(&scene.crumb, size, scene.volume.seed, &mut |f| {
-                progress.set(f)
-            })?;
+            let outline = miga::crumb::Outline::of(&scene.crust);
+            let seed = scene.volume.seed;
+            let (volume, _) =
+                miga::crumb::generate_against(&scene.crumb, outline, size, seed, &mut |f| {
+                    progress.set(f)
+                })?;
             progress.finish();
             eprintln!(
                 "miga: grew a {size}^3 crumb in {:.2} s",

@@ -39,7 +39,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let start = Instant::now();
     let mut bar = super::progress::Bar::new("growing");
-    let result = miga::crumb::generate_with_report(&scene.crumb, size, seed, &mut |f| bar.set(f));
+    let outline = miga::crumb::Outline::of(&scene.crust);
+    let result =
+        miga::crumb::generate_against(&scene.crumb, outline, size, seed, &mut |f| bar.set(f));
     bar.finish();
     let (volume, report) = result?;
     let grow_s = start.elapsed().as_secs_f64();
@@ -49,13 +51,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         eprintln!("{}", report.solver_note);
     }
     eprintln!(
-        "grew {size}³ crumb (flow {}, solver {}): {} particles, {} iterations, porosity {:.3}, \
-         {grow_s:.2} s; wrote {}",
+        "grew {size}³ crumb (flow {}, solver {}): {} particles, {} iterations, porosity {:.3} \
+         ({:.3} after crust compression {} against the {} crust), {grow_s:.2} s; wrote {}",
         report.flow,
         report.solver,
         report.growth.particles_placed,
         report.growth.iterations,
         report.growth.porosity,
+        report.porosity,
+        report.crust_compression,
+        report.crust_outline,
         args.output.display()
     );
     if args.json {

@@ -5,13 +5,20 @@
 //! grid being generated, so a 256³ crumb shows the same bread as a 128³ one at twice the
 //! resolution: lifetimes and the iteration limit scale with the cell count (N/ref)³, the
 //! separation with N/ref; the particle count stays.
+//!
+//! After growth the field is pressed against the crust (`compress.rs`): cells near the crust
+//! come out flattened along it, as the set crust held back the rising interior in the oven.
+//! [`generate`] presses against the default scene's crust (a cylinder around z);
+//! [`generate_against`] takes the scene's outline.
 
+pub mod compress;
 pub mod flows;
 pub mod grow;
 pub mod ode;
 mod params;
 pub mod stats;
 
+pub use compress::Outline;
 pub use params::CrumbParams;
 
 use crate::error::{Error, Result};
@@ -23,8 +30,9 @@ use serde::Serialize;
 
 /// Largest grid edge `generate` accepts.
 pub const MAX_SIZE: usize = 1024;
-/// Bytes per cell while growing (zone u32 + tag u16); the density reuses the zone's memory.
-const BYTES_PER_CELL: u64 = 6;
+/// Bytes per cell at the peak: the grown density (reusing the zone's u32 memory) and the
+/// pressed density; while growing, zone u32 + tag u16 is less.
+const BYTES_PER_CELL: u64 = 8;
 
 /// What `generate_with_report` did, for `miga generate --json`.
 #[derive(Clone, Debug, Serialize)]
@@ -43,9 +51,16 @@ pub struct GenerateReport {
     pub lifetimes: Vec<u64>,
     pub max_iterations: u64,
     pub growth: GrowReport,
+    /// Void fraction (density < 0.5) of the volume returned, after the crust compression.
+    pub porosity: f64,
+    /// The crust outline the grown field was pressed against ("none": not pressed).
+    pub crust_outline: String,
+    /// The compression at the crust applied (1: none).
+    pub crust_compression: f64,
 }
 
-/// Grows a size³ crumb: density 1 for dough, 0 for air, in the unit cube.
+/// Grows a size³ crumb in the unit cube (density 1 for dough, 0 for air; in between where
+/// the crust compression resampled it), pressed against the default scene's crust.
 pub fn generate(
     params: &CrumbParams,
     size: usize,
@@ -58,6 +73,18 @@ pub fn generate(
 /// [`generate`], also returning what the run did.
 pub fn generate_with_report(
     params: &CrumbParams,
+    size: usize,
+    seed: u64,
+    progress: &mut dyn FnMut(f32),
+) -> Result<(Volume, GenerateReport)> {
+    generate_against(params, Outline::default(), size, seed, progress)
+}
+
+/// [`generate_with_report`] pressing the crumb against the crust `outline` (a scene's is
+/// `Outline::of(&scene.crust)`).
+pub fn generate_against(
+    params: &CrumbParams,
+    outline: Outline,
     size: usize,
     seed: u64,
     progress: &mut dyn FnMut(f32),
@@ -90,11 +117,14 @@ pub fn generate_with_report(
         .into_iter()
         .map(|z| if z & grow::OCCUPIED != 0 { 0.0 } else { 1.0 })
         .collect();
-    let volume = Volume {
+    let grown_volume = Volume {
         dims: [size; 3],
         data,
         bbox: [0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
     };
+    let g = params.crust_compression;
+    let volume = compress::compress(grown_volume, &outline, g, params.crust_band);
+    let pressed = outline.shape != crate::scene::CrustShape::None && g > 1.0;
     let report = GenerateReport {
         size,
         seed,
@@ -106,6 +136,10 @@ pub fn generate_with_report(
         lifetimes: cfg.lifetimes.iter().map(|c| c.0).collect(),
         max_iterations: cfg.max_iterations,
         growth: grown.report,
+        porosity: volume.data.iter().filter(|&&d| d < 0.5).count() as f64
+            / volume.data.len().max(1) as f64,
+        crust_outline: if pressed { outline.name() } else { "none" }.into(),
+        crust_compression: if pressed { g } else { 1.0 },
     };
     Ok((volume, report))
 }

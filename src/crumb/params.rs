@@ -8,6 +8,9 @@ use serde::{Deserialize, Serialize};
 /// Solver names accepted by `[crumb] solver`.
 pub const SOLVER_NAMES: [&str; 4] = ["rk4", "adaptive", "implicit", "auto"];
 
+/// Largest `[crumb] crust_compression`.
+pub const MAX_COMPRESSION: f64 = 4.0;
+
 /// `[crumb]` parameters of a scene. Sizes are in voxels of a `reference_size`³ grid.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -48,6 +51,13 @@ pub struct CrumbParams {
     /// Neighbourhood of a cell: 6 (face neighbours; every bubble stays one 6-connected
     /// cell) or 26 (the paper's full neighbourhood; thin diagonal tendrils can break up).
     pub neighbours: u32,
+    /// How many times thinner cells come out along the crust's normal right at the crust,
+    /// where the set crust held back the rising interior (oven spring); 1 turns the step
+    /// off. The scene's `[crust] shape` is the outline pressed against (see `compress.rs`).
+    pub crust_compression: f64,
+    /// Depth below the crust (volume-space units, like `[crust] thickness`) over which the
+    /// compression eases off to the interior.
+    pub crust_band: f64,
 }
 
 impl Default for CrumbParams {
@@ -68,6 +78,8 @@ impl Default for CrumbParams {
             lifetime_weights: vec![0.03, 0.12, 0.35, 0.5],
             reference_size: 128,
             neighbours: 6,
+            crust_compression: 2.5,
+            crust_band: 0.15,
         }
     }
 }
@@ -157,6 +169,14 @@ impl CrumbParams {
                 "6 or 26",
             ));
         }
+        num(
+            "crumb.crust_compression",
+            self.crust_compression,
+            1.0,
+            MAX_COMPRESSION,
+            true,
+        )?;
+        num("crumb.crust_band", self.crust_band, 0.0, 0.5, false)?;
         if Flow::from_name(&self.flow).is_none() {
             return Err(Error::invalid("crumb.flow", &self.flow, "a known flow"));
         }

@@ -69,8 +69,9 @@ pub struct CrumbStats {
     /// Axis along which cells are shortest.
     pub flattened_axis: String,
     /// In the ring 0.3 ≤ r ≤ 0.48 around the z axis through the centre: probability that
-    /// the voxel a few steps along the tangent of a void voxel is void, over the same along
-    /// the radius. Above 1: cells flattened along a cylindrical crust.
+    /// the voxels N/64 (at least 2) steps either way along the tangent of a void voxel are
+    /// void, over the same along the radius. Above 1: cells flattened along a cylindrical
+    /// crust; 1 for round cells.
     pub crust_flattening: f64,
     /// Box-counting dimension of the void/dough boundary on the same slices.
     pub box_dimension: f64,
@@ -320,38 +321,42 @@ impl Grid<'_> {
         slope(&pts)
     }
 
+    /// Void continuation along the tangent over that along the radius, a few voxels either
+    /// side of each void voxel in the ring 0.3 ≤ r ≤ 0.48 around the z axis. The radial step
+    /// is the radius rounded to the grid and the tangential step that step turned by 90°, so
+    /// both have the same length and meet the grid alike in every direction.
     fn crust_flattening(&self) -> f64 {
         let [nx, ny, nz] = self.dims;
-        let n = nx.min(ny);
-        let k = (n / 64).max(2) as i64;
+        let k = (nx.min(ny) / 64).max(2) as f64;
         let (mut tan, mut rad) = (0usize, 0usize);
-        for z in 0..nz {
-            for y in 0..ny {
-                for x in 0..nx {
-                    let (u, w) = (
-                        (x as f64 + 0.5) / nx as f64 - 0.5,
-                        (y as f64 + 0.5) / ny as f64 - 0.5,
-                    );
-                    let r = (u * u + w * w).sqrt();
-                    if !(0.3..=0.48).contains(&r) || !self.at(x, y, z) {
+        let void_at = |x: usize, y: usize, z: usize, d: [i64; 2]| {
+            let (px, py) = (x as i64 + d[0], y as i64 + d[1]);
+            px >= 0
+                && py >= 0
+                && px < nx as i64
+                && py < ny as i64
+                && self.at(px as usize, py as usize, z)
+        };
+        for y in 0..ny {
+            for x in 0..nx {
+                let (u, w) = (
+                    (x as f64 + 0.5) / nx as f64 - 0.5,
+                    (y as f64 + 0.5) / ny as f64 - 0.5,
+                );
+                let r = u.hypot(w);
+                if !(0.3..=0.48).contains(&r) {
+                    continue;
+                }
+                let dr = [(k * u / r).round() as i64, (k * w / r).round() as i64];
+                let dt = [-dr[1], dr[0]];
+                for z in 0..nz {
+                    if !self.at(x, y, z) {
                         continue;
                     }
-                    // Near the x axis the radius runs along x and the tangent along y.
-                    let (dr, dt) = if u.abs() >= w.abs() {
-                        ([k * u.signum() as i64, 0], [0, k])
-                    } else {
-                        ([0, k * w.signum() as i64], [k, 0])
-                    };
-                    let void_at = |d: [i64; 2]| {
-                        let (px, py) = (x as i64 - d[0], y as i64 - d[1]);
-                        px >= 0
-                            && py >= 0
-                            && px < nx as i64
-                            && py < ny as i64
-                            && self.at(px as usize, py as usize, z)
-                    };
-                    rad += usize::from(void_at(dr));
-                    tan += usize::from(void_at(dt));
+                    for sign in [1, -1] {
+                        rad += usize::from(void_at(x, y, z, dr.map(|c| sign * c)));
+                        tan += usize::from(void_at(x, y, z, dt.map(|c| sign * c)));
+                    }
                 }
             }
         }

@@ -90,3 +90,46 @@ fn crumb_stats_right_skew_of_sizes() {
     let sym = SizeDist::from_diameters(vec![1.0, 2.0, 3.0]);
     assert!(sym.skewness.abs() < 1e-12);
 }
+
+/// Voids centred on the ring r = 0.39 around the z axis (128³), with semi-axes `radial`
+/// along the radius and `along` along the tangent and z.
+fn ring_of_voids(radial: f64, along: f64) -> Volume {
+    let n = 128usize;
+    let mut centres = Vec::new();
+    for z in [20.0, 64.0, 108.0] {
+        for k in 0..24 {
+            let th = f64::from(k) * std::f64::consts::TAU / 24.0 + 0.1;
+            let r = 0.39 * n as f64;
+            centres.push([64.0 + r * th.cos(), 64.0 + r * th.sin(), z, th]);
+        }
+    }
+    let mut v = Volume::filled([n; 3], 1.0);
+    for z in 0..n {
+        for y in 0..n {
+            for x in 0..n {
+                let p = [x as f64 + 0.5, y as f64 + 0.5, z as f64 + 0.5];
+                let inside = centres.iter().any(|c| {
+                    let d = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
+                    let (cs, sn) = (c[3].cos(), c[3].sin());
+                    let (rad, tan) = (d[0] * cs + d[1] * sn, -d[0] * sn + d[1] * cs);
+                    (rad / radial).powi(2) + (tan / along).powi(2) + (d[2] / along).powi(2) <= 1.0
+                });
+                if inside {
+                    let i = v.index(x, y, z);
+                    v.data[i] = 0.0;
+                }
+            }
+        }
+    }
+    v
+}
+
+#[test]
+fn crumb_stats_crust_flattening_sees_flat_cells_and_not_round_ones() {
+    let round = measure(&ring_of_voids(5.0, 5.0)).crust_flattening;
+    let flat = measure(&ring_of_voids(3.0, 7.0)).crust_flattening;
+    let tall = measure(&ring_of_voids(7.0, 3.0)).crust_flattening;
+    assert!((round - 1.0).abs() < 0.05, "round voids: {round}");
+    assert!(flat > 1.3, "voids flattened along the crust: {flat}");
+    assert!(tall < 0.8, "voids stretched along the radius: {tall}");
+}

@@ -20,13 +20,18 @@ fn gen(p: &CrumbParams, n: usize, seed: u64) -> Volume {
 }
 
 #[test]
-fn crumb_generate_is_deterministic_and_binary() {
+fn crumb_generate_is_deterministic_and_binary_as_grown() {
     let p = small();
     let (a, b, c) = (gen(&p, 32, 7), gen(&p, 32, 7), gen(&p, 32, 8));
     assert_eq!(a, b);
     assert_ne!(a, c);
-    assert!(a.data.iter().all(|&d| d == 0.0 || d == 1.0));
+    assert!(a.data.iter().all(|&d| (0.0..=1.0).contains(&d)));
     assert_eq!(a.dims, [32; 3]);
+    let off = CrumbParams {
+        crust_compression: 1.0,
+        ..p
+    };
+    assert!(gen(&off, 32, 7).data.iter().all(|&d| d == 0.0 || d == 1.0));
 }
 
 #[test]
@@ -267,6 +272,38 @@ fn crumb_bad_parameters_name_key_and_range() {
             },
             "crumb.lifetime_weights",
             "one weight",
+        ),
+        (
+            CrumbParams {
+                crust_compression: 0.9,
+                ..small()
+            },
+            "crumb.crust_compression",
+            "[1, 4]",
+        ),
+        (
+            CrumbParams {
+                crust_compression: f64::NAN,
+                ..small()
+            },
+            "crumb.crust_compression",
+            "[1, 4]",
+        ),
+        (
+            CrumbParams {
+                crust_band: 0.0,
+                ..small()
+            },
+            "crumb.crust_band",
+            "(0, 0.5]",
+        ),
+        (
+            CrumbParams {
+                crust_band: 0.7,
+                ..small()
+            },
+            "crumb.crust_band",
+            "(0, 0.5]",
         ),
         (
             CrumbParams {
