@@ -1,12 +1,12 @@
 //! The foundation's performance target, in one run: GPU ms per pass at full size (1440×990,
-//! 140 steps) with precomputed shadows (median of 5 frames after a warm-up), naive shadow rays
-//! (median of 2) and no shadows, and the naive/precomputed ratio; first on the default bread
+//! 140 steps) with precomputed shadows by the sweep and by the per-voxel march (medians of 5
+//! frames after a warm-up), naive shadow rays (median of 2) and no shadows, and the naive/precomputed ratio; first on the default bread
 //! slice, then on the toolchain prototype's workload (uniform random 128³ density, no crust or
 //! cut, extinction 4), where rays are long and every primary step pays a long shadow ray.
 //! Run: `cargo bench --bench full_frame` (MIGA_BENCH_NAIVE_FRAMES=1 saves time).
 
 use miga::renderer::Renderer;
-use miga::scene::{CrustShape, Scene, ShadowMode};
+use miga::scene::{CrustShape, LightMethod, Scene, ShadowMode};
 use miga::vk::{Context, ContextOptions, Validation};
 use miga::vol::Volume;
 use std::sync::Arc;
@@ -28,17 +28,20 @@ fn random_volume(n: usize) -> Volume {
     v
 }
 
-/// Prints one table: total and light-pass GPU ms per shadow mode, and the ratio.
+/// Prints one table: total and light-pass GPU ms per shadow mode (precomputed by the sweep,
+/// what `auto` runs for a directional light, and by the per-voxel march), and the ratios.
 fn measure(ctx: &Arc<Context>, title: &str, base: &Scene, volume: &Volume, naive_frames: usize) {
     let mut renderer = Renderer::new(ctx, volume).expect("renderer");
     let mut results = Vec::new();
-    for (mode, frames) in [
-        (ShadowMode::Precomputed, 5),
-        (ShadowMode::Naive, naive_frames),
-        (ShadowMode::None, 3),
+    for (label, mode, method, frames) in [
+        ("sweep", ShadowMode::Precomputed, LightMethod::Sweep, 5),
+        ("march", ShadowMode::Precomputed, LightMethod::March, 5),
+        ("naive", ShadowMode::Naive, LightMethod::Auto, naive_frames),
+        ("none", ShadowMode::None, LightMethod::Auto, 3),
     ] {
         let mut scene = base.clone();
         scene.render.shadows = mode;
+        scene.render.light_method = method;
         let mut small = scene.clone();
         small.image.width = 64;
         small.image.height = 44;
@@ -52,26 +55,34 @@ fn measure(ctx: &Arc<Context>, title: &str, base: &Scene, volume: &Volume, naive
                     .iter()
                     .filter(|t| t.name != "march")
                     .map(|t| t.gpu_ms)
-                    .sum(),
+                    .sum::<f64>()
+                    + 0.0, // an empty sum is -0.0
             );
             totals.push(f.total_gpu_ms());
-            eprintln!(
-                "{title}: {:<12} frame {i}: {:.1} ms",
-                mode.name(),
-                f.total_gpu_ms()
-            );
+            eprintln!("{title}: {label:<6} frame {i}: {:.1} ms", f.total_gpu_ms());
         }
-        results.push((mode, median(totals), median(light)));
+        results.push((label, median(totals), median(light)));
     }
     println!("{title}");
     println!(
-        "  {:<12} {:>12} {:>14}",
-        "shadows", "total ms", "light pass ms"
+        "  {:<12} {:>12} {:>14} {:>12}",
+        "shadows", "total ms", "light pass ms", "light share"
     );
-    for (mode, total, light) in &results {
-        println!("  {:<12} {:>12.1} {:>14.1}", mode.name(), total, light);
+    for (label, total, light) in &results {
+        println!(
+            "  {:<12} {:>12.1} {:>14.1} {:>11.1}%",
+            label,
+            total,
+            light,
+            100.0 * light / total
+        );
     }
-    println!("  naive / precomputed: {:.1}x", results[1].1 / results[0].1);
+    let naive = results[2].1;
+    println!(
+        "  naive / precomputed: {:.1}x (sweep), {:.1}x (march)",
+        naive / results[0].1,
+        naive / results[1].1
+    );
 }
 
 fn main() {

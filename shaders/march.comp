@@ -91,11 +91,12 @@ void main() {
         // s̄ = ∫ s σ e^(−σs) ds / ∫ σ e^(−σs) ds = 1/σ − seg/(e^x − 1): the midpoint for thin
         // segments (s̄ = seg (1/2 − x/12 + …)), 1/σ for stiff ones, where all the light a
         // segment sends back comes from its first 1/σ. This one-point rule is exact for
-        // shading that varies linearly across the segment.
+        // shading that varies linearly across the segment. Albedo (browning), T_L and the
+        // specular term are all taken there.
         float depth = x < 1e-3 ? 0.5 * seg * (1.0 - x / 6.0) : 1.0 / sigma - seg / (exp(min(x, 80.0)) - 1.0);
         vec3 q = o + d * (ta + depth);
         float tl = light_transmittance(q);
-        vec3 albedo = albedo_at(crust);
+        vec3 albedo = albedo_at(browning_at(q));
         vec3 c = albedo * (P.crumb_color.w + P.crust_color.w * tl * P.light_color.rgb);
         if (SPECULAR && LIGHT_KIND != LIGHT_NONE) {
             c += specular_term(q, dir, tl);

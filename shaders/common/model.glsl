@@ -92,6 +92,22 @@ float material_density(vec3 p, out float crust) {
     return rho;
 }
 
+// Browning at p in [0, 1] as material_density reports it, without the density fetch: 1 in the
+// crust (and just outside it, where a crust segment's shading point may fall), falling to 0
+// over the browning depth into the crumb; 0 without a crust.
+float browning_at(vec3 p) {
+    if (CRUST_SHAPE == CRUST_NONE) {
+        return 0.0;
+    }
+    float depth = crust_depth(p);
+    float thickness = P.light_pos.w;
+    if (depth < thickness) {
+        return 1.0;
+    }
+    float browning = P.crust_extra.x;
+    return browning > 0.0 ? 1.0 - smoothstep(thickness, thickness + browning, depth) : 0.0;
+}
+
 // Albedo for browning `crust` in [0, 1]: the crumb-to-crust gradient, tabulated on the CPU
 // in a perceptual space, linearly interpolated between its entries.
 vec3 albedo_at(float crust) {
