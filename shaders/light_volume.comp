@@ -1,7 +1,8 @@
 #version 460
 // Pass 1: fills the light volume with the optical depth toward the light at every voxel
 // centre, by a march toward the light with the shadow step. Voxels that no march can read
-// (farther than one voxel diagonal outside a cut or the crust cylinder) are not marched.
+// (farther than one voxel diagonal outside a cut or the crust's cylinder or loaf) are not
+// marched.
 
 layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
@@ -16,13 +17,18 @@ layout(set = 0, binding = 2) uniform writeonly image3D light_img;
 
 // The march samples the light volume only where material can be, and a trilinear sample
 // reads voxels less than one voxel away along each axis: a voxel farther than `margin` (one
-// voxel diagonal) outside a cut's half-space or the crust cylinder is never read.
+// voxel diagonal) outside a cut's half-space or the crust's cylinder or loaf is never read.
 bool never_read(vec3 p, float margin) {
     for (uint i = 0u; i < NUM_CUTS; ++i) {
         vec3 n = P.cuts[i].xyz;
         if (dot(n, p) - P.cuts[i].w > margin * length(n)) {
             return true;
         }
+    }
+    if (CRUST_SHAPE == CRUST_LOAF) {
+        // Outside the dome crust_depth is (1 − e)·min(dome, ½) for the scaled radius e of
+        // the dome's ellipse, and the distance to the ellipse is at least (e − 1)·min(½, dome).
+        return crust_depth(p) < -margin;
     }
     return CRUST_SHAPE == CRUST_CYLINDER && length(p.xy - vec2(0.5)) > 0.5 + margin;
 }

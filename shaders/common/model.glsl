@@ -146,8 +146,8 @@ vec2 unit_box_interval(vec3 o, vec3 d) {
 }
 
 // Narrows [t0, t1] on o + t d to where the material can be non-zero: inside the unit cube,
-// every cut's half-space and, with a cylinder crust, the cylinder. All are convex, so the
-// result is one interval (empty when t0 > t1). Starting the march exactly on a cut face
+// every cut's half-space and, with a cylinder or loaf crust, its outline. All are convex, so
+// the result is one interval (empty when t0 > t1). Starting the march exactly on a cut face
 // removes the banding a fixed step grid would leave there.
 vec2 material_interval(vec3 o, vec3 d) {
     vec2 span = unit_box_interval(o, d);
@@ -167,6 +167,43 @@ vec2 material_interval(vec3 o, vec3 d) {
         } else {
             span.x = max(span.x, s0 / dn);
         }
+    }
+    if (CRUST_SHAPE == CRUST_LOAF && P.crust_extra.y > 0.0) {
+        // Inside the box the loaf is the part below the dome's base (y <= yc) joined with the
+        // dome's elliptic cylinder: a convex set, so the ray's interval in it is the hull of
+        // its intervals in the two parts.
+        float dome = P.crust_extra.y;
+        float yc = 1.0 - dome;
+        vec2 below = vec2(-3.0e38, 3.0e38);
+        if (d.y > 0.0) {
+            below.y = (yc - o.y) / d.y;
+        } else if (d.y < 0.0) {
+            below.x = (yc - o.y) / d.y;
+        } else if (o.y > yc) {
+            below = vec2(1.0, 0.0);
+        }
+        vec2 q = vec2((o.x - 0.5) / 0.5, (o.y - yc) / dome);
+        vec2 dq = vec2(d.x / 0.5, d.y / dome);
+        float a = dot(dq, dq);
+        float b = dot(q, dq);
+        float c = dot(q, q) - 1.0;
+        vec2 dome_span = vec2(1.0, 0.0);
+        if (a == 0.0) {
+            if (c <= 0.0) {
+                dome_span = vec2(-3.0e38, 3.0e38);
+            }
+        } else if (b * b - a * c >= 0.0) {
+            float root = sqrt(b * b - a * c);
+            dome_span = vec2((-b - root) / a, (-b + root) / a);
+        }
+        vec2 lo = vec2(max(span.x, below.x), min(span.y, below.y));
+        vec2 hi = vec2(max(span.x, dome_span.x), min(span.y, dome_span.y));
+        bool has_lo = lo.x <= lo.y;
+        bool has_hi = hi.x <= hi.y;
+        if (!has_lo && !has_hi) {
+            return vec2(1.0, 0.0);
+        }
+        span = has_lo && has_hi ? vec2(min(lo.x, hi.x), max(lo.y, hi.y)) : (has_lo ? lo : hi);
     }
     if (CRUST_SHAPE == CRUST_CYLINDER) {
         vec2 q = o.xy - vec2(0.5);
