@@ -21,7 +21,8 @@ out = [
     f"{runs} renders per preset, on DEVICE. The paper's Table 1 (GTX 480, 1440×990) is the",
     "source of the steps and extinction k; colours, crumb and crust are artistic choices.",
     "Each render is one frame in a fresh process, so the light pass (a 128³ light volume,",
-    "64 shadow steps per voxel) runs every time; a viewer that keeps the renderer reuses it",
+    "filled by the sweep for a directional light and by the per-voxel march for a point",
+    "light, `light_method = \"auto\"`) runs every time; a viewer that keeps the renderer reuses it",
     "until the light or the material changes, and pays only for the march.",
     "",
 ]
@@ -82,10 +83,13 @@ for name, summary in presets:
         + f", total **{total:.1f} ms**",
         "",
     ]
-table = ["| preset | light_volume ms | march ms | total GPU ms |", "|---|---:|---:|---:|"]
+table = ["| preset | light pass | light ms | march ms | total GPU ms |",
+         "|---|---|---:|---:|---:|"]
 for name, total, med in rows:
-    lv = med.get("light_volume")
-    table.append(f"| {name} | {'–' if lv is None else f'{lv:.1f}'} | "
+    light = [(k, t) for k, t in med.items() if k.startswith("light")]
+    kind = ", ".join(k for k, _ in light) or "–"
+    lv = sum(t for _, t in light)
+    table.append(f"| {name} | {kind} | {'–' if not light else f'{lv:.1f}'} | "
                  f"{med.get('march', 0):.1f} | {total:.1f} |")
 text = "\n".join(out).replace("DEVICE", device)
 head, body = text.split("\n## ", 1)
