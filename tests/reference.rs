@@ -183,33 +183,9 @@ fn ray(s: &Scene, x: u32, y: u32) -> ([f64; 3], [f64; 3]) {
 #[test]
 fn gpu_converges_to_the_reference_at_second_order() {
     let v = smooth_volume(12);
-    let mut s = Scene::default();
-    s.image.width = 24;
-    s.image.height = 16;
-    s.cut.clear();
-    s.crust.shape = CrustShape::None;
-    s.material.extinction = 4.0;
-    s.material.specular = 0.0;
-    s.render.min_transmittance = 0.0;
-    s.render.shadows = ShadowMode::Naive;
+    let s = common::smooth_scene(24, 16);
     let steps = [6u32, 12, 24, 48];
-    let scenes: Vec<Scene> = steps
-        .iter()
-        .map(|&n| {
-            let mut s = s.clone();
-            s.render.steps = n;
-            s.render.shadow_steps = n;
-            s
-        })
-        .collect();
-    let frames = render_validated(&v, &scenes);
-    let m = Model::new(&s, &v);
-    let pixels = stratified_pixels(24, 16, 24 * 16, 1);
-    let reference = m.evaluate(&pixels);
-    let errs: Vec<f64> = frames
-        .iter()
-        .map(|f| error_stats(f, &pixels, &reference).rmse)
-        .collect();
+    let errs = common::errors_by_steps(&s, &v, &steps);
     for w in errs.windows(2) {
         let order = (w[0] / w[1]).log2();
         assert!(order > 1.6 && order < 2.6, "orders from {errs:?}");
@@ -224,38 +200,18 @@ fn gpu_converges_to_the_reference_at_second_order() {
 #[test]
 fn specular_matches_the_reference() {
     let v = smooth_volume(12);
-    let mut s = Scene::default();
-    s.image.width = 24;
-    s.image.height = 16;
-    s.cut.clear();
-    s.crust.shape = CrustShape::None;
-    s.material.extinction = 4.0;
+    let mut s = common::smooth_scene(24, 16);
     s.material.ambient = 0.0;
     s.material.diffuse = 0.0;
     s.material.specular = 1.0;
     s.light.direction = [0.3, -0.5, -0.8];
-    s.render.min_transmittance = 0.0;
-    s.render.shadows = ShadowMode::Naive;
     let steps = [24u32, 96];
-    let scenes: Vec<Scene> = steps
-        .iter()
-        .map(|&n| {
-            let mut s = s.clone();
-            s.render.steps = n;
-            s.render.shadow_steps = n;
-            s
-        })
-        .collect();
-    let frames = render_validated(&v, &scenes);
+    let errs = common::errors_by_steps(&s, &v, &steps);
     let pixels = stratified_pixels(24, 16, 24 * 16, 1);
     let reference = Model::new(&s, &v).evaluate(&pixels);
     let rms = (reference.iter().flatten().map(|c| c * c).sum::<f64>()
         / (3 * reference.len()) as f64)
         .sqrt();
-    let errs: Vec<f64> = frames
-        .iter()
-        .map(|f| error_stats(f, &pixels, &reference).rmse)
-        .collect();
     eprintln!("specular: reference RMS {rms}, GPU RMSE at steps {steps:?}: {errs:?}");
     assert!(rms > 0.02, "the scene must show specular light: RMS {rms}");
     // Four times the steps: the march's error falls by about 16 (order 2) when the GPU

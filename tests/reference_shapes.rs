@@ -5,9 +5,9 @@
 
 mod common;
 
-use common::{absorption_scene, render_validated, smooth_volume};
+use common::{absorption_scene, errors_by_steps, smooth_volume};
 use miga::color::GradientSpace;
-use miga::reference::{error_stats, stratified_pixels, Model};
+use miga::reference::Model;
 use miga::scene::{CrustShape, Cut, LightKind, Scene, ShadowMode};
 use miga::shape::{Bite, Slices};
 use miga::vol::Volume;
@@ -270,28 +270,6 @@ fn the_reference_material_agrees_with_the_shape_mirror_on_every_preset() {
             assert!(ok, "{} at {p:?}: {got:?} vs ({rho}, {brown})", preset.name);
         }
     }
-}
-
-/// RMSE of the GPU against the reference for each primary step count (naive shadows with as
-/// many steps, so the shadow error shrinks alike).
-fn errors_by_steps(s: &Scene, v: &Volume, steps: &[u32]) -> Vec<f64> {
-    let scenes: Vec<Scene> = steps
-        .iter()
-        .map(|&n| {
-            let mut s = s.clone();
-            s.render.steps = n;
-            s.render.shadow_steps = n;
-            s
-        })
-        .collect();
-    let frames = render_validated(v, &scenes);
-    let (w, h) = (s.image.width, s.image.height);
-    let pixels = stratified_pixels(w, h, w * h, 5);
-    let reference = Model::new(s, v).evaluate(&pixels);
-    frames
-        .iter()
-        .map(|f| error_stats(f, &pixels, &reference).rmse)
-        .collect()
 }
 
 /// A small lit scene with the crumb cut open, for the convergence tests.

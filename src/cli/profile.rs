@@ -238,7 +238,8 @@ fn table2(runs: &[Run], res: u32, shadow: u32) -> Vec<serde_json::Value> {
 
 /// The cost model, fitted per pass on the passes' own timestamps: the march as
 /// a + b · primary + c · secondary samples over every run, and each light method's pass as
-/// a + e · voxels + d · light-volume samples over the runs that have it. On stderr and as JSON.
+/// a + e · voxels + d · light-volume samples over the runs that have it (the sweep: a + e ·
+/// voxels). On stderr and as JSON.
 fn cost_model(runs: &[Run]) -> serde_json::Value {
     let x: Vec<Vec<f64>> = runs
         .iter()
@@ -261,22 +262,39 @@ fn cost_model(runs: &[Run]) -> serde_json::Value {
     let mut light = serde_json::Map::new();
     for method in ["march", "sweep"] {
         let lit: Vec<&Run> = runs.iter().filter(|r| r.method == method).collect();
+        // The sweep takes about one sample per voxel whatever the shadow steps: its samples
+        // and voxels vary together, so its model has the voxel term only.
+        let per_sample = method == "march";
         let x: Vec<Vec<f64>> = lit
             .iter()
-            .map(|r| vec![f64::from(r.light_res).powi(3), r.samples.light_volume])
+            .map(|r| {
+                let voxels = f64::from(r.light_res).powi(3);
+                if per_sample {
+                    vec![voxels, r.samples.light_volume]
+                } else {
+                    vec![voxels]
+                }
+            })
             .collect();
         let y: Vec<f64> = lit.iter().map(|r| r.measured.light_ms).collect();
         if let Some((c, r2)) = fit(&x, &y) {
+            let ns_sample = c.get(2).map(|v| v * 1e6);
             eprintln!(
-                "miga: light pass ({method}) ≈ {:.2} ms + {:.2} ns/voxel + {:.2} ns/light-volume sample (R² {:.4}, {} runs)",
-                c[0], c[1] * 1e6, c[2] * 1e6, r2, lit.len()
+                "miga: light pass ({method}) ≈ {:.2} ms + {:.2} ns/voxel{} (R² {:.4}, {} runs)",
+                c[0],
+                c[1] * 1e6,
+                ns_sample.map_or(String::new(), |v| format!(
+                    " + {v:.2} ns/light-volume sample"
+                )),
+                r2,
+                lit.len()
             );
             light.insert(
                 method.into(),
                 json!({
                     "intercept_ms": c[0],
                     "ns_per_voxel": c[1] * 1e6,
-                    "ns_per_light_volume_sample": c[2] * 1e6,
+                    "ns_per_light_volume_sample": ns_sample,
                     "r2": r2,
                     "runs": lit.len(),
                 }),

@@ -88,3 +88,40 @@ pub fn smooth_volume(n: usize) -> Volume {
     }
     v
 }
+
+/// RMSE of the GPU against the reference for each primary step count (naive shadows with as
+/// many steps, so the shadow error shrinks alike).
+pub fn errors_by_steps(s: &Scene, v: &Volume, steps: &[u32]) -> Vec<f64> {
+    let scenes: Vec<Scene> = steps
+        .iter()
+        .map(|&n| {
+            let mut s = s.clone();
+            s.render.steps = n;
+            s.render.shadow_steps = n;
+            s
+        })
+        .collect();
+    let frames = render_validated(v, &scenes);
+    let (w, h) = (s.image.width, s.image.height);
+    let pixels = miga::reference::stratified_pixels(w, h, w * h, 5);
+    let reference = miga::reference::Model::new(s, v).evaluate(&pixels);
+    frames
+        .iter()
+        .map(|f| miga::reference::error_stats(f, &pixels, &reference).rmse)
+        .collect()
+}
+
+/// A smooth field in an open box, no crust or cut, naive shadows, no early stop: the march
+/// converges to the reference at second order here.
+pub fn smooth_scene(width: u32, height: u32) -> Scene {
+    let mut s = Scene::default();
+    s.image.width = width;
+    s.image.height = height;
+    s.cut.clear();
+    s.crust.shape = CrustShape::None;
+    s.material.extinction = 4.0;
+    s.material.specular = 0.0;
+    s.render.min_transmittance = 0.0;
+    s.render.shadows = miga::scene::ShadowMode::Naive;
+    s
+}
