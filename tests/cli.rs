@@ -165,6 +165,76 @@ fn json_output_is_one_object_with_the_documented_fields() {
 }
 
 #[test]
+fn light_method_flag_picks_the_light_pass_and_auto_follows_the_light() {
+    let dir = temp_dir("light-method");
+    let png = dir.join("l.png");
+    let passes = |extra: &[&str]| -> Vec<String> {
+        let mut args = vec![
+            "render",
+            "--width",
+            "32",
+            "--height",
+            "24",
+            "--size",
+            "16",
+            "--light-res",
+            "8",
+            "-o",
+        ];
+        args.push(png.to_str().unwrap());
+        args.extend_from_slice(extra);
+        args.push("--json");
+        let out = miga(&args);
+        assert!(out.status.success(), "{}", stderr(&out));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        v["passes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p["name"].as_str().unwrap().to_string())
+            .collect()
+    };
+    // The default scene has a directional light: `auto` runs the sweep.
+    assert_eq!(passes(&[]), ["light_sweep", "march"]);
+    assert_eq!(
+        passes(&["--light-method", "march"]),
+        ["light_volume", "march"]
+    );
+    assert_eq!(
+        passes(&["--light-method", "sweep"]),
+        ["light_sweep", "march"]
+    );
+    // A point light: `auto` runs the march, and asking for the sweep is an error.
+    let scene = dir.join("point.toml");
+    std::fs::write(
+        &scene,
+        "[light]\nkind = \"point\"\nposition = [2.0, 2.0, 2.0]\n",
+    )
+    .unwrap();
+    assert_eq!(
+        passes(&[scene.to_str().unwrap()]),
+        ["light_volume", "march"]
+    );
+    std::fs::remove_file(&png).unwrap();
+    let out = miga(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--light-method",
+        "sweep",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("render.light_method"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(!png.exists(), "nothing is written on bad input");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn bad_scenes_exit_2_name_the_problem_and_write_nothing() {
     let dir = temp_dir("bad");
     let cases = [

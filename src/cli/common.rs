@@ -135,6 +135,9 @@ pub struct RenderFlags {
     pub light_res: Option<u32>,
     #[arg(long, value_enum)]
     pub light_format: Option<miga::scene::LightFormat>,
+    /// How precomputed shadows fill the light volume (overrides [render] light_method).
+    #[arg(long, value_enum)]
+    pub light_method: Option<miga::scene::LightMethod>,
 }
 
 impl RenderFlags {
@@ -146,6 +149,7 @@ impl RenderFlags {
         r.shadow_steps = self.shadow_steps.unwrap_or(r.shadow_steps);
         r.light_res = self.light_res.unwrap_or(r.light_res);
         r.light_format = self.light_format.unwrap_or(r.light_format);
+        r.light_method = self.light_method.unwrap_or(r.light_method);
         scene.image.width = self.width.unwrap_or(scene.image.width);
         scene.image.height = self.height.unwrap_or(scene.image.height);
         scene.validate()
