@@ -107,6 +107,19 @@ fn bench_compare_reports_both_methods_and_their_ratio() {
     }
     let ratio = num(naive, "total_gpu_ms") / num(pre, "total_gpu_ms");
     assert!((num(&v, "speedup") - ratio).abs() < 1e-9 * ratio, "{v}");
+    // Shadow work: each shadowed frame less the shadowless one, and their ratio.
+    let none = num(&v["none"], "total_gpu_ms");
+    let (ns, ps) = (num(naive, "shadow_ms"), num(pre, "shadow_ms"));
+    assert!(
+        (ns - (num(naive, "total_gpu_ms") - none).max(0.0)).abs() < 1e-9,
+        "{v}"
+    );
+    assert!(
+        (ps - (num(pre, "total_gpu_ms") - none).max(0.0)).abs() < 1e-9,
+        "{v}"
+    );
+    let shadow_ratio = ns / ps.max(1e-9);
+    assert!((num(&v, "shadow_speedup") - shadow_ratio).abs() < 1e-9 * shadow_ratio.max(1.0));
     let fraction = num(&v, "light_pass_fraction");
     assert!(fraction > 0.0 && fraction < 1.0, "{v}");
 }

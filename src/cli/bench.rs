@@ -1,5 +1,7 @@
 //! `miga bench`: GPU time per pass and error against the reference for a scene; with
-//! `--compare`, naive against precomputed shadows on the same scene and settings, in one run.
+//! `--compare`, naive against precomputed shadows on the same scene and settings, in one run,
+//! with the shadowless frame, so that each method's shadow work (its frame less that one) is
+//! compared too.
 
 use super::common::{load_volume, open_context, SceneArgs};
 use super::measure::{measure, method_label, MeasureArgs, Measured, Reference};
@@ -41,7 +43,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let debug = ctx.debug_state();
     let reference = Reference::new(&scene, &volume, args.measure.pixels)?;
     let modes = if args.compare {
-        vec![ShadowMode::Naive, ShadowMode::Precomputed]
+        // The shadowless frame too: what each shadow method adds to it is its shadow work.
+        vec![ShadowMode::Naive, ShadowMode::Precomputed, ShadowMode::None]
     } else {
         vec![scene.render.shadows]
     };
@@ -86,11 +89,22 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     for (name, m) in &results {
         value[name] = serde_json::to_value(m)?;
     }
-    if let [(_, naive), (_, pre)] = &results[..] {
+    if let [(_, naive), (_, pre), (_, none)] = &results[..] {
         let speedup = naive.total_gpu_ms / pre.total_gpu_ms.max(1e-9);
         let fraction = pre.light_ms / pre.total_gpu_ms.max(1e-9);
         value["speedup"] = json!(speedup);
         value["light_pass_fraction"] = json!(fraction);
+        // Shadow work: each shadowed frame less the shadowless one (the march's own cost).
+        let shadow = |m: &Measured| (m.total_gpu_ms - none.total_gpu_ms).max(0.0);
+        let (naive_shadow, pre_shadow) = (shadow(naive), shadow(pre));
+        value["naive"]["shadow_ms"] = json!(naive_shadow);
+        value["precomputed"]["shadow_ms"] = json!(pre_shadow);
+        let shadow_speedup = naive_shadow / pre_shadow.max(1e-9);
+        value["shadow_speedup"] = json!(shadow_speedup);
+        eprintln!(
+            "miga: shadow work (frame − shadowless frame): naive {naive_shadow:.1} ms, \
+             precomputed {pre_shadow:.1} ms, {shadow_speedup:.2}x"
+        );
         let verdict = if speedup >= 1.0 {
             format!("precomputed is {speedup:.2}x faster than naive")
         } else {
