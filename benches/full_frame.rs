@@ -28,16 +28,16 @@ fn random_volume(n: usize) -> Volume {
     v
 }
 
-/// Prints one table: total and light-pass GPU ms per shadow mode (precomputed by the sweep,
-/// what `auto` runs for a directional light, and by the per-voxel march), and the ratios.
+/// Prints one table: total and light-pass GPU ms per shadow mode (precomputed by the sweep
+/// and by the per-voxel march, the default), and the ratios.
 fn measure(ctx: &Arc<Context>, title: &str, base: &Scene, volume: &Volume, naive_frames: usize) {
     let mut renderer = Renderer::new(ctx, volume).expect("renderer");
     let mut results = Vec::new();
     for (label, mode, method, frames) in [
         ("sweep", ShadowMode::Precomputed, LightMethod::Sweep, 5),
         ("march", ShadowMode::Precomputed, LightMethod::March, 5),
-        ("naive", ShadowMode::Naive, LightMethod::Auto, naive_frames),
-        ("none", ShadowMode::None, LightMethod::Auto, 3),
+        ("naive", ShadowMode::Naive, LightMethod::March, naive_frames),
+        ("none", ShadowMode::None, LightMethod::March, 3),
     ] {
         let mut scene = base.clone();
         scene.render.shadows = mode;

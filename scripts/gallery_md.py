@@ -21,8 +21,7 @@ out = [
     f"{runs} renders per preset, on DEVICE. The paper's Table 1 (GTX 480, 1440×990) is the",
     "source of the steps and extinction k; colours, crumb and crust are artistic choices.",
     "Each render is one frame in a fresh process, so the light pass (a 128³ light volume,",
-    "filled by the sweep for a directional light and by the per-voxel march for a point",
-    "light, `light_method = \"auto\"`) runs every time; a viewer that keeps the renderer reuses it",
+    "64 shadow steps per voxel) runs every time; a viewer that keeps the renderer reuses it",
     "until the light or the material changes, and pays only for the march.",
     "",
 ]

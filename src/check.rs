@@ -85,7 +85,11 @@ pub fn shrunk(scene: &Scene, max_width: u32) -> Scene {
 }
 
 /// Transmittance never increases along a ray: moving a cut perpendicular to the view
-/// deeper into the volume can only lower every pixel's transmittance.
+/// deeper into the volume can only lower every pixel's transmittance. The march runs on the
+/// box's fixed step grid here (`clip_to_material` off): clipped to the moving cut, its last
+/// partial segment would be sampled at a moving midpoint, and the midpoint rule's error
+/// (order h, either sign) could raise T by a little; on the fixed grid a deeper cut only
+/// gives more samples their material, which the exact integral and the sum share.
 pub fn monotone_check(renderer: &mut Renderer, scene: &Scene) -> Result<Check> {
     if scene.cut.len() >= MAX_CUTS {
         return Ok(Check {
@@ -109,6 +113,7 @@ pub fn monotone_check(renderer: &mut Renderer, scene: &Scene) -> Result<Check> {
     let mut worst = 0.0f32;
     for k in 0..=4 {
         let mut s = scene.clone();
+        s.render.clip_to_material = false;
         s.cut.push(Cut {
             normal: n.to_array(),
             offset: lo + (hi - lo) * k as f32 / 4.0,

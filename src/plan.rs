@@ -66,16 +66,9 @@ impl Plan {
                 "naive shadow rays instead".to_string()
             }
             (_, ShadowMode::Precomputed) => {
-                let method = scene.light_method();
-                let how = match (scene.render.light_method, method) {
-                    (LightMethod::Auto, LightMethod::Sweep) => {
-                        "the sweep, slice by slice (light_method = \"auto\": a directional light)"
-                    }
-                    (LightMethod::Auto, _) => {
-                        "the per-voxel march (light_method = \"auto\": a point light)"
-                    }
-                    (_, LightMethod::Sweep) => "the sweep, slice by slice",
-                    _ => "the per-voxel march",
+                let how = match scene.light_method() {
+                    LightMethod::Sweep => "the sweep, slice by slice",
+                    LightMethod::March => "the per-voxel march",
                 };
                 format!(
                     "precomputed shadows by {how} (skipped when the cached light volume still matches)"
@@ -322,11 +315,11 @@ mod tests {
     #[test]
     fn the_default_slice_runs_everything() {
         let plan = Plan::of(&Scene::builtin_default(), [128; 3]);
-        // A directional light: `auto` fills the light volume by the sweep.
-        assert!(runs(&plan, "light_sweep") && runs(&plan, "march"));
-        let mut point = Scene::builtin_default();
-        point.light.kind = LightKind::Point;
-        assert!(runs(&Plan::of(&point, [128; 3]), "light_volume"));
+        assert!(runs(&plan, "light_volume") && runs(&plan, "march"));
+        let mut sweep = Scene::builtin_default();
+        sweep.render.light_method = LightMethod::Sweep;
+        let plan = Plan::of(&sweep, [128; 3]);
+        assert!(runs(&plan, "light_sweep") && !runs(&plan, "light_volume"));
         for f in [
             "shadows",
             "light",

@@ -165,7 +165,7 @@ fn json_output_is_one_object_with_the_documented_fields() {
 }
 
 #[test]
-fn light_method_flag_picks_the_light_pass_and_auto_follows_the_light() {
+fn light_method_flag_picks_the_light_pass() {
     let dir = temp_dir("light-method");
     let png = dir.join("l.png");
     let passes = |extra: &[&str]| -> Vec<String> {
@@ -194,8 +194,8 @@ fn light_method_flag_picks_the_light_pass_and_auto_follows_the_light() {
             .map(|p| p["name"].as_str().unwrap().to_string())
             .collect()
     };
-    // The default scene has a directional light: `auto` runs the sweep.
-    assert_eq!(passes(&[]), ["light_sweep", "march"]);
+    // The per-voxel march by default.
+    assert_eq!(passes(&[]), ["light_volume", "march"]);
     assert_eq!(
         passes(&["--light-method", "march"]),
         ["light_volume", "march"]
@@ -204,7 +204,7 @@ fn light_method_flag_picks_the_light_pass_and_auto_follows_the_light() {
         passes(&["--light-method", "sweep"]),
         ["light_sweep", "march"]
     );
-    // A point light: `auto` runs the march, and asking for the sweep is an error.
+    // A point light: the march, and asking for the sweep is an error.
     let scene = dir.join("point.toml");
     std::fs::write(
         &scene,

@@ -194,3 +194,25 @@ fn miga_presets_lists_one_line_each_and_unknown_names_are_refused() {
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(err.contains("baguette") && err.contains("pan1"), "{err}");
 }
+
+/// `miga check`'s invariants hold on every preset and on the built-in slice, at their own
+/// light-volume resolution and shadow method (a default that broke one, such as a light
+/// method with too much diffusion for a sponge, fails here).
+#[test]
+fn every_preset_and_the_default_pass_the_invariant_checks() {
+    let mut scenes: Vec<(&str, Scene)> = PRESETS
+        .iter()
+        .map(|p| (p.name, preset(p.name).unwrap()))
+        .collect();
+    scenes.push(("built-in slice", Scene::builtin_default()));
+    for (name, s) in scenes {
+        let v = make_volume(&s, 48).unwrap();
+        let checks = common::with_validated_context(|ctx| {
+            let mut renderer = miga::renderer::Renderer::new(ctx, &v).unwrap();
+            miga::check::run_all(&mut renderer, &s, 64).unwrap()
+        });
+        for c in &checks {
+            assert!(c.passed, "{name}: {} failed: {}", c.name, c.detail);
+        }
+    }
+}

@@ -263,13 +263,7 @@ fn light_method_key_parses_and_sweep_refuses_point_lights() {
     let path = std::path::Path::new("s.toml");
     let s = Scene::from_toml("[render]\nlight_method = \"sweep\"\n", path).unwrap();
     assert_eq!(s.render.light_method, LightMethod::Sweep);
-    // `auto` by default: the sweep for a directional light, the march for a point light.
-    let mut d = Scene::default();
-    assert_eq!(d.render.light_method, LightMethod::Auto);
-    assert_eq!(d.light_method(), LightMethod::Sweep);
-    d.light.kind = miga::scene::LightKind::Point;
-    assert_eq!(d.light_method(), LightMethod::March);
-    assert!(d.validate().is_ok());
+    assert_eq!(Scene::default().render.light_method, LightMethod::March);
     let err = Scene::from_toml(
         "[render]\nlight_method = \"sweep\"\n[light]\nkind = \"point\"\n",
         path,

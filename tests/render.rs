@@ -139,7 +139,7 @@ fn camera_move_reuses_the_cached_light_volume() {
                 .iter()
                 .map(|t| t.name.as_str())
                 .collect::<Vec<_>>(),
-            ["light_sweep", "march"]
+            ["light_volume", "march"]
         );
         scene.camera.position[0] += 0.3;
         scene.material.crumb_color = [0.5, 0.5, 0.5];

@@ -359,7 +359,6 @@ mod tests {
             |s| s.crust.dome = 0.2, // the cylinder does not use it
             |s| s.material.gradient = crate::color::GradientSpace::Oklab,
             |s| s.slices.gap = 0.1, // no slices: count 0
-            |s| s.render.light_method = LightMethod::Sweep, // what `auto` runs here
         ];
         for change in same {
             let mut s = base.clone();
@@ -380,7 +379,7 @@ mod tests {
             |s| s.render.shadow_steps = 10,
             |s| s.render.light_res = 64,
             |s| s.render.light_format = LightFormat::R32f,
-            |s| s.render.light_method = LightMethod::March,
+            |s| s.render.light_method = LightMethod::Sweep,
             |s| s.render.clip_to_material = false,
             |s| s.bite.push(crate::shape::Bite::default()),
             |s| s.slices.count = 3,

@@ -108,8 +108,7 @@ impl Model<'_> {
         let stride = if n >= 32 { 2 } else { 1 };
         let ks: Vec<u32> = (0..n).step_by(stride).collect();
         match method {
-            // `method` is resolved (Scene::light_method): Auto never reaches here.
-            LightMethod::March | LightMethod::Auto => {
+            LightMethod::March => {
                 let per_slice = |k: u32| {
                     let mut sum = 0.0;
                     for j in (0..n).step_by(stride) {

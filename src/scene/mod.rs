@@ -194,13 +194,12 @@ pub enum LightFormat {
 )]
 #[serde(rename_all = "lowercase")]
 pub enum LightMethod {
-    /// The sweep for a directional light, the march for a point light.
-    #[default]
-    Auto,
     /// Every light voxel marches toward the light with the shadow step: O(N³·S).
+    #[default]
     March,
     /// One pass slice by slice along the light, resampling the previous slice: O(N³), with
-    /// diffusion at oblique light angles. Directional lights only.
+    /// diffusion that grows with the light's path through the material (large on translucent
+    /// sponges and backlit scenes). Directional lights only.
     Sweep,
 }
 
@@ -208,20 +207,8 @@ impl LightMethod {
     /// The name used in scene files, on the command line and in JSON.
     pub fn name(self) -> &'static str {
         match self {
-            LightMethod::Auto => "auto",
             LightMethod::March => "march",
             LightMethod::Sweep => "sweep",
-        }
-    }
-
-    /// The method that runs for a light of `kind`: `Auto` takes the sweep (O(N³), as accurate
-    /// as the march on the built-in slice at a third of its time) where it applies, a
-    /// directional light, and the march for a point light.
-    pub fn resolve(self, kind: LightKind) -> LightMethod {
-        match self {
-            LightMethod::Auto if kind == LightKind::Point => LightMethod::March,
-            LightMethod::Auto => LightMethod::Sweep,
-            method => method,
         }
     }
 }
@@ -356,7 +343,7 @@ impl Default for RenderCfg {
             shadow_steps: 64,
             light_res: 128,
             light_format: LightFormat::R16f,
-            light_method: LightMethod::Auto,
+            light_method: LightMethod::March,
             min_transmittance: 0.003,
             empty_space_skipping: true,
             clip_to_material: true,
@@ -399,9 +386,9 @@ impl Scene {
         })
     }
 
-    /// The light method that runs: `[render] light_method` with `auto` resolved.
+    /// The light method that fills the light volume (`[render] light_method`).
     pub fn light_method(&self) -> LightMethod {
-        self.render.light_method.resolve(self.light.kind)
+        self.render.light_method
     }
 
     /// Loads a scene file, or the built-in default when `path` is `None`.

@@ -105,9 +105,9 @@ pub fn apply(scene: &mut Scene, initial: &Scene, action: Action) -> bool {
         Action::ShadowSteps(up) => r.shadow_steps = scale(r.shadow_steps, up, 4, 8192),
         Action::LightRes(up) => r.light_res = scale(r.light_res, up, 8, 512),
         Action::CycleLightMethod => {
-            r.light_method = match r.light_method.resolve(scene.light.kind) {
+            r.light_method = match r.light_method {
+                LightMethod::March => LightMethod::Sweep,
                 LightMethod::Sweep => LightMethod::March,
-                _ => LightMethod::Sweep,
             }
         }
         Action::ToggleSkipping => r.empty_space_skipping = !r.empty_space_skipping,
@@ -359,11 +359,10 @@ mod tests {
         assert!(!apply(&mut scene, &initial, Action::CycleLightMethod));
         assert_eq!(scene, before);
         scene.light.kind = LightKind::Directional;
-        // `auto` runs the sweep for a directional light: the cycle goes to the march.
-        assert!(apply(&mut scene, &initial, Action::CycleLightMethod));
-        assert_eq!(scene.render.light_method, LightMethod::March);
         assert!(apply(&mut scene, &initial, Action::CycleLightMethod));
         assert_eq!(scene.render.light_method, LightMethod::Sweep);
+        assert!(apply(&mut scene, &initial, Action::CycleLightMethod));
+        assert_eq!(scene.render.light_method, LightMethod::March);
         assert!(apply(&mut scene, &initial, Action::ToggleSkipping));
     }
 
