@@ -4,11 +4,12 @@
 // starting at the slice nearest the light; every thread owns one column of the volume along
 // that axis (its lateral coordinates) and, in each slice, takes the optical depth of the
 // previous slice where the light ray through its voxel centre crosses it (bicubic in that
-// slice, limited: the resampling that diffuses shadows at oblique light angles), plus the optical depth
-// of the short segment between the two slices (midpoint substeps no longer than the shadow
-// step, clipped to the material like the march). The running optical depth is carried in f32 in a two-slice buffer, whatever the light
-// volume's format. Voxels of the first slice, and voxels whose light ray leaves the box
-// sideways before the previous slice, march to the light directly. Directional lights only.
+// slice, limited: the resampling that diffuses shadows at oblique light angles), plus the
+// optical depth of the short segment between the two slices (midpoint substeps no longer
+// than the shadow step, clipped to the material like the march). The running optical depth
+// is carried in f32 in a two-slice buffer, whatever the light volume's format. Voxels of the
+// first slice, and voxels whose light ray leaves the box sideways before the previous slice,
+// march to the light directly. Directional lights only.
 
 layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 

@@ -66,7 +66,7 @@ impl Plan {
                 "naive shadow rays instead".to_string()
             }
             (_, ShadowMode::Precomputed) => {
-                let how = match scene.light_method() {
+                let how = match scene.render.light_method {
                     LightMethod::Sweep => "the sweep, slice by slice",
                     LightMethod::March => "the per-voxel march",
                 };
@@ -75,10 +75,10 @@ impl Plan {
                 )
             }
         };
-        let light_pass = if scene.light_method() == LightMethod::Sweep {
-            "light_sweep"
-        } else {
-            "light_volume"
+        // The profiler's name for the pass that fills the light volume.
+        let light_pass = match scene.render.light_method {
+            LightMethod::Sweep => "light_sweep",
+            LightMethod::March => "light_volume",
         };
         let passes = vec![
             PlannedPass {
@@ -154,7 +154,7 @@ fn features(scene: &Scene, f: &Features, left_out: &mut Vec<String>) -> Vec<Plan
     };
     let shadows = ["none", "precomputed", "naive"][f.shadow_mode as usize];
     let light = ["none", "directional", "point"][f.light_kind as usize];
-    let crust = ["none", "cylinder", "box", "loaf"][f.crust_shape as usize];
+    let crust = scene.crust.shape.name();
     if f.crust_shape == 0 {
         left_out.push("crust code: [crust] shape = \"none\"".into());
     }

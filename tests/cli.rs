@@ -1,26 +1,10 @@
 //! The `miga` binary as a user runs it: exit codes, errors, nothing half-written, determinism.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn miga(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_miga"))
-        .args(args)
-        .env("MIGA_VALIDATION", "1")
-        .output()
-        .expect("the miga binary runs")
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("miga-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use common::{miga, stderr, temp_dir};
+use std::path::Path;
+use std::process::Command;
 
 fn files_in(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)

@@ -2,23 +2,16 @@
 //! scene: every one exits 0 under validation, prints one JSON object whose numbers hang
 //! together (the frontier, the speedup, the fits), and writes what it was asked to.
 
+mod common;
+
+use common::{miga, temp_dir};
 use serde_json::Value;
 use std::path::PathBuf;
-use std::process::{Command, Output};
-
-fn miga(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_miga"))
-        .args(args)
-        .env("MIGA_VALIDATION", "1")
-        .output()
-        .expect("the miga binary runs")
-}
+use std::process::Output;
 
 /// A small bread slice: the built-in scene's cut, crust and light at toy sizes.
 fn tiny_scene(name: &str) -> (PathBuf, PathBuf) {
-    let dir = std::env::temp_dir().join(format!("miga-measure-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = temp_dir(name);
     let scene = dir.join("tiny.toml");
     std::fs::write(
         &scene,

@@ -1,7 +1,10 @@
 //! The viewer in a real window under Xvfb: it presents frames on lavapipe with zero
 //! validation errors, and what it presented matches `miga render` of the same scene.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::{stderr, temp_dir};
+use std::path::Path;
 use std::process::{Command, Output};
 use std::sync::Mutex;
 
@@ -9,17 +12,6 @@ use std::sync::Mutex;
 static XVFB: Mutex<()> = Mutex::new(());
 
 const SIZE: [&str; 6] = ["--size", "32", "--width", "160", "--height", "120"];
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("miga-view-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 /// Runs `miga ARGS` inside a fresh virtual X display, with validation required, killed after
 /// two minutes so that a viewer that hangs fails the test instead of the CI run.

@@ -58,6 +58,17 @@ bool carved(vec3 p) {
     return false;
 }
 
+// Browning at `depth` inside the crust outline: 1 in the crust layer (depth < thickness),
+// falling to 0 over the browning depth into the crumb.
+float browning_at_depth(float depth) {
+    float thickness = P.light_pos.w;
+    if (depth < thickness) {
+        return 1.0;
+    }
+    float browning = P.crust_extra.x;
+    return browning > 0.0 ? 1.0 - smoothstep(thickness, thickness + browning, depth) : 0.0;
+}
+
 // Is p (volume space) inside the material's outline, and how brown is it?
 // Returns the density at p: 0 outside the outline or cut away, crust density in the crust;
 // `crust` is 1 in the crust, falling to 0 over the browning depth into the crumb.
@@ -80,32 +91,15 @@ float material_density(vec3 p, out float crust) {
     if (depth < 0.0) {
         return 0.0;
     }
-    float thickness = P.light_pos.w;
-    if (depth < thickness) {
-        crust = 1.0;
-        return max(rho, P.light_color.w);
-    }
-    float browning = P.crust_extra.x;
-    if (browning > 0.0) {
-        crust = 1.0 - smoothstep(thickness, thickness + browning, depth);
-    }
-    return rho;
+    crust = browning_at_depth(depth);
+    return depth < P.light_pos.w ? max(rho, P.light_color.w) : rho;
 }
 
-// Browning at p in [0, 1] as material_density reports it, without the density fetch: 1 in the
-// crust (and just outside it, where a crust segment's shading point may fall), falling to 0
-// over the browning depth into the crumb; 0 without a crust.
+// Browning at p in [0, 1] as material_density reports it, without the density fetch (and
+// 1 just outside the crust, where a crust segment's shading point may fall); 0 without a
+// crust.
 float browning_at(vec3 p) {
-    if (CRUST_SHAPE == CRUST_NONE) {
-        return 0.0;
-    }
-    float depth = crust_depth(p);
-    float thickness = P.light_pos.w;
-    if (depth < thickness) {
-        return 1.0;
-    }
-    float browning = P.crust_extra.x;
-    return browning > 0.0 ? 1.0 - smoothstep(thickness, thickness + browning, depth) : 0.0;
+    return CRUST_SHAPE == CRUST_NONE ? 0.0 : browning_at_depth(crust_depth(p));
 }
 
 // Albedo for browning `crust` in [0, 1]: the crumb-to-crust gradient, tabulated on the CPU

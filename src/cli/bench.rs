@@ -41,7 +41,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let volume = load_volume(&scene, &args.scene)?;
     let ctx = open_context(&args.scene)?;
     let debug = ctx.debug_state();
-    let reference = Reference::new(&scene, &volume, args.measure.pixels)?;
+    let reference = Reference::new(&scene, &volume, args.measure.pixels);
     let modes = if args.compare {
         // The shadowless frame too: what each shadow method adds to it is its shadow work.
         vec![ShadowMode::Naive, ShadowMode::Precomputed, ShadowMode::None]
@@ -81,7 +81,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "shadow_steps": r.shadow_steps,
         "light_res": r.light_res,
         "light_format": r.light_format,
-        "light_method": scene.light_method().name(),
+        "light_method": r.light_method.name(),
         "frames": args.measure.frames,
         "reference_pixels": reference.pixels.len(),
         "reference_seconds": reference.seconds,

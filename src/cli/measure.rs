@@ -45,7 +45,7 @@ pub struct Reference {
 
 impl Reference {
     /// Evaluates the reference of `scene` on `count` stratified pixels, on all cores.
-    pub fn new(scene: &Scene, volume: &Volume, count: u32) -> miga::Result<Self> {
+    pub fn new(scene: &Scene, volume: &Volume, count: u32) -> Self {
         let started = Instant::now();
         let pixels = stratified_pixels(scene.image.width, scene.image.height, count, 7);
         let values = Model::new(scene, volume).evaluate(&pixels);
@@ -54,11 +54,11 @@ impl Reference {
             "miga: reference on {} pixels in {seconds:.1} s",
             pixels.len()
         );
-        Ok(Reference {
+        Reference {
             pixels,
             values,
             seconds,
-        })
+        }
     }
 
     /// Error of `frame` against this reference.
@@ -154,6 +154,6 @@ pub fn method_label(scene: &Scene) -> &'static str {
     match scene.render.shadows {
         ShadowMode::None => "none",
         ShadowMode::Naive => "naive",
-        ShadowMode::Precomputed => scene.light_method().name(),
+        ShadowMode::Precomputed => scene.render.light_method.name(),
     }
 }

@@ -111,12 +111,13 @@ fn count_samples(
     let frame = renderer.render(s);
     renderer.set_count_samples(false);
     let gpu = frame?.samples.unwrap_or_default();
-    let light_volume =
-        if s.light_method() == LightMethod::Sweep && s.render.shadows == ShadowMode::Precomputed {
-            Model::new(s, volume).sample_counts(s, stride).light_volume
-        } else {
-            gpu.light_volume as f64
-        };
+    let light_volume = if s.render.light_method == LightMethod::Sweep
+        && s.render.shadows == ShadowMode::Precomputed
+    {
+        Model::new(s, volume).sample_counts(s, stride).light_volume
+    } else {
+        gpu.light_volume as f64
+    };
     Ok(SampleCounts {
         primary: gpu.primary as f64,
         secondary: gpu.shadow as f64,
@@ -131,7 +132,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let volume = load_volume(&scene, &args.scene)?;
     let ctx = open_context(&args.scene)?;
     let debug = ctx.debug_state();
-    let reference = Reference::new(&scene, &volume, args.measure.pixels.min(256))?;
+    let reference = Reference::new(&scene, &volume, args.measure.pixels.min(256));
     let methods = [
         (ShadowMode::None, LightMethod::March),
         (ShadowMode::Naive, LightMethod::March),

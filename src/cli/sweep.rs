@@ -131,7 +131,6 @@ fn normalize(s: &mut Scene) {
     }
 }
 
-/// Marks the rows (sorted by time) whose error is below every faster row's.
 /// Rows sorted by time are on the frontier when they beat every faster row's error by more
 /// than [`FRONTIER_TIE`] (relative): a difference in the sixth digit is a tie, not a gain.
 fn mark_frontier(rows: &mut [Row]) {
@@ -224,7 +223,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let configs = configurations(&scene, args.quick, n);
     let ctx = open_context(&args.scene)?;
     let debug = ctx.debug_state();
-    let reference = Reference::new(&scene, &volume, measure_args.pixels)?;
+    let reference = Reference::new(&scene, &volume, measure_args.pixels);
     let mut rows = Vec::new();
     {
         let mut renderer = Renderer::new(&ctx, &volume)?;

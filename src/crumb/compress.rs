@@ -63,14 +63,9 @@ impl Outline {
         }
     }
 
-    /// The scene-file name of the shape.
-    pub fn name(&self) -> &'static str {
-        match self.shape {
-            CrustShape::None => "none",
-            CrustShape::Cylinder => "cylinder",
-            CrustShape::Box => "box",
-            CrustShape::Loaf => "loaf",
-        }
+    /// Does [`compress`] with compression `g` over band `b` change the field?
+    pub fn presses(&self, g: f64, b: f64) -> bool {
+        self.shape != CrustShape::None && g > 1.0 && b > 0.0
     }
 }
 
@@ -256,7 +251,7 @@ fn density(v: &Volume, outline: &Outline, prof: &Profile, p: [f64; 3]) -> f32 {
 /// with compression `g` at the crust over a band `b`; `g = 1` or no outline returns `v`
 /// unchanged. Deterministic: each voxel is a pure function of `v`, whatever the threads.
 pub fn compress(v: Volume, outline: &Outline, g: f64, b: f64) -> Volume {
-    if outline.shape == CrustShape::None || g <= 1.0 || b <= 0.0 || v.data.is_empty() {
+    if !outline.presses(g, b) || v.data.is_empty() {
         return v;
     }
     let prof = Profile {

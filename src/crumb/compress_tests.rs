@@ -152,11 +152,15 @@ fn crumb_compress_presses_box_and_loaf_along_their_faces() {
         let along_x = xs.len();
         let mid = xs.get(along_x / 2).copied().unwrap_or(0);
         let along_y = (0..n).filter(|&y| void(mid, y, 32)).count();
-        assert!(along_x <= 4, "{}: {along_x} voxels along x", outline.name());
+        assert!(
+            along_x <= 4,
+            "{}: {along_x} voxels along x",
+            outline.shape.name()
+        );
         assert!(
             along_y >= 14,
             "{}: {along_y} voxels along y",
-            outline.name()
+            outline.shape.name()
         );
         assert!(out.data.iter().all(|d| (0.0..=1.0).contains(d)));
     }

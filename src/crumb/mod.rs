@@ -124,7 +124,7 @@ pub fn generate_against(
     };
     let g = params.crust_compression;
     let volume = compress::compress(grown_volume, &outline, g, params.crust_band);
-    let pressed = outline.shape != crate::scene::CrustShape::None && g > 1.0;
+    let pressed = outline.presses(g, params.crust_band);
     let report = GenerateReport {
         size,
         seed,
@@ -136,9 +136,13 @@ pub fn generate_against(
         lifetimes: cfg.lifetimes.iter().map(|c| c.0).collect(),
         max_iterations: cfg.max_iterations,
         growth: grown.report,
-        porosity: volume.data.iter().filter(|&&d| d < 0.5).count() as f64
-            / volume.data.len().max(1) as f64,
-        crust_outline: if pressed { outline.name() } else { "none" }.into(),
+        porosity: stats::porosity(&volume),
+        crust_outline: if pressed {
+            outline.shape.name()
+        } else {
+            "none"
+        }
+        .into(),
         crust_compression: if pressed { g } else { 1.0 },
     };
     Ok((volume, report))

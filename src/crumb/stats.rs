@@ -82,9 +82,18 @@ const AXES: [&str; 3] = ["x", "y", "z"];
 /// (sum of lengths, count) of runs along x, y, z.
 type RunSums = [(f64, f64); 3];
 
-/// Measures `v` (void where density < 0.5).
+/// Density below which a voxel is void (air) for every measure here.
+const VOID_BELOW: f32 = 0.5;
+
+/// Void fraction of `v`: the share of voxels with density below [`VOID_BELOW`].
+pub fn porosity(v: &Volume) -> f64 {
+    let void = v.data.iter().filter(|&&d| d < VOID_BELOW).count();
+    void as f64 / v.data.len().max(1) as f64
+}
+
+/// Measures `v` (void where density < [`VOID_BELOW`]).
 pub fn measure(v: &Volume) -> CrumbStats {
-    let void: Vec<bool> = v.data.iter().map(|&d| d < 0.5).collect();
+    let void: Vec<bool> = v.data.iter().map(|&d| d < VOID_BELOW).collect();
     let dims = v.dims;
     let g = Grid { dims, void: &void };
     let (walls, voids) = g.chords();

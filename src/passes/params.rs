@@ -231,7 +231,7 @@ impl LightKey {
             shadow_steps: r.shadow_steps,
             light_res: r.light_res,
             light_format: r.light_format,
-            light_method: scene.light_method(),
+            light_method: r.light_method,
             clip: r.clip_to_material,
         }
     }

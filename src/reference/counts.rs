@@ -91,7 +91,7 @@ impl Model<'_> {
         let (p, s) = parallel_sum(&rows, per_row);
         let weight = f64::from(stride * stride);
         let light_volume = if has_light && r.shadows == crate::scene::ShadowMode::Precomputed {
-            self.light_volume_samples(r.light_res, hs, scene.light_method())
+            self.light_volume_samples(r.light_res, hs, r.light_method)
         } else {
             0.0
         };

@@ -238,7 +238,7 @@ impl Renderer {
             scene.render.light_res as usize,
         )?;
         self.ensure_passes(&features)?;
-        if run_light && scene.light_method() == LightMethod::Sweep {
+        if run_light && scene.render.light_method == LightMethod::Sweep {
             self.ensure_sweep(&features, scene.render.light_res)?;
         }
         one_shot(&ctx, |cmd| {

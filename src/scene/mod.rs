@@ -111,6 +111,18 @@ pub enum CrustShape {
     Loaf,
 }
 
+impl CrustShape {
+    /// The name used in scene files and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            CrustShape::None => "none",
+            CrustShape::Cylinder => "cylinder",
+            CrustShape::Box => "box",
+            CrustShape::Loaf => "loaf",
+        }
+    }
+}
+
 /// `[crust]`: where the material is crust rather than crumb (volume-space units).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -384,11 +396,6 @@ impl Scene {
                 message: e.message().to_string(),
             }
         })
-    }
-
-    /// The light method that fills the light volume (`[render] light_method`).
-    pub fn light_method(&self) -> LightMethod {
-        self.render.light_method
     }
 
     /// Loads a scene file, or the built-in default when `path` is `None`.

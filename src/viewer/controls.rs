@@ -271,7 +271,7 @@ pub fn title(scene: &Scene, frame: &Frame, frame_ms: f64) -> String {
         };
         format!("shadows {}{cached}", r.shadows.name())
     };
-    let method = scene.light_method().name();
+    let method = r.light_method.name();
     let skip = if r.empty_space_skipping { "on" } else { "off" };
     format!(
         "miga {}x{} | GPU ms: {} | frame {:.0} ms | {light}, steps {}, shadow steps {}, \

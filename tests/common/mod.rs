@@ -125,3 +125,25 @@ pub fn smooth_scene(width: u32, height: u32) -> Scene {
     s.render.shadows = miga::scene::ShadowMode::Naive;
     s
 }
+
+/// Runs the `miga` binary with `args`, validation layers on.
+pub fn miga(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_miga"))
+        .args(args)
+        .env("MIGA_VALIDATION", "1")
+        .output()
+        .expect("the miga binary runs")
+}
+
+/// A fresh, empty folder for one test (named after it and this test process).
+pub fn temp_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("miga-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// What a run of the binary wrote to stderr.
+pub fn stderr(o: &std::process::Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
