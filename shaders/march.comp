@@ -20,7 +20,9 @@ float light_transmittance(vec3 p) {
         return 1.0;
     }
     if (SHADOW_MODE == SHADOWS_PRECOMPUTED) {
-        return exp(-texture(light_tex, p).r);
+        vec4 h = vec4(p, 1.0);
+        vec3 t = vec3(dot(P.light_map[0], h), dot(P.light_map[1], h), dot(P.light_map[2], h));
+        return exp(-texture(light_tex, t).r);
     }
     return exp(-optical_depth_to_light(p));
 }

@@ -66,9 +66,10 @@ impl Plan {
                 "naive shadow rays instead".to_string()
             }
             (_, ShadowMode::Precomputed) => {
-                let how = match scene.render.light_method {
+                let how = match scene.light_method() {
                     LightMethod::Sweep => "the sweep, slice by slice",
-                    LightMethod::March => "the per-voxel march",
+                    LightMethod::Auto | LightMethod::March => "the per-voxel march",
+                    LightMethod::Shear => "the shear, one thread per light ray",
                 };
                 format!(
                     "precomputed shadows by {how} (skipped when the cached light volume still matches)"
@@ -76,10 +77,7 @@ impl Plan {
             }
         };
         // The profiler's name for the pass that fills the light volume.
-        let light_pass = match scene.render.light_method {
-            LightMethod::Sweep => "light_sweep",
-            LightMethod::March => "light_volume",
-        };
+        let light_pass = scene.light_method().pass_name();
         let passes = vec![
             PlannedPass {
                 name: light_pass,
@@ -315,11 +313,16 @@ mod tests {
     #[test]
     fn the_default_slice_runs_everything() {
         let plan = Plan::of(&Scene::builtin_default(), [128; 3]);
-        assert!(runs(&plan, "light_volume") && runs(&plan, "march"));
-        let mut sweep = Scene::builtin_default();
-        sweep.render.light_method = LightMethod::Sweep;
-        let plan = Plan::of(&sweep, [128; 3]);
-        assert!(runs(&plan, "light_sweep") && !runs(&plan, "light_volume"));
+        assert!(runs(&plan, "light_shear") && runs(&plan, "march"));
+        for (method, pass) in [
+            (LightMethod::Sweep, "light_sweep"),
+            (LightMethod::March, "light_volume"),
+        ] {
+            let mut s = Scene::builtin_default();
+            s.render.light_method = method;
+            let plan = Plan::of(&s, [128; 3]);
+            assert!(runs(&plan, pass) && !runs(&plan, "light_shear"));
+        }
         for f in [
             "shadows",
             "light",

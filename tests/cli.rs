@@ -178,8 +178,12 @@ fn light_method_flag_picks_the_light_pass() {
             .map(|p| p["name"].as_str().unwrap().to_string())
             .collect()
     };
-    // The per-voxel march by default.
-    assert_eq!(passes(&[]), ["light_volume", "march"]);
+    // The shear for the default directional light.
+    assert_eq!(passes(&[]), ["light_shear", "march"]);
+    assert_eq!(
+        passes(&["--light-method", "auto"]),
+        ["light_shear", "march"]
+    );
     assert_eq!(
         passes(&["--light-method", "march"]),
         ["light_volume", "march"]
@@ -188,7 +192,11 @@ fn light_method_flag_picks_the_light_pass() {
         passes(&["--light-method", "sweep"]),
         ["light_sweep", "march"]
     );
-    // A point light: the march, and asking for the sweep is an error.
+    assert_eq!(
+        passes(&["--light-method", "shear"]),
+        ["light_shear", "march"]
+    );
+    // A point light: auto takes the march, and asking for the sweep or shear is an error.
     let scene = dir.join("point.toml");
     std::fs::write(
         &scene,
@@ -200,21 +208,23 @@ fn light_method_flag_picks_the_light_pass() {
         ["light_volume", "march"]
     );
     std::fs::remove_file(&png).unwrap();
-    let out = miga(&[
-        "render",
-        scene.to_str().unwrap(),
-        "--light-method",
-        "sweep",
-        "-o",
-        png.to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    assert!(
-        stderr(&out).contains("render.light_method"),
-        "{}",
-        stderr(&out)
-    );
-    assert!(!png.exists(), "nothing is written on bad input");
+    for method in ["sweep", "shear"] {
+        let out = miga(&[
+            "render",
+            scene.to_str().unwrap(),
+            "--light-method",
+            method,
+            "-o",
+            png.to_str().unwrap(),
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+        let err = stderr(&out);
+        assert!(
+            err.contains("render.light_method") && err.contains(method),
+            "{err}"
+        );
+        assert!(!png.exists(), "nothing is written on bad input");
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

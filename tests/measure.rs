@@ -57,7 +57,7 @@ fn sweep_marks_the_pareto_frontier_and_writes_csv_and_plot() {
         rows.iter().filter_map(|r| r["method"].as_str()).collect();
     assert_eq!(
         methods.into_iter().collect::<Vec<_>>(),
-        ["march", "naive", "none", "sweep"]
+        ["march", "naive", "none", "shear", "sweep"]
     );
     // Sorted by time; on the frontier exactly when it beats every faster row's error by more
     // than 0.1% (smaller differences are ties).
@@ -131,8 +131,8 @@ fn profile_fits_a_cost_model_per_pass() {
     ]);
     let v = json_of(&out);
     let table = v["table2"].as_array().expect("table2");
-    // Four methods at 128 and 256 steps; the shadow work is the frame less the primary rays.
-    assert_eq!(table.len(), 8, "{v}");
+    // Five methods at 128 and 256 steps; the shadow work is the frame less the primary rays.
+    assert_eq!(table.len(), 10, "{v}");
     for row in table {
         let (total, primary, shadow) = (
             num(row, "total_ms"),
@@ -144,7 +144,7 @@ fn profile_fits_a_cost_model_per_pass() {
     let model = &v["cost_model"];
     let r2 = num(&model["march"], "r2");
     assert!(r2.is_finite() && r2 <= 1.0 + 1e-12, "{model}");
-    for method in ["march", "sweep"] {
+    for method in ["march", "sweep", "shear"] {
         let light = &model["light"][method];
         assert!(num(light, "runs") >= 4.0, "{model}");
         assert!(num(light, "ns_per_voxel").is_finite(), "{model}");

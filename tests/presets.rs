@@ -216,3 +216,32 @@ fn every_preset_and_the_default_pass_the_invariant_checks() {
         }
     }
 }
+
+/// The backlit sponge: light crosses the whole volume through its fine channels. The sweep's
+/// slice-to-slice resampling averages the optical depth across channel and wall, which
+/// darkens the channels (e^(−τ) is convex): there it is far from the reference. The shear
+/// follows each light ray and resamples nothing: the march's accuracy.
+#[test]
+fn the_shear_is_as_accurate_as_the_march_where_the_sweep_diffuses() {
+    use miga::reference::{error_stats, stratified_pixels, Model};
+    use miga::scene::LightMethod;
+    let (s, v) = small("esponja-backlit", 60, 40, 32);
+    let scenes: Vec<Scene> = [LightMethod::March, LightMethod::Sweep, LightMethod::Shear]
+        .into_iter()
+        .map(|m| {
+            let mut s = s.clone();
+            s.render.light_method = m;
+            s
+        })
+        .collect();
+    let frames = render_validated(&v, &scenes);
+    let pixels = stratified_pixels(60, 40, 60 * 40, 5);
+    let reference = Model::new(&s, &v).evaluate(&pixels);
+    let errs: Vec<f64> = frames
+        .iter()
+        .map(|f| error_stats(f, &pixels, &reference).rmse)
+        .collect();
+    eprintln!("RMSE march/sweep/shear, esponja-backlit: {errs:?}");
+    assert!(errs[2] < 1.25 * errs[0] + 1e-4, "{errs:?}");
+    assert!(errs[1] > 10.0 * errs[2], "{errs:?}");
+}

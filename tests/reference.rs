@@ -234,7 +234,7 @@ fn sweep_light_volume_matches_the_reference_like_the_march() {
     s.render.light_format = miga::scene::LightFormat::R32f;
     let mut scenes = Vec::new();
     for dir in [[0.0, 0.0, -1.0], [0.45, -0.6, -0.65]] {
-        for method in [LightMethod::March, LightMethod::Sweep] {
+        for method in [LightMethod::March, LightMethod::Sweep, LightMethod::Shear] {
             let mut s = s.clone();
             s.light.direction = dir;
             s.render.light_method = method;
@@ -251,29 +251,43 @@ fn sweep_light_volume_matches_the_reference_like_the_march() {
             error_stats(f, &pixels, &reference).rmse
         })
         .collect();
-    eprintln!("RMSE march/sweep, axis light then oblique: {errs:?}");
+    eprintln!("RMSE march/sweep/shear, axis light then oblique: {errs:?}");
     // Along an axis the sweep resamples at voxel centres: as good as the march.
     assert!(errs[1] < 1.5 * errs[0] + 1e-3, "{errs:?}");
     // Oblique: diffusion costs accuracy, but the shadows are still there.
-    assert!(errs[3] < 0.03, "{errs:?}");
+    assert!(errs[4] < 0.03, "{errs:?}");
+    // The shear resamples nothing, along an axis or not: the march's accuracy.
+    for (march, shear) in [(errs[0], errs[2]), (errs[3], errs[5])] {
+        assert!(shear < 1.25 * march + 1e-4, "{errs:?}");
+    }
 }
 
 #[test]
-fn light_method_key_parses_and_sweep_refuses_point_lights() {
+fn light_method_key_parses_and_sweep_and_shear_refuse_point_lights() {
     let path = std::path::Path::new("s.toml");
     let s = Scene::from_toml("[render]\nlight_method = \"sweep\"\n", path).unwrap();
     assert_eq!(s.render.light_method, LightMethod::Sweep);
-    assert_eq!(Scene::default().render.light_method, LightMethod::March);
-    let err = Scene::from_toml(
-        "[render]\nlight_method = \"sweep\"\n[light]\nkind = \"point\"\n",
-        path,
-    )
-    .unwrap_err()
-    .to_string();
-    assert!(
-        err.contains("render.light_method") && err.contains("march"),
-        "{err}"
-    );
+    let s = Scene::from_toml("[render]\nlight_method = \"shear\"\n", path).unwrap();
+    assert_eq!(s.light_method(), LightMethod::Shear);
+    // auto: the shear for a directional light, the march for a point light.
+    let mut s = Scene::default();
+    assert_eq!(s.render.light_method, LightMethod::Auto);
+    assert_eq!(s.light_method(), LightMethod::Shear);
+    s.light.kind = miga::scene::LightKind::Point;
+    assert_eq!(s.light_method(), LightMethod::March);
+    assert!(s.validate().is_ok());
+    for method in ["sweep", "shear"] {
+        let err = Scene::from_toml(
+            &format!("[render]\nlight_method = \"{method}\"\n[light]\nkind = \"point\"\n"),
+            path,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            err.contains("render.light_method") && err.contains("march") && err.contains(method),
+            "{err}"
+        );
+    }
     let err = Scene::from_toml("[render]\nlight_method = \"slices\"\n", path)
         .unwrap_err()
         .to_string();

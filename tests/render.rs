@@ -108,13 +108,19 @@ fn precomputed_shadows_agree_with_naive_shadow_rays() {
     none.render.shadows = ShadowMode::None;
     let mut sweep = scene.clone();
     sweep.render.light_method = miga::scene::LightMethod::Sweep;
-    let frames = render_validated(&volume, &[scene, naive, none, sweep]);
+    let mut shear = scene.clone();
+    shear.render.light_method = miga::scene::LightMethod::Shear;
+    let frames = render_validated(&volume, &[scene, naive, none, sweep, shear]);
     let e = rmse(&frames[0], &frames[1]);
     assert!(e < 2e-3, "RMSE precomputed vs naive = {e}");
     // The sweep resamples slice to slice (diffusion at this oblique light): further from
     // the naive rays, still far closer than no shadows.
     let e_sweep = rmse(&frames[3], &frames[1]);
     assert!(e_sweep < 1e-2, "RMSE sweep vs naive = {e_sweep}");
+    // The shear integrates along each light ray with steps aligned to its texels instead of
+    // the naive ray's, and resamples nothing: as close to the naive rays as the march.
+    let e_shear = rmse(&frames[4], &frames[1]);
+    assert!(e_shear < 2e-3, "RMSE shear vs naive = {e_shear}");
     // Shadows matter in this scene: turning them off changes the image far more.
     let off = rmse(&frames[0], &frames[2]);
     assert!(
@@ -139,7 +145,7 @@ fn camera_move_reuses_the_cached_light_volume() {
                 .iter()
                 .map(|t| t.name.as_str())
                 .collect::<Vec<_>>(),
-            ["light_volume", "march"]
+            ["light_shear", "march"]
         );
         scene.camera.position[0] += 0.3;
         scene.material.crumb_color = [0.5, 0.5, 0.5];

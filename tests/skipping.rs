@@ -172,3 +172,28 @@ fn marching_the_whole_box_takes_more_samples_for_a_close_image() {
     let e = miga::check::rms(&clipped, &unclipped);
     assert!(e < 0.05, "RMS difference {e}");
 }
+
+#[test]
+fn shear_samples_counted_on_the_gpu_match_the_cpu_replay() {
+    let s = Scene::builtin_default();
+    let volume = miga::crumb::generate(&s.crumb, 24, 5, &mut |_| {}).unwrap();
+    let mut scene = s.clone();
+    scene.image.width = 24;
+    scene.image.height = 16;
+    scene.render.light_res = 24;
+    scene.render.light_method = miga::scene::LightMethod::Shear;
+    let gpu = common::with_validated_context(|ctx| {
+        let mut r = Renderer::new(ctx, &volume).unwrap();
+        r.set_count_samples(true);
+        r.render(&scene).unwrap().samples.unwrap().light_volume as f64
+    });
+    let cpu = miga::reference::Model::new(&scene, &volume)
+        .sample_counts(&scene, 1)
+        .light_volume;
+    // One sample per texel segment inside the material, at least: the grid holds 24³ or more.
+    assert!(gpu > 1000.0, "{gpu}");
+    assert!(
+        (gpu - cpu).abs() <= 1e-3 * cpu,
+        "GPU {gpu} against CPU {cpu}"
+    );
+}

@@ -51,4 +51,8 @@ layout(std140, set = 0, binding = 0) uniform Params {
     vec4 slice_range;  // x = lowest dot(n, p) over the cube, y = its range, z = gap width
     vec4 bites[2u * MAX_BITES]; // [2i] xyz centre, [2i + 1] xyz reciprocal radii
     vec4 gradient[GRADIENT_LEN]; // rgb crumb (0) to crust (last), linear, perceptual spacing
+    // The light volume's grid: texture coordinate = (dot(light_map[i], vec4(p, 1)))_i for
+    // volume point p, and its inverse. The identity, but for the shear's sheared grid.
+    vec4 light_map[3];
+    vec4 light_unmap[3];
 } P;

@@ -81,7 +81,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "shadow_steps": r.shadow_steps,
         "light_res": r.light_res,
         "light_format": r.light_format,
-        "light_method": r.light_method.name(),
+        "light_method": scene.light_method().name(),
         "frames": args.measure.frames,
         "reference_pixels": reference.pixels.len(),
         "reference_seconds": reference.seconds,

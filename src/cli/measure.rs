@@ -154,6 +154,6 @@ pub fn method_label(scene: &Scene) -> &'static str {
     match scene.render.shadows {
         ShadowMode::None => "none",
         ShadowMode::Naive => "naive",
-        ShadowMode::Precomputed => scene.render.light_method.name(),
+        ShadowMode::Precomputed => scene.light_method().name(),
     }
 }

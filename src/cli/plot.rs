@@ -19,11 +19,12 @@ const LEFT: i32 = 90;
 const RIGHT: i32 = 150;
 const TOP: i32 = 30;
 const BOTTOM: i32 = 60;
-const SERIES: [(&str, [u8; 3]); 4] = [
+const SERIES: [(&str, [u8; 3]); 5] = [
     ("none", [140, 140, 140]),
     ("naive", [200, 40, 40]),
     ("march", [40, 80, 200]),
     ("sweep", [30, 150, 60]),
+    ("shear", [220, 140, 0]),
 ];
 
 /// Draws `points` (x = GPU ms, y = RMSE, both > 0) to a PNG at `path`.

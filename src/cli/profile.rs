@@ -34,6 +34,8 @@ struct Run {
     method: &'static str,
     steps: u32,
     light_res: u32,
+    /// Texels of the light volume (light_res³, but sheared wider for the shear).
+    light_texels: f64,
     shadow_steps: u32,
     #[serde(flatten)]
     measured: Measured,
@@ -111,13 +113,12 @@ fn count_samples(
     let frame = renderer.render(s);
     renderer.set_count_samples(false);
     let gpu = frame?.samples.unwrap_or_default();
-    let light_volume = if s.render.light_method == LightMethod::Sweep
-        && s.render.shadows == ShadowMode::Precomputed
-    {
-        Model::new(s, volume).sample_counts(s, stride).light_volume
-    } else {
-        gpu.light_volume as f64
-    };
+    let light_volume =
+        if s.light_method() == LightMethod::Sweep && s.render.shadows == ShadowMode::Precomputed {
+            Model::new(s, volume).sample_counts(s, stride).light_volume
+        } else {
+            gpu.light_volume as f64
+        };
     Ok(SampleCounts {
         primary: gpu.primary as f64,
         secondary: gpu.shadow as f64,
@@ -138,6 +139,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         (ShadowMode::Naive, LightMethod::March),
         (ShadowMode::Precomputed, LightMethod::March),
         (ShadowMode::Precomputed, LightMethod::Sweep),
+        (ShadowMode::Precomputed, LightMethod::Shear),
     ];
     // Table 2's runs, then light passes at other resolutions and shadow steps (at the
     // cheapest primary steps): voxels and light-volume samples must vary apart for the light
@@ -149,7 +151,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             configs.push((steps, mode, method, res, shadow));
         }
     }
-    for method in [LightMethod::March, LightMethod::Sweep] {
+    for method in [LightMethod::March, LightMethod::Sweep, LightMethod::Shear] {
         for (r, sh) in [(res / 2, shadow), (res, shadow / 2), (res, 2 * shadow)] {
             configs.push((64, ShadowMode::Precomputed, method, r.max(2), sh.max(1)));
         }
@@ -178,6 +180,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 method: method_label(&s),
                 steps,
                 light_res,
+                light_texels: miga::passes::params::shear_frame(&s)
+                    .map_or(f64::from(light_res).powi(3), |f| f.texels() as f64),
                 shadow_steps,
                 measured,
                 samples,
@@ -261,15 +265,15 @@ fn cost_model(runs: &[Run]) -> serde_json::Value {
         })
     });
     let mut light = serde_json::Map::new();
-    for method in ["march", "sweep"] {
+    for method in ["march", "sweep", "shear"] {
         let lit: Vec<&Run> = runs.iter().filter(|r| r.method == method).collect();
-        // The sweep takes about one sample per voxel whatever the shadow steps: its samples
-        // and voxels vary together, so its model has the voxel term only.
+        // The sweep and the shear take about one sample per voxel whatever the shadow steps:
+        // their samples and voxels vary together, so their models have the voxel term only.
         let per_sample = method == "march";
         let x: Vec<Vec<f64>> = lit
             .iter()
             .map(|r| {
-                let voxels = f64::from(r.light_res).powi(3);
+                let voxels = r.light_texels;
                 if per_sample {
                     vec![voxels, r.samples.light_volume]
                 } else {

@@ -67,6 +67,7 @@ fn configurations(base: &Scene, quick: bool, n: u32) -> Vec<Scene> {
         (ShadowMode::Naive, LightMethod::March),
         (ShadowMode::Precomputed, LightMethod::March),
         (ShadowMode::Precomputed, LightMethod::Sweep),
+        (ShadowMode::Precomputed, LightMethod::Shear),
     ];
     let mut out: Vec<Scene> = Vec::new();
     let mut push = |s: Scene| {

@@ -1,8 +1,11 @@
 //! Pass 1 (`shaders/light_volume.comp`): the light-transmittance volume, storing the optical
-//! depth toward the light at every voxel centre.
+//! depth toward the light at every voxel centre; or its shear variant
+//! (`shaders/light_shear.comp`), one thread per column of the sheared grid
+//! ([`super::light_shear`]). Both have the same bindings.
 
 use super::params::Features;
 use crate::error::Result;
+use crate::scene::LightMethod;
 use crate::vk::commands::{barrier, Access};
 use crate::vk::memory::{Buffer, Image, Sampler};
 use crate::vk::pipeline::ComputePipeline;
@@ -10,16 +13,26 @@ use crate::vk::Context;
 use ash::vk;
 use std::sync::Arc;
 
-static SPIRV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/light_volume.spv"));
+static MARCH_SPIRV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/light_volume.spv"));
+static SHEAR_SPIRV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/light_shear.spv"));
 
-/// The light pass for one set of shader features.
+/// The light pass for one set of shader features: the per-voxel march, or the shear.
 pub struct LightVolumePass {
     pipeline: ComputePipeline,
+    /// One invocation per column (the shear) instead of one per voxel.
+    columns: bool,
 }
 
 impl LightVolumePass {
-    /// Compiles the pass with `features` as specialization constants.
-    pub fn new(ctx: &Arc<Context>, features: &Features) -> Result<Self> {
+    /// Compiles the pass for `method` (the shear, or else the march) with `features` as
+    /// specialization constants.
+    pub fn new(ctx: &Arc<Context>, features: &Features, method: LightMethod) -> Result<Self> {
+        let columns = method == LightMethod::Shear;
+        let (name, spirv) = if columns {
+            ("light_shear", SHEAR_SPIRV)
+        } else {
+            ("light_volume", MARCH_SPIRV)
+        };
         let bindings = [
             vk::DescriptorType::UNIFORM_BUFFER,
             vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
@@ -29,13 +42,13 @@ impl LightVolumePass {
         ];
         let pipeline = ComputePipeline::new(
             ctx,
-            "light_volume",
-            SPIRV,
+            name,
+            spirv,
             &bindings,
             &features.constants(),
             [8, 8, 1],
         )?;
-        Ok(LightVolumePass { pipeline })
+        Ok(LightVolumePass { pipeline, columns })
     }
 
     /// Records the pass: `light` is written whole and left ready for sampling; `buffers` are
@@ -64,7 +77,8 @@ impl LightVolumePass {
             Access::COMPUTE_WRITE,
         );
         let e = light.extent;
-        self.pipeline.dispatch(cmd, [e.width, e.height, e.depth]);
+        let depth = if self.columns { 1 } else { e.depth };
+        self.pipeline.dispatch(cmd, [e.width, e.height, depth]);
         // The march samples what this pass wrote.
         barrier(
             ctx,

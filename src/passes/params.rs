@@ -1,6 +1,7 @@
 //! The uniform block every pass reads (`Params` in shaders/common/params.glsl) and the
 //! specialization constants, derived from a scene. Pure conversion, no device calls.
 
+use super::light_shear::{Affine, ShearFrame, IDENTITY};
 use crate::color::{gradient, GRADIENT_LEN};
 use crate::scene::{CrustShape, LightFormat, LightKind, LightMethod, Scene, ShadowMode, MAX_CUTS};
 use crate::shape::MAX_BITES;
@@ -35,6 +36,10 @@ pub struct GpuParams {
     pub bites: [[f32; 4]; 2 * MAX_BITES],
     /// Crumb (entry 0) to crust (last) colour, linear RGB, interpolated in a perceptual space.
     pub gradient: [[f32; 4]; GRADIENT_LEN],
+    /// Volume point → light-volume texture coordinate (the identity but for the shear).
+    pub light_map: Affine,
+    /// Its inverse.
+    pub light_unmap: Affine,
 }
 
 impl GpuParams {
@@ -70,6 +75,8 @@ impl GpuParams {
             .chain(&tail)
             .chain(&self.bites)
             .chain(&self.gradient)
+            .chain(&self.light_map)
+            .chain(&self.light_unmap)
         {
             c.iter()
                 .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
@@ -231,7 +238,7 @@ impl LightKey {
             shadow_steps: r.shadow_steps,
             light_res: r.light_res,
             light_format: r.light_format,
-            light_method: r.light_method,
+            light_method: scene.light_method(),
             clip: r.clip_to_material,
         }
     }
@@ -284,6 +291,7 @@ pub fn gpu_params(scene: &Scene) -> GpuParams {
     let (slice_n, slice_lo, slice_len) = scene.slices.frame();
     let ramp = gradient(m.crumb_color, m.crust_color, m.gradient);
     let aspect = scene.image.width as f32 / scene.image.height as f32;
+    let shear = shear_frame(scene);
     GpuParams {
         cam_pos: c3(
             scene.camera.position,
@@ -313,7 +321,24 @@ pub fn gpu_params(scene: &Scene) -> GpuParams {
         slice_range: [slice_lo, slice_len, scene.slices.gap, 0.0],
         bites,
         gradient: ramp.map(|c| c3(c, 0.0)),
+        light_map: shear.map_or(IDENTITY, |f| f.map),
+        light_unmap: shear.map_or(IDENTITY, |f| f.unmap),
     }
+}
+
+/// The sheared grid of `scene`'s light volume, when the shear fills it (a directional
+/// light, precomputed shadows, `light_method = "shear"` or `"auto"`).
+pub fn shear_frame(scene: &Scene) -> Option<ShearFrame> {
+    let l = &scene.light;
+    let r = &scene.render;
+    if l.kind != LightKind::Directional
+        || r.shadows != ShadowMode::Precomputed
+        || scene.light_method() != LightMethod::Shear
+    {
+        return None;
+    }
+    let toward_light = -Vec3::from(l.direction).normalize_or_zero();
+    ShearFrame::new(toward_light, Vec3::from(scene.volume.extent), r.light_res)
 }
 
 #[cfg(test)]
@@ -322,8 +347,9 @@ mod tests {
 
     #[test]
     fn block_size_matches_std140() {
-        // 13 vec4 + 1 uvec4 + 8 vec4 cuts + 3 vec4 + 2 per bite + the gradient, 16 bytes each.
-        let vec4s = 13 + 1 + MAX_CUTS + 3 + 2 * MAX_BITES + GRADIENT_LEN;
+        // 13 vec4 + 1 uvec4 + 8 vec4 cuts + 3 vec4 + 2 per bite + the gradient + the two
+        // light maps, 16 bytes each.
+        let vec4s = 13 + 1 + MAX_CUTS + 3 + 2 * MAX_BITES + GRADIENT_LEN + 6;
         assert_eq!(gpu_params(&Scene::default()).to_bytes().len(), vec4s * 16);
         assert_eq!(std::mem::size_of::<GpuParams>(), vec4s * 16);
     }

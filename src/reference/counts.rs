@@ -91,7 +91,7 @@ impl Model<'_> {
         let (p, s) = parallel_sum(&rows, per_row);
         let weight = f64::from(stride * stride);
         let light_volume = if has_light && r.shadows == crate::scene::ShadowMode::Precomputed {
-            self.light_volume_samples(r.light_res, hs, r.light_method)
+            self.light_volume_samples(r.light_res, hs, scene.light_method())
         } else {
             0.0
         };
@@ -108,7 +108,8 @@ impl Model<'_> {
         let stride = if n >= 32 { 2 } else { 1 };
         let ks: Vec<u32> = (0..n).step_by(stride).collect();
         match method {
-            LightMethod::March => {
+            // `auto` is resolved by the caller (to the march, for a point light).
+            LightMethod::Auto | LightMethod::March => {
                 let per_slice = |k: u32| {
                     let mut sum = 0.0;
                     for j in (0..n).step_by(stride) {
@@ -138,8 +139,64 @@ impl Model<'_> {
                     * (stride * stride) as f64;
                 first + (f64::from(n) - 1.0) * slice * sub
             }
+            LightMethod::Shear => {
+                // Every column of the sheared grid, walked away from the light: one midpoint
+                // substep per shadow step of each segment between texels, clipped to the
+                // material.
+                let (w, _) = self.toward_light([0.5; 3]);
+                let to_f32 = |v: [f64; 3]| glam::Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32);
+                let Some(frame) = crate::passes::light_shear::ShearFrame::new(
+                    to_f32(w).normalize(),
+                    to_f32(self.vol_size),
+                    n,
+                ) else {
+                    return 0.0;
+                };
+                let wv = super::div(w, self.vol_size);
+                let [nx, ny, nz] = frame.extent;
+                let unmap = |t: [f64; 3]| {
+                    let p = crate::passes::light_shear::apply(&frame.unmap, to_f32(t));
+                    [f64::from(p.x), f64::from(p.y), f64::from(p.z)]
+                };
+                let rows: Vec<u32> = (0..ny).step_by(stride).collect();
+                let per_row = |j: u32| {
+                    let mut sum = 0.0;
+                    for i in (0..nx).step_by(stride) {
+                        let uv = [
+                            (f64::from(i) + 0.5) / f64::from(nx),
+                            (f64::from(j) + 0.5) / f64::from(ny),
+                        ];
+                        let at = |k: f64| unmap([uv[0], uv[1], (k + 0.5) / f64::from(nz)]);
+                        let (p0, p1) = (at(0.0), at(1.0));
+                        let ds = dot(sub(p1, p0), wv) / dot3(wv);
+                        let first = if ds > 0.0 { f64::from(nz) - 1.0 } else { 0.0 };
+                        let Some((s0, s1)) = self.interval(at(first), wv) else {
+                            continue;
+                        };
+                        let mut hi = s1;
+                        for m in 0..nz {
+                            let lo = -f64::from(m) * ds.abs();
+                            let (a, b) = (lo.max(s0), hi.min(s1));
+                            if b > a {
+                                sum += ((b - a) / hs).ceil();
+                            }
+                            hi = lo;
+                        }
+                    }
+                    (sum, 0.0)
+                };
+                parallel_sum(&rows, per_row).0 * (stride * stride) as f64
+            }
         }
     }
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
 fn dot3(a: [f64; 3]) -> f64 {

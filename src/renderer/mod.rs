@@ -5,7 +5,7 @@ use crate::error::{Error, Result};
 use crate::passes::light_sweep::LightSweepPass;
 use crate::passes::light_volume::LightVolumePass;
 use crate::passes::march::{MarchInputs, MarchPass};
-use crate::passes::params::{gpu_params, Features, LightKey};
+use crate::passes::params::{gpu_params, shear_frame, Features, LightKey};
 use crate::scene::{LightFormat, LightMethod, Scene};
 use crate::vk::commands::{barrier, one_shot, Access};
 use crate::vk::memory::{Buffer, Image, Sampler};
@@ -65,7 +65,7 @@ pub struct Renderer {
     density: Image,
     placeholder_light: Image,
     light: Option<(LightKey, Image)>,
-    light_passes: HashMap<Features, LightVolumePass>,
+    light_passes: HashMap<(Features, LightMethod), LightVolumePass>,
     sweep_passes: HashMap<Features, LightSweepPass>,
     march_passes: HashMap<Features, MarchPass>,
     profiler: Profiler,
@@ -237,8 +237,8 @@ impl Renderer {
             "light sample counters",
             scene.render.light_res as usize,
         )?;
-        self.ensure_passes(&features)?;
-        if run_light && scene.render.light_method == LightMethod::Sweep {
+        self.ensure_passes(&features, scene.light_method())?;
+        if run_light && scene.light_method() == LightMethod::Sweep {
             self.ensure_sweep(&features, scene.render.light_res)?;
         }
         one_shot(&ctx, |cmd| {
@@ -310,17 +310,20 @@ impl Renderer {
         };
         let texel = r.light_format.texel_bytes();
         let n = r.light_res;
+        // The shear's grid is sheared along the light: wider across it than the volume.
+        let dims = shear_frame(scene).map_or([n; 3], |f| f.extent);
         let max3 = self.ctx.properties.limits.max_image_dimension3_d;
-        if n > max3 {
+        if dims.iter().any(|&d| d > max3) {
             return Err(Error::DeviceLimit {
-                what: format!("light volume of {n}^3"),
+                what: format!("light volume of {}x{}x{}", dims[0], dims[1], dims[2]),
                 detail: format!(
                     "{} allows 3D images up to {max3} per axis; lower --light-res",
                     self.ctx.device_name
                 ),
             });
         }
-        check_memory(&self.ctx, "light volume", texel * u64::from(n).pow(3))?;
+        let texels: u64 = dims.iter().map(|&d| u64::from(d)).product();
+        check_memory(&self.ctx, "light volume", texel * texels)?;
         require_format(
             &self.ctx,
             format,
@@ -329,9 +332,9 @@ impl Renderer {
             "the light volume (storage and linear filtering)",
         )?;
         let extent = vk::Extent3D {
-            width: n,
-            height: n,
-            depth: n,
+            width: dims[0],
+            height: dims[1],
+            depth: dims[2],
         };
         let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
         let image = Image::new(&self.ctx, "light volume", extent, format, true, usage)?;
@@ -339,10 +342,14 @@ impl Renderer {
         Ok(true)
     }
 
-    fn ensure_passes(&mut self, features: &Features) -> Result<()> {
-        if features.needs_light_volume() && !self.light_passes.contains_key(features) {
+    fn ensure_passes(&mut self, features: &Features, method: LightMethod) -> Result<()> {
+        let key = (*features, method);
+        if features.needs_light_volume()
+            && method != LightMethod::Sweep
+            && !self.light_passes.contains_key(&key)
+        {
             self.light_passes
-                .insert(*features, LightVolumePass::new(&self.ctx, features)?);
+                .insert(key, LightVolumePass::new(&self.ctx, features, method)?);
         }
         if !self.march_passes.contains_key(features) {
             self.march_passes
@@ -389,10 +396,11 @@ impl Renderer {
             });
             return;
         }
-        let Some(pass) = self.light_passes.get(features) else {
+        let method = key.method();
+        let Some(pass) = self.light_passes.get(&(*features, method)) else {
             return;
         };
-        self.profiler.pass(cmd, "light_volume", |cmd| {
+        self.profiler.pass(cmd, method.pass_name(), |cmd| {
             pass.record(
                 ctx,
                 cmd,

@@ -206,21 +206,48 @@ pub enum LightFormat {
 )]
 #[serde(rename_all = "lowercase")]
 pub enum LightMethod {
-    /// Every light voxel marches toward the light with the shadow step: O(N³·S).
+    /// The shear for a directional light, the march for a point light.
     #[default]
+    Auto,
+    /// Every light voxel marches toward the light with the shadow step: O(N³·S).
     March,
     /// One pass slice by slice along the light, resampling the previous slice: O(N³), with
     /// diffusion that grows with the light's path through the material (large on translucent
     /// sponges and backlit scenes). Directional lights only.
     Sweep,
+    /// One thread per light ray on a grid sheared along the light, carrying the running
+    /// optical depth: O(N³) like the sweep, without its diffusion (nothing is resampled).
+    /// Directional lights only.
+    Shear,
 }
 
 impl LightMethod {
     /// The name used in scene files, on the command line and in JSON.
     pub fn name(self) -> &'static str {
         match self {
+            LightMethod::Auto => "auto",
             LightMethod::March => "march",
             LightMethod::Sweep => "sweep",
+            LightMethod::Shear => "shear",
+        }
+    }
+
+    /// The method that runs for a light of `kind`: `Auto` picks the shear for a directional
+    /// light (as accurate as the march, several times faster) and the march otherwise.
+    pub fn resolve(self, kind: LightKind) -> LightMethod {
+        match (self, kind) {
+            (LightMethod::Auto, LightKind::Directional) => LightMethod::Shear,
+            (LightMethod::Auto, _) => LightMethod::March,
+            (m, _) => m,
+        }
+    }
+
+    /// The profiler's name for the pass that fills the light volume this way.
+    pub fn pass_name(self) -> &'static str {
+        match self {
+            LightMethod::Auto | LightMethod::March => "light_volume",
+            LightMethod::Sweep => "light_sweep",
+            LightMethod::Shear => "light_shear",
         }
     }
 }
@@ -355,7 +382,7 @@ impl Default for RenderCfg {
             shadow_steps: 64,
             light_res: 128,
             light_format: LightFormat::R16f,
-            light_method: LightMethod::March,
+            light_method: LightMethod::Auto,
             min_transmittance: 0.003,
             empty_space_skipping: true,
             clip_to_material: true,
@@ -364,6 +391,12 @@ impl Default for RenderCfg {
 }
 
 impl Scene {
+    /// How the light pass fills this scene's light volume (`render.light_method` with
+    /// `auto` resolved for the scene's light).
+    pub fn light_method(&self) -> LightMethod {
+        self.render.light_method.resolve(self.light.kind)
+    }
+
     /// The built-in bread slice (the paper's Fig. 6, left): a loaf cut open to show its crumb.
     pub fn builtin_default() -> Self {
         Scene {
@@ -495,14 +528,15 @@ impl Scene {
         range_u32("render.shadow_steps", r.shadow_steps, 1, 100_000)?;
         range_u32("render.light_res", r.light_res, 2, 2048)?;
         range_f32("render.min_transmittance", r.min_transmittance, 0.0, 1.0)?;
-        if r.light_method == LightMethod::Sweep
+        if matches!(r.light_method, LightMethod::Sweep | LightMethod::Shear)
             && r.shadows == ShadowMode::Precomputed
             && l.kind == LightKind::Point
         {
+            let name = r.light_method.name();
             return Err(Error::invalid(
                 "render.light_method",
-                "\"sweep\"",
-                "\"march\" with a point light (the sweep needs a directional light)",
+                format!("\"{name}\""),
+                &format!("\"march\" with a point light (the {name} needs a directional light)"),
             ));
         }
         self.crumb_validate()

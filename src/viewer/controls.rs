@@ -105,9 +105,10 @@ pub fn apply(scene: &mut Scene, initial: &Scene, action: Action) -> bool {
         Action::ShadowSteps(up) => r.shadow_steps = scale(r.shadow_steps, up, 4, 8192),
         Action::LightRes(up) => r.light_res = scale(r.light_res, up, 8, 512),
         Action::CycleLightMethod => {
-            r.light_method = match r.light_method {
-                LightMethod::March => LightMethod::Sweep,
-                LightMethod::Sweep => LightMethod::March,
+            r.light_method = match r.light_method.resolve(scene.light.kind) {
+                LightMethod::Auto | LightMethod::March => LightMethod::Sweep,
+                LightMethod::Sweep => LightMethod::Shear,
+                LightMethod::Shear => LightMethod::March,
             }
         }
         Action::ToggleSkipping => r.empty_space_skipping = !r.empty_space_skipping,
@@ -261,7 +262,7 @@ pub fn title(scene: &Scene, frame: &Frame, frame_ms: f64) -> String {
     let light = if scene.light.kind == LightKind::None {
         "no light".to_string()
     } else {
-        // The light pass is named after its method (light_volume, light_sweep).
+        // The light pass is named after its method (light_volume, light_sweep, light_shear).
         let cached = if frame.timings.iter().any(|t| t.name.starts_with("light_")) {
             ""
         } else if r.shadows == ShadowMode::Precomputed {
@@ -271,7 +272,7 @@ pub fn title(scene: &Scene, frame: &Frame, frame_ms: f64) -> String {
         };
         format!("shadows {}{cached}", r.shadows.name())
     };
-    let method = r.light_method.name();
+    let method = scene.light_method().name();
     let skip = if r.empty_space_skipping { "on" } else { "off" };
     format!(
         "miga {}x{} | GPU ms: {} | frame {:.0} ms | {light}, steps {}, shadow steps {}, \
@@ -358,11 +359,14 @@ mod tests {
         let before = scene.clone();
         assert!(!apply(&mut scene, &initial, Action::CycleLightMethod));
         assert_eq!(scene, before);
+        // A directional light: auto is the shear, and the cycle goes on from there.
         scene.light.kind = LightKind::Directional;
+        assert!(apply(&mut scene, &initial, Action::CycleLightMethod));
+        assert_eq!(scene.render.light_method, LightMethod::March);
         assert!(apply(&mut scene, &initial, Action::CycleLightMethod));
         assert_eq!(scene.render.light_method, LightMethod::Sweep);
         assert!(apply(&mut scene, &initial, Action::CycleLightMethod));
-        assert_eq!(scene.render.light_method, LightMethod::March);
+        assert_eq!(scene.render.light_method, LightMethod::Shear);
         assert!(apply(&mut scene, &initial, Action::ToggleSkipping));
     }
 
