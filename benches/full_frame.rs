@@ -1,6 +1,6 @@
 //! The foundation's performance target, in one run: GPU ms per pass at full size (1440×990,
-//! 140 steps) with precomputed shadows by the sweep and by the per-voxel march (medians of 5
-//! frames after a warm-up), naive shadow rays (median of 2) and no shadows, and the
+//! 140 steps) with precomputed shadows by the shear (the default), the sweep and the per-voxel
+//! march (medians of 5 frames after a warm-up), naive shadow rays (median of 2) and no shadows, and the
 //! naive/precomputed ratios; first on the default bread slice, then on the toolchain
 //! prototype's workload (uniform random 128³ density, no crust or cut, extinction 4), where
 //! rays are long and every primary step pays a long shadow ray.
@@ -29,12 +29,13 @@ fn random_volume(n: usize) -> Volume {
     v
 }
 
-/// Prints one table: total and light-pass GPU ms per shadow mode (precomputed by the sweep
-/// and by the per-voxel march, the default), and the ratios.
+/// Prints one table: total and light-pass GPU ms per shadow mode (precomputed by the shear,
+/// the default, by the sweep and by the per-voxel march), and the ratios.
 fn measure(ctx: &Arc<Context>, title: &str, base: &Scene, volume: &Volume, naive_frames: usize) {
     let mut renderer = Renderer::new(ctx, volume).expect("renderer");
     let mut results = Vec::new();
     for (label, mode, method, frames) in [
+        ("shear", ShadowMode::Precomputed, LightMethod::Shear, 5),
         ("sweep", ShadowMode::Precomputed, LightMethod::Sweep, 5),
         ("march", ShadowMode::Precomputed, LightMethod::March, 5),
         ("naive", ShadowMode::Naive, LightMethod::March, naive_frames),
@@ -78,11 +79,12 @@ fn measure(ctx: &Arc<Context>, title: &str, base: &Scene, volume: &Volume, naive
             100.0 * light / total
         );
     }
-    let naive = results[2].1;
+    let naive = results[3].1;
     println!(
-        "  naive / precomputed: {:.1}x (sweep), {:.1}x (march)",
+        "  naive / precomputed: {:.1}x (shear), {:.1}x (sweep), {:.1}x (march)",
         naive / results[0].1,
-        naive / results[1].1
+        naive / results[1].1,
+        naive / results[2].1
     );
 }
 

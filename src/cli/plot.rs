@@ -24,7 +24,7 @@ const SERIES: [(&str, [u8; 3]); 5] = [
     ("naive", [200, 40, 40]),
     ("march", [40, 80, 200]),
     ("sweep", [30, 150, 60]),
-    ("shear", [220, 140, 0]),
+    ("shear", [150, 60, 190]),
 ];
 
 /// Draws `points` (x = GPU ms, y = RMSE, both > 0) to a PNG at `path`.
@@ -107,12 +107,13 @@ pub fn draw(points: &[Point], path: &Path) -> miga::Result<()> {
             black,
         );
     }
-    ring(&mut img, W as i32 - RIGHT + 30, TOP + 20 + 24 * 4, 7, black);
+    let below = 24 * SERIES.len() as i32;
+    ring(&mut img, W as i32 - RIGHT + 30, TOP + 20 + below, 7, black);
     text(
         &mut img,
         "FRONTIER",
         W as i32 - RIGHT + 44,
-        TOP + 15 + 24 * 4,
+        TOP + 15 + below,
         black,
     );
     img.save(path).map_err(|e| miga::Error::Io {
