@@ -49,22 +49,12 @@ void main() {
     // steps farther from the light sits at s = −m·delta.
     vec3 o = unmap(vec3(uv, (float(first) + 0.5) / float(n)));
     vec2 span = material_interval(o, w);
-    float h = P.shadow.x;
     float tau = 0.0;
     uint samples = 0u;
     float hi = span.y;
     for (int m = 0; m < n; ++m) {
         float lo = -float(m) * delta;
-        float a = max(lo, span.x);
-        float b = min(hi, span.y);
-        if (b > a) {
-            uint k = uint(ceil((b - a) / h));
-            float hs = (b - a) / float(k);
-            for (uint j = 0u; j < k; ++j) {
-                tau += extinction_at(o + w * (a + (float(j) + 0.5) * hs)) * hs;
-            }
-            samples += k;
-        }
+        samples += add_segment_depth(tau, o, w, max(lo, span.x), min(hi, span.y));
         tau = min(tau, P.shadow.y);
         imageStore(light_img, ivec3(ivec2(id), first + m * dir), vec4(tau));
         hi = lo;

@@ -97,13 +97,7 @@ void main() {
         tau = resample(prev, n, u);
         // The segment p -> q, clipped to the material (cut faces, cylinder) like the march.
         vec2 span = material_interval(p, w);
-        float s0 = max(span.x, 0.0);
-        float s1 = min(span.y, delta);
-        uint m = s1 > s0 ? max(1u, uint(ceil((s1 - s0) / P.shadow.x))) : 0u;
-        float hs = (s1 - s0) / float(max(m, 1u));
-        for (uint k = 0u; k < m; ++k) {
-            tau += extinction_at(p + w * (s0 + (float(k) + 0.5) * hs)) * hs;
-        }
+        add_segment_depth(tau, p, w, max(span.x, 0.0), min(span.y, delta));
         tau = min(tau, P.shadow.y);
     }
     carry.tau[cur + id.y * n + id.x] = tau;

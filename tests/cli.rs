@@ -178,24 +178,16 @@ fn light_method_flag_picks_the_light_pass() {
             .map(|p| p["name"].as_str().unwrap().to_string())
             .collect()
     };
-    // The shear for the default directional light.
-    assert_eq!(passes(&[]), ["light_shear", "march"]);
-    assert_eq!(
-        passes(&["--light-method", "auto"]),
-        ["light_shear", "march"]
-    );
-    assert_eq!(
-        passes(&["--light-method", "march"]),
-        ["light_volume", "march"]
-    );
-    assert_eq!(
-        passes(&["--light-method", "sweep"]),
-        ["light_sweep", "march"]
-    );
-    assert_eq!(
-        passes(&["--light-method", "shear"]),
-        ["light_shear", "march"]
-    );
+    // The shear for the default directional light (auto), or the method asked for.
+    for (flags, light_pass) in [
+        (&[][..], "light_shear"),
+        (&["--light-method", "auto"], "light_shear"),
+        (&["--light-method", "march"], "light_volume"),
+        (&["--light-method", "sweep"], "light_sweep"),
+        (&["--light-method", "shear"], "light_shear"),
+    ] {
+        assert_eq!(passes(flags), [light_pass, "march"], "{flags:?}");
+    }
     // A point light: auto takes the march, and asking for the sweep or shear is an error.
     let scene = dir.join("point.toml");
     std::fs::write(

@@ -255,6 +255,21 @@ uint first_step_after(float t, float t0, float h, uint i) {
     return max(uint(max(j, 0.0)), i + 1u);
 }
 
+// Adds to `tau` the optical depth of o + w s over s in [s0, s1] (nothing when s1 <= s0), by
+// the midpoint rule with substeps no longer than the shadow step; returns the substeps taken.
+// The sweep and the shear integrate their texel-to-texel segments with it.
+uint add_segment_depth(inout float tau, vec3 o, vec3 w, float s0, float s1) {
+    if (s1 <= s0) {
+        return 0u;
+    }
+    uint m = max(1u, uint(ceil((s1 - s0) / P.shadow.x)));
+    float hs = (s1 - s0) / float(m);
+    for (uint k = 0u; k < m; ++k) {
+        tau += extinction_at(o + w * (s0 + (float(k) + 0.5) * hs)) * hs;
+    }
+    return m;
+}
+
 vec3 to_world(vec3 p) {
     return P.vol_min.xyz + p * P.vol_size.xyz;
 }

@@ -196,7 +196,7 @@ impl LightKey {
         let l = &scene.light;
         let light = match l.kind {
             LightKind::Point => l.position,
-            LightKind::Directional => (-Vec3::from(l.direction).normalize_or_zero()).to_array(),
+            LightKind::Directional => toward_light(l).to_array(),
             LightKind::None => [0.0; 3],
         };
         let r = &scene.render;
@@ -274,7 +274,6 @@ pub fn gpu_params(scene: &Scene) -> GpuParams {
     } else {
         l.color.map(|c| c * l.intensity)
     };
-    let toward_light = -Vec3::from(l.direction).normalize_or_zero();
     let tau_cap = match r.light_format {
         LightFormat::R16f => 65504.0,
         LightFormat::R32f => 1.0e30,
@@ -305,7 +304,7 @@ pub fn gpu_params(scene: &Scene) -> GpuParams {
         background: c3(scene.image.background, r.min_transmittance),
         crumb_color: c3(m.crumb_color, m.ambient),
         crust_color: c3(m.crust_color, m.diffuse),
-        light_dir: v4(toward_light, m.specular),
+        light_dir: v4(toward_light(l), m.specular),
         light_pos: c3(l.position, scene.crust.thickness),
         light_color: c3(light_rgb, scene.crust.density),
         shadow: [diag / r.shadow_steps as f32, tau_cap, 0.0, 0.0],
@@ -337,8 +336,17 @@ pub fn shear_frame(scene: &Scene) -> Option<ShearFrame> {
     {
         return None;
     }
-    let toward_light = -Vec3::from(l.direction).normalize_or_zero();
-    ShearFrame::new(toward_light, Vec3::from(scene.volume.extent), r.light_res)
+    ShearFrame::new(
+        toward_light(l),
+        Vec3::from(scene.volume.extent),
+        r.light_res,
+    )
+}
+
+/// Unit vector toward a directional light (against the way its light travels); zero when
+/// the direction is.
+fn toward_light(l: &crate::scene::Light) -> Vec3 {
+    -Vec3::from(l.direction).normalize_or_zero()
 }
 
 #[cfg(test)]
