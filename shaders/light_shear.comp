@@ -9,7 +9,11 @@
 // point, to the midpoint rule's order. The march reads the grid through the affine map
 // P.light_map (volume point → texture coordinate); this pass places texels by its inverse
 // P.light_unmap. Image z runs along the light's dominant axis, x and y across it.
-// Directional lights only.
+//
+// For a point light the grid is projective: six faces of a cube around the light
+// (P.light_faces, CubeFrame in src/passes/light_shear.rs), each with depth slices, packed
+// into one image. A column at fixed (u, v) of a face is the ray from the light along
+// (±1, u, v); the thread for it (z = face) walks it outward from the light.
 
 layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
@@ -28,7 +32,52 @@ vec3 unmap(vec3 t) {
     return vec3(dot(P.light_unmap[0], h), dot(P.light_unmap[1], h), dot(P.light_unmap[2], h));
 }
 
+// One column of face gl_GlobalInvocationID.z of the cube grid around a point light.
+void cube_column() {
+    uvec3 id = gl_GlobalInvocationID;
+    vec4 g0 = P.light_faces[3u * id.z];
+    vec4 g1 = P.light_faces[3u * id.z + 1u];
+    vec4 g2 = P.light_faces[3u * id.z + 2u];
+    ivec3 origin = ivec3(g2.xyz);
+    int slices = int(g1.z);
+    if (slices == 0 || id.x >= uint(g1.x) || id.y >= uint(g1.y)) {
+        return;
+    }
+    uint a = id.z / 2u;
+    vec3 dir = vec3(0.0);
+    dir[a] = id.z % 2u == 0u ? 1.0 : -1.0;
+    dir[(a + 1u) % 3u] = g0.x + (float(id.x) + 0.5) / g0.z;
+    dir[(a + 2u) % 3u] = g0.y + (float(id.y) + 0.5) / g2.w;
+    // World length per unit depth, and the ray in volume units per world length.
+    float lambda = length(dir * P.vol_size.xyz);
+    vec3 w = dir / lambda;
+    vec3 light = (P.light_pos.xyz - P.vol_min.xyz) / P.vol_size.xyz;
+    // Clip to the material from where the ray enters the box, not from a light far away:
+    // a ray nearly along a cylinder crust's axis solves an ill-conditioned quadratic, and in
+    // f32 from a distant origin its roots would move.
+    float s_in = max(unit_box_interval(light, w).x, 0.0);
+    vec3 o = light + w * s_in;
+    vec2 span = material_interval(o, w);
+    float tau = 0.0;
+    uint samples = 0u;
+    float prev = -s_in;
+    for (int k = 0; k < slices; ++k) {
+        float s = (g0.w + float(k) / g1.w) * lambda - s_in;
+        samples += add_segment_depth(tau, o, w, max(prev, span.x), min(s, span.y));
+        tau = min(tau, P.shadow.y);
+        imageStore(light_img, origin + ivec3(ivec2(id.xy), k), vec4(tau));
+        prev = s;
+    }
+    if (COUNT_SAMPLES) {
+        atomicAdd(counters.rows[(id.y + id.z * 131u) % uint(P.dims.z)], samples);
+    }
+}
+
 void main() {
+    if (LIGHT_KIND == LIGHT_POINT) {
+        cube_column();
+        return;
+    }
     ivec3 size = imageSize(light_img);
     uvec2 id = gl_GlobalInvocationID.xy;
     if (id.x >= uint(size.x) || id.y >= uint(size.y)) {
@@ -60,6 +109,6 @@ void main() {
         hi = lo;
     }
     if (COUNT_SAMPLES) {
-        atomicAdd(counters.rows[id.y % uint(n)], samples);
+        atomicAdd(counters.rows[id.y % P.dims.z], samples);
     }
 }

@@ -188,35 +188,36 @@ fn light_method_flag_picks_the_light_pass() {
     ] {
         assert_eq!(passes(flags), [light_pass, "march"], "{flags:?}");
     }
-    // A point light: auto takes the march, and asking for the sweep or shear is an error.
+    // A point light: auto takes the shear (its cube grid), the march when asked, and asking
+    // for the sweep is an error.
     let scene = dir.join("point.toml");
     std::fs::write(
         &scene,
         "[light]\nkind = \"point\"\nposition = [2.0, 2.0, 2.0]\n",
     )
     .unwrap();
+    let s = scene.to_str().unwrap();
+    assert_eq!(passes(&[s]), ["light_shear", "march"]);
     assert_eq!(
-        passes(&[scene.to_str().unwrap()]),
+        passes(&[s, "--light-method", "march"]),
         ["light_volume", "march"]
     );
     std::fs::remove_file(&png).unwrap();
-    for method in ["sweep", "shear"] {
-        let out = miga(&[
-            "render",
-            scene.to_str().unwrap(),
-            "--light-method",
-            method,
-            "-o",
-            png.to_str().unwrap(),
-        ]);
-        assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-        let err = stderr(&out);
-        assert!(
-            err.contains("render.light_method") && err.contains(method),
-            "{err}"
-        );
-        assert!(!png.exists(), "nothing is written on bad input");
-    }
+    let out = miga(&[
+        "render",
+        s,
+        "--light-method",
+        "sweep",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    let err = stderr(&out);
+    assert!(
+        err.contains("render.light_method") && err.contains("sweep"),
+        "{err}"
+    );
+    assert!(!png.exists(), "nothing is written on bad input");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -221,9 +221,9 @@ fn specular_matches_the_reference() {
     assert!(errs[1] < 0.005 * rms, "{errs:?} against RMS {rms}");
 }
 
-#[test]
-fn sweep_light_volume_matches_the_reference_like_the_march() {
-    let v = smooth_volume(16);
+/// The scene the light-method tests compare against the reference: 32×24, no specular,
+/// a 16³ light volume in r32f (so that storage rounding does not enter).
+fn light_method_scene() -> Scene {
     let mut s = Scene::builtin_default();
     s.image.width = 32;
     s.image.height = 24;
@@ -232,25 +232,36 @@ fn sweep_light_volume_matches_the_reference_like_the_march() {
     s.render.shadow_steps = 64;
     s.render.steps = 96;
     s.render.light_format = miga::scene::LightFormat::R32f;
+    s
+}
+
+/// RMSE of each scene's frame against the reference on every pixel of the 32×24 image.
+fn rmse_against_reference(v: &miga::vol::Volume, scenes: &[Scene]) -> Vec<f64> {
+    let frames = render_validated(v, scenes);
+    let pixels = stratified_pixels(32, 24, 32 * 24, 2);
+    scenes
+        .iter()
+        .zip(&frames)
+        .map(|(s, f)| {
+            let reference = Model::new(s, v).evaluate(&pixels);
+            error_stats(f, &pixels, &reference).rmse
+        })
+        .collect()
+}
+
+#[test]
+fn sweep_light_volume_matches_the_reference_like_the_march() {
+    let v = smooth_volume(16);
     let mut scenes = Vec::new();
     for dir in [[0.0, 0.0, -1.0], [0.45, -0.6, -0.65]] {
         for method in [LightMethod::March, LightMethod::Sweep, LightMethod::Shear] {
-            let mut s = s.clone();
+            let mut s = light_method_scene();
             s.light.direction = dir;
             s.render.light_method = method;
             scenes.push(s);
         }
     }
-    let frames = render_validated(&v, &scenes);
-    let pixels = stratified_pixels(32, 24, 32 * 24, 2);
-    let errs: Vec<f64> = scenes
-        .iter()
-        .zip(&frames)
-        .map(|(s, f)| {
-            let reference = Model::new(s, &v).evaluate(&pixels);
-            error_stats(f, &pixels, &reference).rmse
-        })
-        .collect();
+    let errs = rmse_against_reference(&v, &scenes);
     eprintln!("RMSE march/sweep/shear, axis light then oblique: {errs:?}");
     // Along an axis the sweep resamples at voxel centres: as good as the march.
     assert!(errs[1] < 1.5 * errs[0] + 1e-3, "{errs:?}");
@@ -262,32 +273,59 @@ fn sweep_light_volume_matches_the_reference_like_the_march() {
     }
 }
 
+/// The shear for a point light: six projective faces of a cube around it, each column a ray
+/// from the light. Outside the box, just outside a face (most of the box in one face whose
+/// near slices are tiny) and inside the box (all six faces meet at the light), it must be
+/// more accurate than the per-voxel march against the reference (measured 25–50% lower
+/// RMSE: its slices start on the box's face and its outer columns are the box's edge rays,
+/// where the march's voxel centres can only clamp).
 #[test]
-fn light_method_key_parses_and_sweep_and_shear_refuse_point_lights() {
+fn point_light_shear_is_more_accurate_than_the_march() {
+    let v = smooth_volume(16);
+    let mut scenes = Vec::new();
+    for position in [[1.2, 0.9, 1.1], [0.1, 0.0, 0.56], [-0.15, 0.1, 0.05]] {
+        for method in [LightMethod::March, LightMethod::Shear] {
+            let mut s = light_method_scene();
+            s.light.kind = miga::scene::LightKind::Point;
+            s.light.intensity = 1.5;
+            s.light.position = position;
+            s.render.light_method = method;
+            scenes.push(s);
+        }
+    }
+    let errs = rmse_against_reference(&v, &scenes);
+    eprintln!("RMSE march/shear, point light outside, near a face, inside: {errs:?}");
+    for pair in errs.chunks(2) {
+        assert!(pair[1] < pair[0], "{errs:?}");
+    }
+}
+
+#[test]
+fn light_method_key_parses_and_the_sweep_refuses_point_lights() {
     let path = std::path::Path::new("s.toml");
     let s = Scene::from_toml("[render]\nlight_method = \"sweep\"\n", path).unwrap();
     assert_eq!(s.render.light_method, LightMethod::Sweep);
     let s = Scene::from_toml("[render]\nlight_method = \"shear\"\n", path).unwrap();
     assert_eq!(s.light_method(), LightMethod::Shear);
-    // auto: the shear for a directional light, the march for a point light.
+    // auto: the shear, for a directional light and for a point light.
     let mut s = Scene::default();
     assert_eq!(s.render.light_method, LightMethod::Auto);
     assert_eq!(s.light_method(), LightMethod::Shear);
     s.light.kind = miga::scene::LightKind::Point;
-    assert_eq!(s.light_method(), LightMethod::March);
+    assert_eq!(s.light_method(), LightMethod::Shear);
     assert!(s.validate().is_ok());
-    for method in ["sweep", "shear"] {
-        let err = Scene::from_toml(
+    let point = |method: &str| {
+        Scene::from_toml(
             &format!("[render]\nlight_method = \"{method}\"\n[light]\nkind = \"point\"\n"),
             path,
         )
-        .unwrap_err()
-        .to_string();
-        assert!(
-            err.contains("render.light_method") && err.contains("march") && err.contains(method),
-            "{err}"
-        );
-    }
+    };
+    assert!(point("shear").is_ok() && point("march").is_ok());
+    let err = point("sweep").unwrap_err().to_string();
+    assert!(
+        err.contains("render.light_method") && err.contains("shear") && err.contains("sweep"),
+        "{err}"
+    );
     let err = Scene::from_toml("[render]\nlight_method = \"slices\"\n", path)
         .unwrap_err()
         .to_string();

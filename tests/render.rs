@@ -92,14 +92,21 @@ fn small_crumb_volume() -> Volume {
     miga::crumb::generate(&Default::default(), 48, 7, &mut |_| {}).unwrap()
 }
 
-#[test]
-fn precomputed_shadows_agree_with_naive_shadow_rays() {
-    let volume = small_crumb_volume();
+/// The default slice at 120×84 with 48 shadow steps and a 96³ light volume, for comparing
+/// shadow modes.
+fn shadow_scene() -> Scene {
     let mut scene = Scene::builtin_default();
     scene.image.width = 120;
     scene.image.height = 84;
     scene.render.shadow_steps = 48;
     scene.render.light_res = 96;
+    scene
+}
+
+#[test]
+fn precomputed_shadows_agree_with_naive_shadow_rays() {
+    let volume = small_crumb_volume();
+    let mut scene = shadow_scene();
     // The per-voxel march takes the same steps toward the light as a naive ray.
     scene.render.light_method = miga::scene::LightMethod::March;
     let mut naive = scene.clone();
@@ -127,6 +134,39 @@ fn precomputed_shadows_agree_with_naive_shadow_rays() {
         off > 10.0 * e.max(1e-4) && off > 3.0 * e_sweep,
         "shadows off differs by only {off}"
     );
+}
+
+#[test]
+fn a_point_lights_cube_grid_agrees_with_naive_shadow_rays() {
+    let volume = small_crumb_volume();
+    let mut scene = shadow_scene();
+    scene.light.kind = miga::scene::LightKind::Point;
+    let mut scenes = Vec::new();
+    // Outside the loaf, in front of its cut face; then inside it.
+    for position in [[0.9, 0.6, 1.2], [0.05, 0.1, -0.1]] {
+        for shadows in [ShadowMode::Precomputed, ShadowMode::Naive, ShadowMode::None] {
+            let mut s = scene.clone();
+            s.light.position = position;
+            s.render.shadows = shadows;
+            scenes.push(s);
+        }
+    }
+    assert_eq!(scenes[0].light_method(), miga::scene::LightMethod::Shear);
+    let frames = render_validated(&volume, &scenes);
+    for (f, position) in frames.chunks(3).zip(["outside", "inside"]) {
+        let e = rmse(&f[0], &f[1]);
+        let off = rmse(&f[2], &f[1]);
+        eprintln!("point light {position}: shear vs naive {e}, shadows off {off}");
+        // Measured 0.0022 outside and 0.0006 inside. The per-voxel march takes the naive ray's
+        // own steps (0.0016 and 0.0002 from it) where the cube grid steps from slice to
+        // slice; against the exact reference the cube grid is the closer of the two
+        // (tests/reference.rs).
+        assert!(e < 3e-3, "{position}: RMSE cube grid vs naive = {e}");
+        assert!(
+            off > 10.0 * e.max(1e-4),
+            "{position}: shadows off differs by only {off}"
+        );
+    }
 }
 
 #[test]

@@ -182,18 +182,41 @@ fn shear_samples_counted_on_the_gpu_match_the_cpu_replay() {
     scene.image.height = 16;
     scene.render.light_res = 24;
     scene.render.light_method = miga::scene::LightMethod::Shear;
-    let gpu = common::with_validated_context(|ctx| {
+    // The sheared grid of the directional light, then the cube grids of point lights: far
+    // above (the cut face at z = ½ then lies on a slice, where only the skipped zero-length
+    // segments keep the GPU's f32 and the CPU's f64 from disagreeing), close above, in front
+    // of the cut and inside the loaf.
+    let mut scenes = vec![scene.clone()];
+    for position in [
+        [0.0, 0.0, 9.0],
+        [0.0, 0.0, 0.7],
+        [1.2, 0.9, 1.1],
+        [0.1, -0.2, 0.05],
+    ] {
+        let mut s = scene.clone();
+        s.light.kind = miga::scene::LightKind::Point;
+        s.light.position = position;
+        scenes.push(s);
+    }
+    let gpu: Vec<f64> = common::with_validated_context(|ctx| {
         let mut r = Renderer::new(ctx, &volume).unwrap();
         r.set_count_samples(true);
-        r.render(&scene).unwrap().samples.unwrap().light_volume as f64
+        scenes
+            .iter()
+            .map(|s| r.render(s).unwrap().samples.unwrap().light_volume as f64)
+            .collect()
     });
-    let cpu = miga::reference::Model::new(&scene, &volume)
-        .sample_counts(&scene, 1)
-        .light_volume;
-    // One sample per texel segment inside the material, at least: the grid holds 24³ or more.
-    assert!(gpu > 1000.0, "{gpu}");
-    assert!(
-        (gpu - cpu).abs() <= 1e-3 * cpu,
-        "GPU {gpu} against CPU {cpu}"
-    );
+    for (s, gpu) in scenes.iter().zip(gpu) {
+        let cpu = miga::reference::Model::new(s, &volume)
+            .sample_counts(s, 1)
+            .light_volume;
+        // One sample per texel segment inside the material, at least: the grid holds 24³
+        // or more.
+        assert!(gpu > 1000.0, "{gpu}");
+        assert!(
+            (gpu - cpu).abs() <= 1e-3 * cpu,
+            "{:?}: GPU {gpu} against CPU {cpu}",
+            s.light.kind
+        );
+    }
 }

@@ -259,7 +259,11 @@ uint first_step_after(float t, float t0, float h, uint i) {
 // the midpoint rule with substeps no longer than the shadow step; returns the substeps taken.
 // The sweep and the shear integrate their texel-to-texel segments with it.
 uint add_segment_depth(inout float tau, vec3 o, vec3 w, float s0, float s1) {
-    if (s1 <= s0) {
+    // A segment shorter than 1e-4 of a shadow step is skipped: it adds at most that
+    // fraction of one step's optical depth, and it is what is left where a cut face
+    // coincides with a slice of the grid, where rounding alone would decide whether a whole
+    // substep is taken.
+    if (s1 - s0 <= 1e-4 * P.shadow.x) {
         return 0u;
     }
     uint m = max(1u, uint(ceil((s1 - s0) / P.shadow.x)));

@@ -13,6 +13,9 @@ layout(constant_id = 8) const uint NUM_BITES = 0u;      // ellipsoids taken out
 layout(constant_id = 9) const bool SLICES = false;      // gaps between slices
 // Clip rays to where material can be (box, cuts, crust outline); false marches the whole box.
 layout(constant_id = 10) const bool CLIP_TO_MATERIAL = true;
+// The light volume of a point light on six projective grids around it (the shear's), read
+// through P.light_faces instead of P.light_map.
+layout(constant_id = 11) const bool CUBE_GRID = false;
 
 const uint SHADOWS_NONE = 0u;
 const uint SHADOWS_PRECOMPUTED = 1u;
@@ -27,6 +30,7 @@ const uint CRUST_LOAF = 3u;
 const uint MAX_CUTS = 8u;
 const uint MAX_BITES = 4u;
 const uint GRADIENT_LEN = 16u;
+const uint CUBE_FACES = 6u;
 // Largest finite half float: optical depth saturates here (exp(-65504) is 0 in any format).
 const float TAU_MAX_R16F = 65504.0;
 
@@ -55,4 +59,8 @@ layout(std140, set = 0, binding = 0) uniform Params {
     // volume point p, and its inverse. The identity, but for the shear's sheared grid.
     vec4 light_map[3];
     vec4 light_unmap[3];
+    // Face f of the cube grid (+x, -x, +y, -y, +z, -z): [3f] (u0, v0, 1/du, d0),
+    // [3f + 1] (width, height, slices, 1/delta), [3f + 2] (image origin xyz, 1/dv); zero slices
+    // for a face left out. See CubeFrame in src/passes/light_shear.rs.
+    vec4 light_faces[3u * CUBE_FACES];
 } P;

@@ -180,8 +180,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 method: method_label(&s),
                 steps,
                 light_res,
-                light_texels: miga::passes::params::shear_frame(&s)
-                    .map_or(f64::from(light_res).powi(3), |f| f.texels() as f64),
+                light_texels: miga::passes::params::light_grid_extent(&s)
+                    .iter()
+                    .map(|&e| f64::from(e))
+                    .product(),
                 shadow_steps,
                 measured,
                 samples,

@@ -6,10 +6,15 @@
 //! sweep, with no resampling between slices, so none of the sweep's diffusion. Its error is
 //! the march's (the midpoint rule along the ray, trilinear lookup between texels).
 //!
-//! The grid keeps the volume's texel spacing: N slices along the light's dominant axis a (in
-//! volume units), and across it, in u = p_b − s_b·p_a and v = p_c − s_c·p_a with
-//! s = w / w_a, as many texels as cover the unit cube's shadow, N·(1 + |s_b|) by
-//! N·(1 + |s_c|): up to 4× the texels of an N³ volume at 45° on both axes, none off axis.
+//! The grid keeps the volume's texel spacing: N + 1 slices along the light's dominant axis a
+//! (at p_a = k/N, the cube's faces included, so that a lookup near the lit face interpolates
+//! where a grid of voxel centres, the march's, can only clamp), and across it, in
+//! u = p_b − s_b·p_a and v = p_c − s_c·p_a with s = w / w_a, as many texels as cover the
+//! unit cube's shadow, N·(1 + |s_b|) by N·(1 + |s_c|): up to 4× the texels of an N³ volume
+//! at 45° on both axes.
+//!
+//! A point light's grid ([`CubeFrame`]) is projective instead: six faces of a cube around
+//! the light, each a pyramid of rays with depth slices.
 
 use glam::Vec3;
 
@@ -51,27 +56,38 @@ impl ShearFrame {
             return None;
         }
         let (b, c) = ((a + 1) % 3, (a + 2) % 3);
-        let nf = n as f32;
+        let nf = n.max(1) as f32;
         let mut map = [[0.0; 4]; 3];
         let mut unmap = [[0.0; 4]; 3];
-        let mut extent_out = [n; 3];
+        let mut extent_out = [n + 1; 3];
+        // N + 1 slices from face to face, p_a = k/N: p_a = z0 + t_z·zs.
+        let zs = (nf + 1.0) / nf;
+        let z0 = -0.5 / nf;
         for (row, axis) in [b, c].into_iter().enumerate() {
             let s = w[axis] / w[a];
-            // u = p_axis − s·p_a spans [lo, lo + 1 + |s|] over the unit cube.
+            // u = p_axis − s·p_a spans [lo, lo + 1 + |s|] over the unit cube. Texel centres
+            // lie at lo + (i + ½)/N, the volume's voxel centres when s = 0: there τ across
+            // the columns is piecewise linear with its kinks at those centres, so the
+            // lookup interpolates it exactly. (Centres on the cube's edges instead cost 40%
+            // more error for an axis light at light_res = the volume's resolution.)
             let lo = (-s).min(0.0);
             let texels = (nf * (1.0 + s.abs()) - 1e-3).ceil().max(1.0) as u32;
             let width = texels as f32 / nf;
+            let start = lo;
             extent_out[row] = texels;
+            // t_row = (u − start) / width.
             map[row][axis] = 1.0 / width;
             map[row][a] = -s / width;
-            map[row][3] = -lo / width;
-            // p_axis = u + s·p_a = t_row·width + lo + s·t_z.
+            map[row][3] = -start / width;
+            // p_axis = u + s·p_a = start + t_row·width + s·(z0 + t_z·zs).
             unmap[axis][row] = width;
-            unmap[axis][2] = s;
-            unmap[axis][3] = lo;
+            unmap[axis][2] = s * zs;
+            unmap[axis][3] = start + s * z0;
         }
-        map[2][a] = 1.0;
-        unmap[a][2] = 1.0;
+        map[2][a] = 1.0 / zs;
+        map[2][3] = -z0 / zs;
+        unmap[a][2] = zs;
+        unmap[a][3] = z0;
         Some(ShearFrame {
             extent: extent_out,
             map,
@@ -82,6 +98,237 @@ impl ShearFrame {
     /// Texels in the grid.
     pub fn texels(&self) -> u64 {
         self.extent.iter().map(|&e| u64::from(e)).product()
+    }
+}
+
+/// Faces of the cube grid around a point light.
+pub const CUBE_FACES: usize = 6;
+
+/// One face of a [`CubeFrame`]: the pyramid of volume points p whose offset d = p − L from
+/// the light is largest along axis a, on the side `sign`. A point there has depth
+/// D = sign·d_a and projective coordinates u = d_b / D, v = d_c / D (b, c the next axes),
+/// so a fixed (u, v) is one ray from the light.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CubeFace {
+    pub axis: usize,
+    pub sign: f32,
+    /// (u, v) at texel (0, 0)'s outer corner; texel (i, j)'s centre is at
+    /// `lo + ((i + ½)·du[0], (j + ½)·du[1])`.
+    pub lo: [f32; 2],
+    /// Texel size in u and v: at most the volume's spacing 1/N at the face's farthest slice,
+    /// finer nearer the light.
+    pub du: [f32; 2],
+    /// Texels across, in u and v.
+    pub size: [u32; 2],
+    /// Depth of slice 0 and the spacing of slices (at most 1/N), and their count: slice k
+    /// lies at D = d0 + k·delta, from the nearest point of the box to its farthest.
+    pub d0: f32,
+    pub delta: f32,
+    pub slices: u32,
+    /// Image texel of the face's texel (0, 0) in slice 0: the faces are packed side by side
+    /// in layers along z.
+    pub origin: [u32; 3],
+}
+
+/// The light volume of a point light on six projective grids, one per face of a cube
+/// around the light (a cube shadow map's layout, with depth slices): every column of texels
+/// lies on one ray from the light, so the shear's column walk fills it with nothing
+/// resampled. Faces that hold no point of the unit cube are left out.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CubeFrame {
+    /// The light, in volume space.
+    pub light: Vec3,
+    pub faces: [Option<CubeFace>; CUBE_FACES],
+    /// Texels of the image the faces are packed into.
+    pub extent: [u32; 3],
+}
+
+impl CubeFrame {
+    /// The grid for a point light at `light` (volume space) and resolution `n`. None when
+    /// the position is not finite.
+    pub fn new(light: Vec3, n: u32) -> Option<Self> {
+        if !light.is_finite() {
+            return None;
+        }
+        let nf = n.max(1) as f32;
+        let mut faces = [None; CUBE_FACES];
+        for (f, slot) in faces.iter_mut().enumerate() {
+            let (a, sign) = (f / 2, if f % 2 == 0 { 1.0 } else { -1.0 });
+            // Depth of the box's nearest and farthest points on this side of the light.
+            let (d0, d1) = (sign * -light[a], sign * (1.0 - light[a]));
+            let (near, far) = (d0.min(d1).max(0.0), d0.max(d1));
+            if far <= 0.0 {
+                continue;
+            }
+            let mut lo = [0.0; 2];
+            let mut size = [0; 2];
+            let mut dus = [0.0; 2];
+            let du = 1.0 / (nf * far);
+            let mut empty = false;
+            for (k, axis) in [(a + 1) % 3, (a + 2) % 3].into_iter().enumerate() {
+                // u = d_b / D over the box's extent in b and this face's depths, within the
+                // pyramid |u| <= 1 (D > 0 but for the light's own point).
+                let ds = [near.max(1e-6), far];
+                let (mut u0, mut u1) = (f32::INFINITY, f32::NEG_INFINITY);
+                for d in ds {
+                    for p in [0.0, 1.0] {
+                        let u = (p - light[axis]) / d;
+                        u0 = u0.min(u);
+                        u1 = u1.max(u);
+                    }
+                }
+                if u0.max(-1.0) > u1.min(1.0) {
+                    empty = true;
+                }
+                // Where the pyramid's side (|u| = 1, the seam with the next face) bounds the
+                // range, one texel more: a lookup at the seam interpolates true values of
+                // this face. Where the box bounds it, none: a column past the box would hold
+                // τ = 0 and darken nothing but the box's edge; a lookup within half a texel of
+                // the edge takes the edge texel, as the march's clamped lookup does.
+                let a = if u0 < -1.0 { -1.0 - 0.5 * du } else { u0 };
+                let b = if u1 > 1.0 { 1.0 + 0.5 * du } else { u1 };
+                // Texel centres from a to b inclusive, no farther apart than du: the outer
+                // columns are the box's edge rays, none lies wholly outside it.
+                let texels = ((b - a) / du - 1e-3).ceil().max(1.0) as u32 + 1;
+                let spacing = (b - a).max(0.0) / (texels - 1) as f32;
+                size[k] = texels;
+                lo[k] = a - 0.5 * spacing;
+                dus[k] = spacing.max(1e-12);
+            }
+            if empty {
+                continue;
+            }
+            let slices = ((far - near) * nf - 1e-3).ceil().max(1.0) as u32 + 1;
+            let face = CubeFace {
+                axis: a,
+                sign,
+                lo,
+                du: dus,
+                size,
+                d0: near,
+                delta: (far - near) / (slices - 1) as f32,
+                slices,
+                origin: [0; 3],
+            };
+            *slot = Some(face);
+        }
+        let extent = pack(&mut faces);
+        Some(CubeFrame {
+            light,
+            faces,
+            extent,
+        })
+    }
+
+    /// Texels in the image.
+    pub fn texels(&self) -> u64 {
+        self.extent.iter().map(|&e| u64::from(e)).product()
+    }
+
+    /// The face holding volume point q, and q's continuous texel coordinates in it (texel
+    /// centres at + ½; z counts slices from the face's first).
+    pub fn locate(&self, q: Vec3) -> Option<(usize, Vec3)> {
+        let d = q - self.light;
+        let ad = d.abs();
+        let a = if ad.x >= ad.y && ad.x >= ad.z {
+            0
+        } else if ad.y >= ad.z {
+            1
+        } else {
+            2
+        };
+        let f = 2 * a + usize::from(d[a] < 0.0);
+        let face = self.faces[f]?;
+        let depth = ad[a].max(1e-20);
+        let u = d[(a + 1) % 3] / depth;
+        let v = d[(a + 2) % 3] / depth;
+        let t = Vec3::new(
+            (u - face.lo[0]) / face.du[0],
+            (v - face.lo[1]) / face.du[1],
+            (ad[a] - face.d0) / face.delta + 0.5,
+        );
+        Some((f, t))
+    }
+
+    /// The volume point at continuous texel coordinates t of face f (inverse of
+    /// [`Self::locate`]).
+    pub fn point(&self, f: usize, t: Vec3) -> Option<Vec3> {
+        let face = self.faces[f]?;
+        let dir = face.direction(t.x, t.y);
+        Some(self.light + dir * (face.d0 + (t.z - 0.5) * face.delta))
+    }
+
+    /// The uniform block's `light_faces`: per face (u0, v0, 1/du, d0), (width, height,
+    /// slices, 1/delta), (origin x, y, z, 1/dv); zeros for a face left out.
+    pub fn params(&self) -> [[f32; 4]; 3 * CUBE_FACES] {
+        let mut out = [[0.0; 4]; 3 * CUBE_FACES];
+        for (f, face) in self.faces.iter().enumerate() {
+            if let Some(c) = face {
+                out[3 * f] = [c.lo[0], c.lo[1], 1.0 / c.du[0], c.d0];
+                out[3 * f + 1] = [
+                    c.size[0] as f32,
+                    c.size[1] as f32,
+                    c.slices as f32,
+                    1.0 / c.delta.max(1e-30),
+                ];
+                let [x, y, z] = c.origin.map(|o| o as f32);
+                out[3 * f + 2] = [x, y, z, 1.0 / c.du[1]];
+            }
+        }
+        out
+    }
+}
+
+/// Packs the faces into one image: in order of depth (slices), then area, each goes to the
+/// current layer (a slab of the image along z as deep as its first face) on a shelf with
+/// room, or on a new shelf, or else opens a new layer. Returns the image's extent.
+fn pack(faces: &mut [Option<CubeFace>; CUBE_FACES]) -> [u32; 3] {
+    let width = faces.iter().flatten().map(|c| c.size[0]).max().unwrap_or(1);
+    let height = faces.iter().flatten().map(|c| c.size[1]).max().unwrap_or(1);
+    let mut order: Vec<usize> = (0..CUBE_FACES).filter(|&f| faces[f].is_some()).collect();
+    order.sort_by_key(|&f| {
+        let c = faces[f]
+            .as_ref()
+            .map_or((0, 0), |c| (c.slices, c.size[0] * c.size[1]));
+        (std::cmp::Reverse(c.0), std::cmp::Reverse(c.1), f)
+    });
+    // The current layer's z and depth, and its shelves: (y, height, next free x).
+    let (mut z, mut depth) = (0, 0);
+    let mut shelves: Vec<(u32, u32, u32)> = Vec::new();
+    for f in order {
+        let Some(c) = faces[f].as_mut() else { continue };
+        let [w, h] = c.size;
+        let shelf = shelves.iter_mut().find(|s| h <= s.1 && s.2 + w <= width);
+        let at = if let Some(s) = shelf.filter(|_| depth > 0) {
+            s.2 += w;
+            Some([s.2 - w, s.0])
+        } else {
+            let top = shelves.last().map_or(0, |s| s.0 + s.1);
+            (depth > 0 && top + h <= height).then(|| {
+                shelves.push((top, h, w));
+                [0, top]
+            })
+        };
+        let [x, y] = at.unwrap_or_else(|| {
+            z += depth;
+            depth = c.slices;
+            shelves = vec![(0, h, w)];
+            [0, 0]
+        });
+        c.origin = [x, y, z];
+    }
+    [width, height, (z + depth).max(1)]
+}
+
+impl CubeFace {
+    /// Direction of the column at continuous texel coordinates (x, y), in volume units per
+    /// unit depth: component a is the face's sign.
+    pub fn direction(&self, x: f32, y: f32) -> Vec3 {
+        let mut dir = Vec3::ZERO;
+        dir[self.axis] = self.sign;
+        dir[(self.axis + 1) % 3] = self.lo[0] + x * self.du[0];
+        dir[(self.axis + 2) % 3] = self.lo[1] + y * self.du[1];
+        dir
     }
 }
 
@@ -151,16 +398,155 @@ mod tests {
     }
 
     #[test]
-    fn texel_spacing_is_the_volumes_and_axis_lights_need_no_more_texels() {
-        let f = ShearFrame::new(Vec3::Z, Vec3::ONE, 64).unwrap();
-        assert_eq!(f.extent, [64, 64, 64]);
-        for (row, id) in f.map.iter().chain(&f.unmap).zip(IDENTITY.iter().cycle()) {
-            for (x, y) in row.iter().zip(id) {
-                assert!((x - y).abs() < 1e-6, "{f:?}");
+    fn the_cubes_faces_and_edge_rays_are_texel_centres_at_the_volumes_spacing() {
+        let n = 64;
+        // An axis light: N² columns through the voxel centres (i + ½)/N, N + 1 slices at
+        // k/N from face to face.
+        let f = ShearFrame::new(Vec3::Z, Vec3::ONE, n).unwrap();
+        assert_eq!(f.extent, [n, n, n + 1]);
+        let e = |f: &ShearFrame| Vec3::from_array(f.extent.map(|e| e as f32));
+        for k in [0, 1, 37, n - 1] {
+            let c = (k as f32 + 0.5) / n as f32;
+            let t = apply(&f.map, Vec3::new(c, c, k as f32 / n as f32)) * e(&f) - 0.5;
+            assert!(
+                (t - Vec3::splat(k as f32)).abs().max_element() < 1e-3,
+                "{k} -> {t}"
+            );
+        }
+        let t = apply(&f.map, Vec3::ONE) * e(&f) - 0.5;
+        assert!((t.z - n as f32).abs() < 1e-3, "{t}");
+        // 45° on both axes: twice as wide across, the cube's corners on slices.
+        let f = ShearFrame::new(Vec3::new(1.0, 1.0, 1.0).normalize(), Vec3::ONE, n).unwrap();
+        assert_eq!(f.extent, [2 * n, 2 * n, n + 1]);
+        for i in 0..8 {
+            let corner = Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, (i >> 2) as f32);
+            let t = apply(&f.map, corner) * e(&f) - 0.5;
+            assert!((t.z - t.z.round()).abs() < 1e-3, "{corner} -> {t}");
+        }
+        assert!(ShearFrame::new(Vec3::ZERO, Vec3::ONE, 8).is_none());
+    }
+
+    fn lights() -> Vec<Vec3> {
+        vec![
+            Vec3::splat(0.5),          // the centre
+            Vec3::new(0.1, 0.8, 0.3),  // inside, off centre
+            Vec3::ZERO,                // on a corner
+            Vec3::new(0.5, 0.5, 1.05), // just outside a face
+            Vec3::new(0.5, 0.5, 1.0),  // on a face
+            Vec3::new(2.0, 2.0, 2.0),  // outside, diagonal
+            Vec3::new(-0.3, 0.4, 9.0), // far, above
+            Vec3::new(3.0, -0.2, 0.5), // beside
+        ]
+    }
+
+    fn cube_points() -> Vec<Vec3> {
+        let k = 9;
+        let mut out = Vec::new();
+        for z in 0..=k {
+            for y in 0..=k {
+                for x in 0..=k {
+                    out.push(Vec3::new(x as f32, y as f32, z as f32) / k as f32);
+                }
             }
         }
-        let f = ShearFrame::new(Vec3::new(1.0, 1.0, 1.0).normalize(), Vec3::ONE, 64).unwrap();
-        assert_eq!(f.extent, [128, 128, 64]);
-        assert!(ShearFrame::new(Vec3::ZERO, Vec3::ONE, 8).is_none());
+        out
+    }
+
+    #[test]
+    fn every_point_of_the_cube_lands_inside_its_faces_texels() {
+        for light in lights() {
+            for n in [4, 33, 128] {
+                let g = CubeFrame::new(light, n).unwrap();
+                for q in cube_points() {
+                    if (q - light).length() < 1e-4 {
+                        continue;
+                    }
+                    let (f, t) = g
+                        .locate(q)
+                        .unwrap_or_else(|| panic!("{light} {q}: no face"));
+                    let c = g.faces[f].unwrap();
+                    let hi = Vec3::new(c.size[0] as f32, c.size[1] as f32, c.slices as f32);
+                    // Within the face's texels, and between the first and last slices.
+                    let t_in = t.cmpge(Vec3::new(-1e-3, -1e-3, 0.5 - 1e-3)).all()
+                        && t.cmple(hi + Vec3::new(1e-3, 1e-3, -0.5 + 1e-3)).all();
+                    assert!(t_in, "light {light} n {n}: {q} -> face {f} {t}, face {c:?}");
+                    // On a seam between faces, between two texel centres of this face.
+                    let d = (q - light).abs();
+                    for (k, axis) in [(0, (c.axis + 1) % 3), (1, (c.axis + 2) % 3)] {
+                        if (d[axis] - d[c.axis]).abs() < 1e-6 {
+                            assert!(t[k] >= 0.5 && t[k] <= hi[k] - 0.5, "{light}: seam {q} {t}");
+                        }
+                    }
+                    let back = g.point(f, t).unwrap();
+                    assert!((back - q).length() < 1e-4, "{light}: {q} -> {t} -> {back}");
+                    let end = [c.size[0], c.size[1], c.slices];
+                    assert!((0..3).all(|i| c.origin[i] + end[i] <= g.extent[i]), "{c:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn cube_columns_are_rays_from_the_light_at_the_volumes_spacing() {
+        for light in lights() {
+            let n = 32;
+            let g = CubeFrame::new(light, n).unwrap();
+            for (f, c) in g.faces.iter().enumerate() {
+                let Some(c) = c else { continue };
+                let (x, y) = (0.5 * c.size[0] as f32, 1.5);
+                let a = g.point(f, Vec3::new(x, y, 0.5)).unwrap();
+                let b = g.point(f, Vec3::new(x, y, c.slices as f32 - 0.5)).unwrap();
+                assert!((a - light).cross(b - light).length() < 1e-4 * (b - light).length());
+                assert!(c.delta <= 1.0 / n as f32 + 1e-6, "{c:?}");
+                // At the farthest slice, neighbouring texels are at most 1/N apart across
+                // the axis (exactly 1/N but for rounding the count up).
+                let far = c.d0 + (c.slices - 1) as f32 * c.delta;
+                for du in c.du {
+                    assert!(du * far <= 1.0 / n as f32 + 1e-6, "{c:?}");
+                    assert!(du * far > 0.5 / n as f32 || c.size.contains(&2), "{c:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn cube_grids_leave_out_faces_that_miss_the_cube_and_stay_small() {
+        let n = 64;
+        let n3 = (n * n * n) as u64;
+        // Far above: every point of the cube is in the face looking down.
+        let g = CubeFrame::new(Vec3::new(0.5, 0.5, 9.0), n).unwrap();
+        let present: Vec<usize> = (0..CUBE_FACES).filter(|&f| g.faces[f].is_some()).collect();
+        assert_eq!(present, [5]);
+        // At the centre: six faces of half the depth.
+        let g = CubeFrame::new(Vec3::splat(0.5), n).unwrap();
+        assert!(g.faces.iter().all(Option::is_some));
+        for light in lights() {
+            let g = CubeFrame::new(light, n).unwrap();
+            // Measured 1.4–9.5 N³: each face is a pyramid of rays in a prism of texels.
+            assert!(g.texels() <= 10 * n3, "{light}: {} texels", g.texels());
+        }
+        assert!(CubeFrame::new(Vec3::new(f32::NAN, 0.0, 0.0), n).is_none());
+    }
+
+    #[test]
+    fn packed_faces_do_not_overlap() {
+        for light in lights() {
+            for n in [3, 64] {
+                let g = CubeFrame::new(light, n).unwrap();
+                let boxes: Vec<([u32; 3], [u32; 3])> = g
+                    .faces
+                    .iter()
+                    .flatten()
+                    .map(|c| (c.origin, [c.size[0], c.size[1], c.slices]))
+                    .collect();
+                for (i, a) in boxes.iter().enumerate() {
+                    for b in &boxes[i + 1..] {
+                        let apart =
+                            (0..3).any(|k| a.0[k] + a.1[k] <= b.0[k] || b.0[k] + b.1[k] <= a.0[k]);
+                        assert!(apart, "{light} n {n}: {a:?} overlaps {b:?}");
+                    }
+                }
+            }
+        }
     }
 }

@@ -19,16 +19,21 @@ static SHEAR_SPIRV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/light_shea
 /// The light pass for one set of shader features: the per-voxel march, or the shear.
 pub struct LightVolumePass {
     pipeline: ComputePipeline,
-    /// One invocation per column (the shear) instead of one per voxel.
-    columns: bool,
+    /// One invocation per column (the shear) instead of one per voxel: the columns' layers
+    /// along z (1 for a sheared grid, one per face for a point light's cube grid).
+    columns: Option<u32>,
 }
 
 impl LightVolumePass {
     /// Compiles the pass for `method` (the shear, or else the march) with `features` as
     /// specialization constants.
     pub fn new(ctx: &Arc<Context>, features: &Features, method: LightMethod) -> Result<Self> {
-        let columns = method == LightMethod::Shear;
-        let (name, spirv) = if columns {
+        let columns = (method == LightMethod::Shear).then_some(if features.cube_grid {
+            super::light_shear::CUBE_FACES as u32
+        } else {
+            1
+        });
+        let (name, spirv) = if columns.is_some() {
             ("light_shear", SHEAR_SPIRV)
         } else {
             ("light_volume", MARCH_SPIRV)
@@ -77,7 +82,7 @@ impl LightVolumePass {
             Access::COMPUTE_WRITE,
         );
         let e = light.extent;
-        let depth = if self.columns { 1 } else { e.depth };
+        let depth = self.columns.unwrap_or(e.depth);
         self.pipeline.dispatch(cmd, [e.width, e.height, depth]);
         // The march samples what this pass wrote.
         barrier(

@@ -1,7 +1,7 @@
 //! The uniform block every pass reads (`Params` in shaders/common/params.glsl) and the
 //! specialization constants, derived from a scene. Pure conversion, no device calls.
 
-use super::light_shear::{Affine, ShearFrame, IDENTITY};
+use super::light_shear::{Affine, CubeFrame, ShearFrame, CUBE_FACES, IDENTITY};
 use crate::color::{gradient, GRADIENT_LEN};
 use crate::scene::{CrustShape, LightFormat, LightKind, LightMethod, Scene, ShadowMode, MAX_CUTS};
 use crate::shape::MAX_BITES;
@@ -40,6 +40,9 @@ pub struct GpuParams {
     pub light_map: Affine,
     /// Its inverse.
     pub light_unmap: Affine,
+    /// The cube grid's faces, for a point light's shear ([`CubeFrame::params`]); zeros
+    /// otherwise.
+    pub light_faces: [[f32; 4]; 3 * CUBE_FACES],
 }
 
 impl GpuParams {
@@ -77,6 +80,7 @@ impl GpuParams {
             .chain(&self.gradient)
             .chain(&self.light_map)
             .chain(&self.light_unmap)
+            .chain(&self.light_faces)
         {
             c.iter()
                 .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
@@ -85,7 +89,7 @@ impl GpuParams {
     }
 }
 
-/// Feature switches compiled into the shaders (specialization constants 0..=10).
+/// Feature switches compiled into the shaders (specialization constants 0..=11).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Features {
     pub shadow_mode: u32,
@@ -102,6 +106,8 @@ pub struct Features {
     pub count_samples: bool,
     pub num_bites: u32,
     pub slices: bool,
+    /// The light volume is a point light's cube grid (the shear), not a box-aligned one.
+    pub cube_grid: bool,
 }
 
 impl Features {
@@ -134,11 +140,12 @@ impl Features {
             count_samples: false,
             num_bites: scene.bite.len() as u32,
             slices: scene.slices.active(),
+            cube_grid: cube_frame(scene).is_some(),
         }
     }
 
-    /// The values of specialization constants 0..=10.
-    pub fn constants(&self) -> [u32; 11] {
+    /// The values of specialization constants 0..=11.
+    pub fn constants(&self) -> [u32; 12] {
         [
             self.shadow_mode,
             self.light_kind,
@@ -151,6 +158,7 @@ impl Features {
             self.num_bites,
             self.slices as u32,
             self.clip as u32,
+            self.cube_grid as u32,
         ]
     }
 
@@ -291,6 +299,7 @@ pub fn gpu_params(scene: &Scene) -> GpuParams {
     let ramp = gradient(m.crumb_color, m.crust_color, m.gradient);
     let aspect = scene.image.width as f32 / scene.image.height as f32;
     let shear = shear_frame(scene);
+    let cube = cube_frame(scene);
     GpuParams {
         cam_pos: c3(
             scene.camera.position,
@@ -322,6 +331,7 @@ pub fn gpu_params(scene: &Scene) -> GpuParams {
         gradient: ramp.map(|c| c3(c, 0.0)),
         light_map: shear.map_or(IDENTITY, |f| f.map),
         light_unmap: shear.map_or(IDENTITY, |f| f.unmap),
+        light_faces: cube.map_or([[0.0; 4]; 3 * CUBE_FACES], |c| c.params()),
     }
 }
 
@@ -343,6 +353,33 @@ pub fn shear_frame(scene: &Scene) -> Option<ShearFrame> {
     )
 }
 
+/// The cube grid of `scene`'s light volume, when the shear fills it for a point light.
+pub fn cube_frame(scene: &Scene) -> Option<CubeFrame> {
+    let l = &scene.light;
+    if l.kind != LightKind::Point
+        || scene.render.shadows != ShadowMode::Precomputed
+        || scene.light_method() != LightMethod::Shear
+    {
+        return None;
+    }
+    let extent = Vec3::from(scene.volume.extent);
+    let vol_min = Vec3::from(scene.volume.center) - 0.5 * extent;
+    CubeFrame::new(
+        (Vec3::from(l.position) - vol_min) / extent,
+        scene.render.light_res,
+    )
+}
+
+/// Texels of `scene`'s light volume along each image axis: the shear's sheared or cube
+/// grid, or else light_res³.
+pub fn light_grid_extent(scene: &Scene) -> [u32; 3] {
+    let n = scene.render.light_res;
+    shear_frame(scene)
+        .map(|f| f.extent)
+        .or_else(|| cube_frame(scene).map(|c| c.extent))
+        .unwrap_or([n; 3])
+}
+
 /// Unit vector toward a directional light (against the way its light travels); zero when
 /// the direction is.
 fn toward_light(l: &crate::scene::Light) -> Vec3 {
@@ -356,8 +393,8 @@ mod tests {
     #[test]
     fn block_size_matches_std140() {
         // 13 vec4 + 1 uvec4 + 8 vec4 cuts + 3 vec4 + 2 per bite + the gradient + the two
-        // light maps, 16 bytes each.
-        let vec4s = 13 + 1 + MAX_CUTS + 3 + 2 * MAX_BITES + GRADIENT_LEN + 6;
+        // light maps and the cube grid's faces, 16 bytes each.
+        let vec4s = 13 + 1 + MAX_CUTS + 3 + 2 * MAX_BITES + GRADIENT_LEN + 6 + 3 * CUBE_FACES;
         assert_eq!(gpu_params(&Scene::default()).to_bytes().len(), vec4s * 16);
         assert_eq!(std::mem::size_of::<GpuParams>(), vec4s * 16);
     }
@@ -438,10 +475,21 @@ mod tests {
         s.image.background = [0.0; 3];
         s.render.clip_to_material = false;
         let f = Features::of(&s);
-        assert_eq!(f.constants(), [0; 11]);
+        assert_eq!(f.constants(), [0; 12]);
         assert!(!f.needs_light_volume());
         let f = Features::of(&Scene::builtin_default());
-        assert_eq!(f.constants(), [1, 1, 1, 1, 1, 1, 0, 1, 0, 0, 1]);
+        assert_eq!(f.constants(), [1, 1, 1, 1, 1, 1, 0, 1, 0, 0, 1, 0]);
         assert!(f.needs_light_volume());
+        // A point light's shear reads the cube grid; its march, the voxel grid.
+        let mut s = Scene::builtin_default();
+        s.light.kind = LightKind::Point;
+        assert!(Features::of(&s).cube_grid);
+        let faces = gpu_params(&s).light_faces;
+        assert!(faces.iter().any(|f| f[2] > 0.0));
+        assert_eq!(light_grid_extent(&s), cube_frame(&s).unwrap().extent);
+        s.render.light_method = LightMethod::March;
+        assert!(!Features::of(&s).cube_grid);
+        assert_eq!(gpu_params(&s).light_faces, [[0.0; 4]; 3 * CUBE_FACES]);
+        assert_eq!(light_grid_extent(&s), [s.render.light_res; 3]);
     }
 }

@@ -108,7 +108,7 @@ impl Model<'_> {
         let stride = if n >= 32 { 2 } else { 1 };
         let ks: Vec<u32> = (0..n).step_by(stride).collect();
         match method {
-            // `auto` is resolved by the caller (to the march, for a point light).
+            // `auto` is resolved by the caller (to the march only without a light).
             LightMethod::Auto | LightMethod::March => {
                 let per_slice = |k: u32| {
                     let mut sum = 0.0;
@@ -138,6 +138,9 @@ impl Model<'_> {
                     .sum::<f64>()
                     * (stride * stride) as f64;
                 first + (f64::from(n) - 1.0) * slice * sub
+            }
+            LightMethod::Shear if matches!(self.light, super::RefLight::Point(_)) => {
+                self.cube_samples(n, hs, stride as u32)
             }
             LightMethod::Shear => {
                 // Every column of the sheared grid, walked away from the light: one midpoint
@@ -177,7 +180,7 @@ impl Model<'_> {
                         for m in 0..nz {
                             let lo = -f64::from(m) * ds.abs();
                             let (a, b) = (lo.max(s0), hi.min(s1));
-                            if b > a {
+                            if b - a > 1e-4 * hs {
                                 sum += ((b - a) / hs).ceil();
                             }
                             hi = lo;
@@ -188,6 +191,53 @@ impl Model<'_> {
                 parallel_sum(&rows, per_row).0 * (stride * stride) as f64
             }
         }
+    }
+}
+
+impl Model<'_> {
+    /// Samples of the shear for a point light: every column of every face of the cube grid,
+    /// walked outward from the light, one midpoint substep per shadow step of each segment
+    /// between slices, clipped to the material (every `stride`-th column, scaled up).
+    fn cube_samples(&self, n: u32, hs: f64, stride: u32) -> f64 {
+        let super::RefLight::Point(pos) = self.light else {
+            return 0.0;
+        };
+        let light = super::div(sub(pos, self.vol_min), self.vol_size);
+        let to_f32 = |v: [f64; 3]| glam::Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32);
+        let Some(grid) = crate::passes::light_shear::CubeFrame::new(to_f32(light), n) else {
+            return 0.0;
+        };
+        let light = grid.light.to_array().map(f64::from);
+        let mut total = 0.0;
+        for face in grid.faces.iter().flatten() {
+            let rows: Vec<u32> = (0..face.size[1]).step_by(stride as usize).collect();
+            let per_row = |j: u32| {
+                let mut sum = 0.0;
+                for i in (0..face.size[0]).step_by(stride as usize) {
+                    let dir = face.direction(i as f32 + 0.5, j as f32 + 0.5).to_array();
+                    let dir = dir.map(f64::from);
+                    let lambda = dot3([0, 1, 2].map(|k| dir[k] * self.vol_size[k])).sqrt();
+                    let w = scale(dir, 1.0 / lambda);
+                    let Some((s0, s1)) = self.interval(light, w) else {
+                        continue;
+                    };
+                    let mut prev = 0.0f64;
+                    for k in 0..face.slices {
+                        let s =
+                            (f64::from(face.d0) + f64::from(k) * f64::from(face.delta)) * lambda;
+                        let (a, b) = (prev.max(s0), s.min(s1));
+                        // As add_segment_depth in shaders/common/model.glsl.
+                        if b - a > 1e-4 * hs {
+                            sum += ((b - a) / hs).ceil();
+                        }
+                        prev = s;
+                    }
+                }
+                (sum, 0.0)
+            };
+            total += parallel_sum(&rows, per_row).0 * (stride * stride) as f64;
+        }
+        total
     }
 }
 

@@ -5,7 +5,7 @@ use crate::error::{Error, Result};
 use crate::passes::light_sweep::LightSweepPass;
 use crate::passes::light_volume::LightVolumePass;
 use crate::passes::march::{MarchInputs, MarchPass};
-use crate::passes::params::{gpu_params, shear_frame, Features, LightKey};
+use crate::passes::params::{gpu_params, light_grid_extent, Features, LightKey};
 use crate::scene::{LightFormat, LightMethod, Scene};
 use crate::vk::commands::{barrier, one_shot, Access};
 use crate::vk::memory::{Buffer, Image, Sampler};
@@ -309,9 +309,8 @@ impl Renderer {
             LightFormat::R32f => vk::Format::R32_SFLOAT,
         };
         let texel = r.light_format.texel_bytes();
-        let n = r.light_res;
-        // The shear's grid is sheared along the light: wider across it than the volume.
-        let dims = shear_frame(scene).map_or([n; 3], |f| f.extent);
+        // The shear's grids are wider across the light than the volume.
+        let dims = light_grid_extent(scene);
         let max3 = self.ctx.properties.limits.max_image_dimension3_d;
         if dims.iter().any(|&d| d > max3) {
             return Err(Error::DeviceLimit {

@@ -206,7 +206,7 @@ pub enum LightFormat {
 )]
 #[serde(rename_all = "lowercase")]
 pub enum LightMethod {
-    /// The shear for a directional light, the march for a point light.
+    /// The shear (for a directional or a point light).
     #[default]
     Auto,
     /// Every light voxel marches toward the light with the shadow step: O(N³·S).
@@ -215,9 +215,10 @@ pub enum LightMethod {
     /// diffusion that grows with the light's path through the material (large on translucent
     /// sponges and backlit scenes). Directional lights only.
     Sweep,
-    /// One thread per light ray on a grid sheared along the light, carrying the running
+    /// One thread per light ray on a grid whose columns are light rays, carrying the running
     /// optical depth: O(N³) like the sweep, without its diffusion (nothing is resampled).
-    /// Directional lights only.
+    /// Sheared along a directional light; six projective faces of a cube around a point
+    /// light.
     Shear,
 }
 
@@ -232,12 +233,12 @@ impl LightMethod {
         }
     }
 
-    /// The method that runs for a light of `kind`: `Auto` picks the shear for a directional
-    /// light (as accurate as the march, several times faster) and the march otherwise.
+    /// The method that runs for a light of `kind`: `Auto` picks the shear (as accurate as
+    /// the march, several times faster) for any light.
     pub fn resolve(self, kind: LightKind) -> LightMethod {
         match (self, kind) {
-            (LightMethod::Auto, LightKind::Directional) => LightMethod::Shear,
-            (LightMethod::Auto, _) => LightMethod::March,
+            (LightMethod::Auto, LightKind::Directional | LightKind::Point) => LightMethod::Shear,
+            (LightMethod::Auto, LightKind::None) => LightMethod::March,
             (m, _) => m,
         }
     }
@@ -528,15 +529,14 @@ impl Scene {
         range_u32("render.shadow_steps", r.shadow_steps, 1, 100_000)?;
         range_u32("render.light_res", r.light_res, 2, 2048)?;
         range_f32("render.min_transmittance", r.min_transmittance, 0.0, 1.0)?;
-        if matches!(r.light_method, LightMethod::Sweep | LightMethod::Shear)
+        if r.light_method == LightMethod::Sweep
             && r.shadows == ShadowMode::Precomputed
             && l.kind == LightKind::Point
         {
-            let name = r.light_method.name();
             return Err(Error::invalid(
                 "render.light_method",
-                format!("\"{name}\""),
-                &format!("\"march\" with a point light (the {name} needs a directional light)"),
+                "\"sweep\"".to_string(),
+                "\"auto\", \"shear\" or \"march\" with a point light (the sweep needs a directional light)",
             ));
         }
         self.crumb_validate()

@@ -85,7 +85,8 @@ pub fn key_action(key: KeyCode) -> Option<Action> {
 }
 
 /// Applies `action` to `scene`; false when nothing changed (a limit was reached, no light, or
-/// the change would make the scene invalid, such as a sweep with a point light: it is undone).
+/// the change would make the scene invalid, such as precomputed shadows from the sweep with a
+/// point light: it is undone).
 /// `initial` is the scene as loaded, for [`Action::Reset`].
 pub fn apply(scene: &mut Scene, initial: &Scene, action: Action) -> bool {
     let before = scene.clone();
@@ -105,10 +106,21 @@ pub fn apply(scene: &mut Scene, initial: &Scene, action: Action) -> bool {
         Action::ShadowSteps(up) => r.shadow_steps = scale(r.shadow_steps, up, 4, 8192),
         Action::LightRes(up) => r.light_res = scale(r.light_res, up, 8, 512),
         Action::CycleLightMethod => {
-            r.light_method = match r.light_method.resolve(scene.light.kind) {
-                LightMethod::Auto | LightMethod::March => LightMethod::Sweep,
-                LightMethod::Sweep => LightMethod::Shear,
-                LightMethod::Shear => LightMethod::March,
+            // March → sweep → shear → march, passing over what the light does not allow
+            // (the sweep, for a point light).
+            let order = [LightMethod::March, LightMethod::Sweep, LightMethod::Shear];
+            let now = r.light_method.resolve(scene.light.kind);
+            let i = order.iter().position(|&m| m == now).unwrap_or(0);
+            let allowed = |m: LightMethod| {
+                let mut s = before.clone();
+                s.render.light_method = m;
+                s.validate().is_ok()
+            };
+            if let Some(next) = (1..order.len())
+                .map(|k| order[(i + k) % order.len()])
+                .find(|&m| allowed(m))
+            {
+                scene.render.light_method = next;
             }
         }
         Action::ToggleSkipping => r.empty_space_skipping = !r.empty_space_skipping,
@@ -356,9 +368,21 @@ mod tests {
         let mut scene = initial.clone();
         scene.light.kind = LightKind::Point;
         scene.render.shadows = ShadowMode::Precomputed;
+        // A point light: auto is the shear; the cycle passes over the sweep.
+        assert!(apply(&mut scene, &initial, Action::CycleLightMethod));
+        assert_eq!(scene.render.light_method, LightMethod::March);
+        assert!(apply(&mut scene, &initial, Action::CycleLightMethod));
+        assert_eq!(scene.render.light_method, LightMethod::Shear);
+        // The sweep is allowed with a point light while nothing is precomputed; turning
+        // precomputed shadows on then would be refused, so the change is undone.
+        scene.render.shadows = ShadowMode::None;
+        scene.render.light_method = LightMethod::Sweep;
+        scene.validate().unwrap();
         let before = scene.clone();
-        assert!(!apply(&mut scene, &initial, Action::CycleLightMethod));
+        assert!(!apply(&mut scene, &initial, Action::CycleShadows));
         assert_eq!(scene, before);
+        scene.render.shadows = ShadowMode::Precomputed;
+        scene.render.light_method = LightMethod::Auto;
         // A directional light: auto is the shear, and the cycle goes on from there.
         scene.light.kind = LightKind::Directional;
         assert!(apply(&mut scene, &initial, Action::CycleLightMethod));
