@@ -1,9 +1,10 @@
 //! The foundation's performance target, in one run: GPU ms per pass at full size (1440×990,
 //! 140 steps) with precomputed shadows by the shear (the default), the sweep and the per-voxel
 //! march (medians of 5 frames after a warm-up), naive shadow rays (median of 2) and no shadows, and the
-//! naive/precomputed ratios; first on the default bread slice, then on the toolchain
-//! prototype's workload (uniform random 128³ density, no crust or cut, extinction 4), where
-//! rays are long and every primary step pays a long shadow ray.
+//! naive/precomputed ratios; first on the default bread slice, then on the slice lit by a
+//! point light (the shear's cube grid; no sweep), then on the toolchain prototype's workload
+//! (uniform random 128³ density, no crust or cut, extinction 4), where rays are long and
+//! every primary step pays a long shadow ray.
 //! Run: `cargo bench --bench full_frame` (MIGA_BENCH_NAIVE_FRAMES=1 saves time).
 
 use miga::renderer::Renderer;
@@ -44,6 +45,9 @@ fn measure(ctx: &Arc<Context>, title: &str, base: &Scene, volume: &Volume, naive
         let mut scene = base.clone();
         scene.render.shadows = mode;
         scene.render.light_method = method;
+        if scene.validate().is_err() {
+            continue; // the sweep with a point light
+        }
         let mut small = scene.clone();
         small.image.width = 64;
         small.image.height = 44;
@@ -79,13 +83,13 @@ fn measure(ctx: &Arc<Context>, title: &str, base: &Scene, volume: &Volume, naive
             100.0 * light / total
         );
     }
-    let naive = results[3].1;
-    println!(
-        "  naive / precomputed: {:.1}x (shear), {:.1}x (sweep), {:.1}x (march)",
-        naive / results[0].1,
-        naive / results[1].1,
-        naive / results[2].1
-    );
+    let total = |name: &str| results.iter().find(|r| r.0 == name).map(|r| r.1);
+    let naive = total("naive").unwrap_or(f64::NAN);
+    let ratios: Vec<String> = ["shear", "sweep", "march"]
+        .into_iter()
+        .filter_map(|m| total(m).map(|t| format!("{:.1}x ({m})", naive / t)))
+        .collect();
+    println!("  naive / precomputed: {}", ratios.join(", "));
 }
 
 fn main() {
@@ -114,6 +118,17 @@ fn main() {
         &ctx,
         "default bread slice, 1440x990, 140 steps",
         &base,
+        &crumb,
+        naive_frames,
+    );
+    let mut lamp = base.clone();
+    lamp.light.kind = miga::scene::LightKind::Point;
+    lamp.light.position = [1.2, 0.9, 1.1];
+    lamp.light.intensity = 1.5;
+    measure(
+        &ctx,
+        "default bread slice lit by a point light at (1.2, 0.9, 1.1), 1440x990, 140 steps",
+        &lamp,
         &crumb,
         naive_frames,
     );
