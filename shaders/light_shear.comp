@@ -32,44 +32,56 @@ vec3 unmap(vec3 t) {
     return vec3(dot(P.light_unmap[0], h), dot(P.light_unmap[1], h), dot(P.light_unmap[2], h));
 }
 
-// One column of face gl_GlobalInvocationID.z of the cube grid around a point light.
+// One column of the cube grid around a point light, on the face that dispatch layer
+// gl_GlobalInvocationID.z fills. Its slice points are placed from the face's reference
+// point (see params.glsl), so that they keep their precision however far the light is.
 void cube_column() {
     uvec3 id = gl_GlobalInvocationID;
-    vec4 g0 = P.light_faces[3u * id.z];
-    vec4 g1 = P.light_faces[3u * id.z + 1u];
-    vec4 g2 = P.light_faces[3u * id.z + 2u];
-    ivec3 origin = ivec3(g2.xyz);
+    uint f = uint(P.light_face_order[id.z / 4u][id.z % 4u]);
+    vec4 g0 = P.light_faces[FACE_VECS * f];
+    vec4 g1 = P.light_faces[FACE_VECS * f + 1u];
+    vec4 g2 = P.light_faces[FACE_VECS * f + 2u];
+    vec4 g3 = P.light_faces[FACE_VECS * f + 3u];
     int slices = int(g1.z);
     if (slices == 0 || id.x >= uint(g1.x) || id.y >= uint(g1.y)) {
         return;
     }
-    uint a = id.z / 2u;
+    uint a = f / 2u;
+    uint b = (a + 1u) % 3u;
+    uint c = (a + 2u) % 3u;
+    float sgn = f % 2u == 0u ? 1.0 : -1.0;
+    // u − u_r and u of the column.
+    vec2 duv = g0.xy + (vec2(id.xy) + 0.5) / g0.zw;
+    vec2 uv = g3.xy + duv;
     vec3 dir = vec3(0.0);
-    dir[a] = id.z % 2u == 0u ? 1.0 : -1.0;
-    dir[(a + 1u) % 3u] = g0.x + (float(id.x) + 0.5) / g0.z;
-    dir[(a + 2u) % 3u] = g0.y + (float(id.y) + 0.5) / g2.w;
+    dir[a] = sgn;
+    dir[b] = uv.x;
+    dir[c] = uv.y;
     // World length per unit depth, and the ray in volume units per world length.
     float lambda = length(dir * P.vol_size.xyz);
     vec3 w = dir / lambda;
-    vec3 light = (P.light_pos.xyz - P.vol_min.xyz) / P.vol_size.xyz;
-    // Clip to the material from where the ray enters the box, not from a light far away:
-    // a ray nearly along a cylinder crust's axis solves an ill-conditioned quadratic, and in
-    // f32 from a distant origin its roots would move.
-    float s_in = max(unit_box_interval(light, w).x, 0.0);
-    vec3 o = light + w * s_in;
+    // Slice 0's point p = r + q: q_a = slice0 − r_a, q_bc = D_r·(u − u_r) + sign·q_a·u; and
+    // its depth (0 when the light is inside the box's slab: slice 0 is the light).
+    float qa = sgn * (g2.w - g3.w);
+    vec3 o;
+    o[a] = g2.w;
+    o[b] = 0.5 + g3.z * duv.x + qa * uv.x;
+    o[c] = 0.5 + g3.z * duv.y + qa * uv.y;
+    float d0 = g3.z + qa;
     vec2 span = material_interval(o, w);
+    float step_s = lambda / g1.w;
     float tau = 0.0;
     uint samples = 0u;
-    float prev = -s_in;
+    float prev = -d0 * lambda;
     for (int k = 0; k < slices; ++k) {
-        float s = (g0.w + float(k) / g1.w) * lambda - s_in;
+        float s = float(k) * step_s;
         samples += add_segment_depth(tau, o, w, max(prev, span.x), min(s, span.y));
         tau = min(tau, P.shadow.y);
-        imageStore(light_img, origin + ivec3(ivec2(id.xy), k), vec4(tau));
+        imageStore(light_img, ivec3(g2.xyz) + ivec3(ivec2(id.xy), k), vec4(tau));
         prev = s;
     }
     if (COUNT_SAMPLES) {
-        atomicAdd(counters.rows[(id.y + id.z * 131u) % uint(P.dims.z)], samples);
+        atomicAdd(counters.rows[(id.y + f * 131u) % P.dims.z], samples);
     }
 }
 

@@ -16,25 +16,29 @@ layout(set = 0, binding = 3, rgba32f) uniform writeonly image2D out_img;
 
 // Optical depth to a point light from volume point p, read from the cube grid: the face
 // whose axis p − L is longest along, p's projective coordinates (u, v) = d_b / D, d_c / D
-// and its depth D there, clamped to just inside the face's outer texel centres so that the
-// trilinear lookup never touches a texel of another face or one no face wrote (not even
-// with weight 0: unwritten memory may hold NaNs).
+// and its depth D there, all measured from the face's reference point (see params.glsl),
+// clamped to just inside the face's outer texel centres so that the trilinear lookup never
+// touches a texel of another face or one no face wrote (not even with weight 0: unwritten
+// memory may hold NaNs).
 float cube_grid_depth(vec3 p) {
     vec3 d = p - (P.light_pos.xyz - P.vol_min.xyz) / P.vol_size.xyz;
     vec3 ad = abs(d);
     uint a = ad.x >= ad.y && ad.x >= ad.z ? 0u : (ad.y >= ad.z ? 1u : 2u);
     uint f = 2u * a + (d[a] < 0.0 ? 1u : 0u);
-    vec4 g0 = P.light_faces[3u * f];
-    vec4 g1 = P.light_faces[3u * f + 1u];
-    vec4 g2 = P.light_faces[3u * f + 2u];
+    vec4 g0 = P.light_faces[FACE_VECS * f];
+    vec4 g1 = P.light_faces[FACE_VECS * f + 1u];
+    vec4 g2 = P.light_faces[FACE_VECS * f + 2u];
+    vec4 g3 = P.light_faces[FACE_VECS * f + 3u];
     if (g1.z < 1.0) {
         return 0.0;
     }
-    float depth = ad[a];
-    vec2 uv = vec2(d[(a + 1u) % 3u], d[(a + 2u) % 3u]) / max(depth, 1e-20);
+    float sgn = d[a] < 0.0 ? -1.0 : 1.0;
+    float qa = sgn * (p[a] - g3.w);
+    float depth = max(g3.z + qa, 1e-30);
+    vec2 duv = (vec2(p[(a + 1u) % 3u], p[(a + 2u) % 3u]) - 0.5 - g3.xy * qa) / depth;
     const float inside = 0.5 + 1.0 / 1024.0;
-    vec2 xy = clamp((uv - g0.xy) * vec2(g0.z, g2.w), vec2(inside), g1.xy - inside);
-    float z = clamp((depth - g0.w) * g1.w + 0.5, inside, g1.z - inside);
+    vec2 xy = clamp((duv - g0.xy) * g0.zw, vec2(inside), g1.xy - inside);
+    float z = clamp(sgn * (p[a] - g2.w) * g1.w + 0.5, inside, g1.z - inside);
     return texture(light_tex, (g2.xyz + vec3(xy, z)) / vec3(textureSize(light_tex, 0))).r;
 }
 

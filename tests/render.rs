@@ -142,8 +142,9 @@ fn a_point_lights_cube_grid_agrees_with_naive_shadow_rays() {
     let mut scene = shadow_scene();
     scene.light.kind = miga::scene::LightKind::Point;
     let mut scenes = Vec::new();
-    // Outside the loaf, in front of its cut face; then inside it.
-    for position in [[0.9, 0.6, 1.2], [0.05, 0.1, -0.1]] {
+    // Outside the loaf, in front of its cut face; inside it; and 5·10⁵ away (a sun), where
+    // the grid keeps its precision only by measuring from a point near the box.
+    for position in [[0.9, 0.6, 1.2], [0.05, 0.1, -0.1], [-4.0e5, 2.4e5, 2.66e5]] {
         for shadows in [ShadowMode::Precomputed, ShadowMode::Naive, ShadowMode::None] {
             let mut s = scene.clone();
             s.light.position = position;
@@ -153,14 +154,15 @@ fn a_point_lights_cube_grid_agrees_with_naive_shadow_rays() {
     }
     assert_eq!(scenes[0].light_method(), miga::scene::LightMethod::Shear);
     let frames = render_validated(&volume, &scenes);
-    for (f, position) in frames.chunks(3).zip(["outside", "inside"]) {
+    for (f, position) in frames.chunks(3).zip(["outside", "inside", "far away"]) {
         let e = rmse(&f[0], &f[1]);
         let off = rmse(&f[2], &f[1]);
         eprintln!("point light {position}: shear vs naive {e}, shadows off {off}");
-        // Measured 0.0022 outside and 0.0006 inside. The per-voxel march takes the naive ray's
-        // own steps (0.0016 and 0.0002 from it) where the cube grid steps from slice to
-        // slice; against the exact reference the cube grid is the closer of the two
-        // (tests/reference.rs).
+        // Measured 0.0022 outside, 0.0006 inside and 0.0018 far away (0.027 against the
+        // reference before the faces were measured from a point near the box). The per-voxel
+        // march takes the naive ray's own steps (0.0016 and 0.0002 from it) where the cube
+        // grid steps from slice to slice; against the exact reference the cube grid is the
+        // closer of the two (tests/reference.rs).
         assert!(e < 3e-3, "{position}: RMSE cube grid vs naive = {e}");
         assert!(
             off > 10.0 * e.max(1e-4),

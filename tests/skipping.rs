@@ -185,9 +185,10 @@ fn shear_samples_counted_on_the_gpu_match_the_cpu_replay() {
     // The sheared grid of the directional light, then the cube grids of point lights: far
     // above (the cut face at z = ½ then lies on a slice, where only the skipped zero-length
     // segments keep the GPU's f32 and the CPU's f64 from disagreeing), close above, in front
-    // of the cut and inside the loaf.
+    // of the cut, inside the loaf and 5·10⁵ away.
     let mut scenes = vec![scene.clone()];
     for position in [
+        [-4.0e5, 2.4e5, 2.66e5],
         [0.0, 0.0, 9.0],
         [0.0, 0.0, 0.7],
         [1.2, 0.9, 1.1],

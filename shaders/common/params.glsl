@@ -31,6 +31,7 @@ const uint MAX_CUTS = 8u;
 const uint MAX_BITES = 4u;
 const uint GRADIENT_LEN = 16u;
 const uint CUBE_FACES = 6u;
+const uint FACE_VECS = 4u;
 // Largest finite half float: optical depth saturates here (exp(-65504) is 0 in any format).
 const float TAU_MAX_R16F = 65504.0;
 
@@ -59,8 +60,12 @@ layout(std140, set = 0, binding = 0) uniform Params {
     // volume point p, and its inverse. The identity, but for the shear's sheared grid.
     vec4 light_map[3];
     vec4 light_unmap[3];
-    // Face f of the cube grid (+x, -x, +y, -y, +z, -z): [3f] (u0, v0, 1/du, d0),
-    // [3f + 1] (width, height, slices, 1/delta), [3f + 2] (image origin xyz, 1/dv); zero slices
-    // for a face left out. See CubeFrame in src/passes/light_shear.rs.
-    vec4 light_faces[3u * CUBE_FACES];
+    // Face f of the cube grid (+x, -x, +y, -y, +z, -z), measured from a reference point r
+    // on its far side so that a light far away keeps its precision: [4f] (u0 - u_r,
+    // v0 - v_r, 1/du, 1/dv), [4f + 1] (width, height, slices, 1/delta), [4f + 2] (image
+    // origin xyz, slice 0's p_a), [4f + 3] (u_r, v_r, D_r, r_a); zero slices for a face left
+    // out. See CubeFace in src/passes/light_shear.rs.
+    vec4 light_faces[FACE_VECS * CUBE_FACES];
+    // The faces kept, in the order of the light pass's dispatch layers (as floats).
+    vec4 light_face_order[2];
 } P;

@@ -104,15 +104,25 @@ impl ShearFrame {
 /// Faces of the cube grid around a point light.
 pub const CUBE_FACES: usize = 6;
 
+/// Vectors of the uniform block per face of the cube grid.
+pub const FACE_VECS: usize = 4;
+
 /// One face of a [`CubeFrame`]: the pyramid of volume points p whose offset d = p − L from
 /// the light is largest along axis a, on the side `sign`. A point there has depth
 /// D = sign·d_a and projective coordinates u = d_b / D, v = d_c / D (b, c the next axes),
 /// so a fixed (u, v) is one ray from the light.
+///
+/// A light far from the box (a point light standing in for the sun) would make d and u lose
+/// their precision in f32: at 10⁵ volume units u ≈ 0.6 has an ulp of 6·10⁻⁸, three texels.
+/// So the face is measured from a reference point r on its far side (r_a = the far slice,
+/// r_b = r_c = ½), with exact small differences: q = p − r, D = D_r + sign·q_a and
+/// u − u_r = (q_b − u_r·sign·q_a) / D, where D_r and u_r = (r_b − L_b) / D_r are computed
+/// in f64. Texel coordinates are taken from u − u_r, depths from p_a − (slice 0's p_a).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CubeFace {
     pub axis: usize,
     pub sign: f32,
-    /// (u, v) at texel (0, 0)'s outer corner; texel (i, j)'s centre is at
+    /// u − u_r, v − v_r at texel (0, 0)'s outer corner; texel (i, j)'s centre is at
     /// `lo + ((i + ½)·du[0], (j + ½)·du[1])`.
     pub lo: [f32; 2],
     /// Texel size in u and v: at most the volume's spacing 1/N at the face's farthest slice,
@@ -120,11 +130,17 @@ pub struct CubeFace {
     pub du: [f32; 2],
     /// Texels across, in u and v.
     pub size: [u32; 2],
-    /// Depth of slice 0 and the spacing of slices (at most 1/N), and their count: slice k
-    /// lies at D = d0 + k·delta, from the nearest point of the box to its farthest.
+    /// Slice k lies at p_a = `slice0 + sign·k·delta` (at most 1/N apart, from the box's
+    /// nearest point to its farthest, or from the light when it is inside the box's slab),
+    /// at depth `d0 + k·delta`.
+    pub slice0: f32,
     pub d0: f32,
     pub delta: f32,
     pub slices: u32,
+    /// The reference point's coordinate along a, its depth D_r, and (u_r, v_r).
+    pub r_a: f32,
+    pub d_r: f32,
+    pub uv_r: [f32; 2],
     /// Image texel of the face's texel (0, 0) in slice 0: the faces are packed side by side
     /// in layers along z.
     pub origin: [u32; 3],
@@ -150,67 +166,76 @@ impl CubeFrame {
         if !light.is_finite() {
             return None;
         }
-        let nf = n.max(1) as f32;
+        let l = light.to_array().map(f64::from);
+        let nf = f64::from(n.max(1));
         let mut faces = [None; CUBE_FACES];
         for (f, slot) in faces.iter_mut().enumerate() {
             let (a, sign) = (f / 2, if f % 2 == 0 { 1.0 } else { -1.0 });
             // Depth of the box's nearest and farthest points on this side of the light.
-            let (d0, d1) = (sign * -light[a], sign * (1.0 - light[a]));
-            let (near, far) = (d0.min(d1).max(0.0), d0.max(d1));
+            let (e0, e1) = (sign * -l[a], sign * (1.0 - l[a]));
+            let (near, far) = (e0.min(e1).max(0.0), e0.max(e1));
             if far <= 0.0 {
                 continue;
             }
+            // The reference point: on the far slice, centred across.
+            let r_a = l[a] + sign * far;
+            let du = 1.0 / (nf * far);
             let mut lo = [0.0; 2];
             let mut size = [0; 2];
             let mut dus = [0.0; 2];
-            let du = 1.0 / (nf * far);
+            let mut uv_r = [0.0; 2];
             let mut empty = false;
             for (k, axis) in [(a + 1) % 3, (a + 2) % 3].into_iter().enumerate() {
+                let u_r = (0.5 - l[axis]) / far;
+                uv_r[k] = u_r as f32;
                 // u = d_b / D over the box's extent in b and this face's depths, within the
-                // pyramid |u| <= 1 (D > 0 but for the light's own point).
-                let ds = [near.max(1e-6), far];
-                let (mut u0, mut u1) = (f32::INFINITY, f32::NEG_INFINITY);
-                for d in ds {
-                    for p in [0.0, 1.0] {
-                        let u = (p - light[axis]) / d;
+                // pyramid |u| <= 1 (D > 0 but for the light's own point), as u − u_r.
+                let (mut u0, mut u1) = (f64::INFINITY, f64::NEG_INFINITY);
+                for d in [near.max(1e-9 * far), far] {
+                    for q in [-0.5, 0.5] {
+                        // (q_b − u_r·(D − D_r)) / D at p_b = ½ + q.
+                        let u = (q - u_r * (d - far)) / d;
                         u0 = u0.min(u);
                         u1 = u1.max(u);
                     }
                 }
-                if u0.max(-1.0) > u1.min(1.0) {
+                let (lo_pyr, hi_pyr) = (-1.0 - u_r, 1.0 - u_r);
+                if u0.max(lo_pyr) > u1.min(hi_pyr) {
                     empty = true;
                 }
                 // Where the pyramid's side (|u| = 1, the seam with the next face) bounds the
-                // range, one texel more: a lookup at the seam interpolates true values of
+                // range, half a texel more: a lookup at the seam interpolates true values of
                 // this face. Where the box bounds it, none: a column past the box would hold
-                // τ = 0 and darken nothing but the box's edge; a lookup within half a texel of
-                // the edge takes the edge texel, as the march's clamped lookup does.
-                let a = if u0 < -1.0 { -1.0 - 0.5 * du } else { u0 };
-                let b = if u1 > 1.0 { 1.0 + 0.5 * du } else { u1 };
-                // Texel centres from a to b inclusive, no farther apart than du: the outer
-                // columns are the box's edge rays, none lies wholly outside it.
-                let texels = ((b - a) / du - 1e-3).ceil().max(1.0) as u32 + 1;
-                let spacing = (b - a).max(0.0) / (texels - 1) as f32;
+                // τ = 0 and brighten the box's edge; the outer columns are the box's edge
+                // rays instead.
+                let a0 = if u0 < lo_pyr { lo_pyr - 0.5 * du } else { u0 };
+                let b0 = if u1 > hi_pyr { hi_pyr + 0.5 * du } else { u1 };
+                // Texel centres from a0 to b0 inclusive, no farther apart than du.
+                let texels = ((b0 - a0) / du - 1e-3).ceil().max(1.0) as u32 + 1;
+                let spacing = (b0 - a0).max(0.0) / f64::from(texels - 1);
                 size[k] = texels;
-                lo[k] = a - 0.5 * spacing;
-                dus[k] = spacing.max(1e-12);
+                lo[k] = (a0 - 0.5 * spacing) as f32;
+                dus[k] = spacing.max(1e-30 * du) as f32;
             }
             if empty {
                 continue;
             }
             let slices = ((far - near) * nf - 1e-3).ceil().max(1.0) as u32 + 1;
-            let face = CubeFace {
+            *slot = Some(CubeFace {
                 axis: a,
-                sign,
+                sign: sign as f32,
                 lo,
                 du: dus,
                 size,
-                d0: near,
-                delta: (far - near) / (slices - 1) as f32,
+                slice0: (l[a] + sign * near) as f32,
+                d0: near as f32,
+                delta: ((far - near) / f64::from(slices - 1)) as f32,
                 slices,
+                r_a: r_a as f32,
+                d_r: far as f32,
+                uv_r,
                 origin: [0; 3],
-            };
-            *slot = Some(face);
+            });
         }
         let extent = pack(&mut faces);
         Some(CubeFrame {
@@ -225,10 +250,27 @@ impl CubeFrame {
         self.extent.iter().map(|&e| u64::from(e)).product()
     }
 
-    /// The face holding volume point q, and q's continuous texel coordinates in it (texel
-    /// centres at + ½; z counts slices from the face's first).
-    pub fn locate(&self, q: Vec3) -> Option<(usize, Vec3)> {
-        let d = q - self.light;
+    /// The faces kept, in order: layer z of the light pass's dispatch fills `faces()[z]`
+    /// (a layer per face of the cube would cost lavapipe ~80 ms of empty workgroups).
+    pub fn faces(&self) -> Vec<usize> {
+        (0..CUBE_FACES)
+            .filter(|&f| self.faces[f].is_some())
+            .collect()
+    }
+
+    /// The uniform block's `light_face_order`: [`Self::faces`], padded with 0.
+    pub fn order(&self) -> [[f32; 4]; 2] {
+        let mut out = [[0.0; 4]; 2];
+        for (i, f) in self.faces().into_iter().enumerate() {
+            out[i / 4][i % 4] = f as f32;
+        }
+        out
+    }
+
+    /// The face holding volume point p, and p's continuous texel coordinates in it (texel
+    /// centres at + ½; z counts slices from the face's first). As the march's lookup.
+    pub fn locate(&self, p: Vec3) -> Option<(usize, Vec3)> {
+        let d = p - self.light;
         let ad = d.abs();
         let a = if ad.x >= ad.y && ad.x >= ad.z {
             0
@@ -238,41 +280,51 @@ impl CubeFrame {
             2
         };
         let f = 2 * a + usize::from(d[a] < 0.0);
-        let face = self.faces[f]?;
-        let depth = ad[a].max(1e-20);
-        let u = d[(a + 1) % 3] / depth;
-        let v = d[(a + 2) % 3] / depth;
+        let c = self.faces[f]?;
+        let q_a = p[a] - c.r_a;
+        let depth = (c.d_r + c.sign * q_a).max(1e-30);
+        let du = (p[(a + 1) % 3] - 0.5 - c.uv_r[0] * c.sign * q_a) / depth;
+        let dv = (p[(a + 2) % 3] - 0.5 - c.uv_r[1] * c.sign * q_a) / depth;
         let t = Vec3::new(
-            (u - face.lo[0]) / face.du[0],
-            (v - face.lo[1]) / face.du[1],
-            (ad[a] - face.d0) / face.delta + 0.5,
+            (du - c.lo[0]) / c.du[0],
+            (dv - c.lo[1]) / c.du[1],
+            c.sign * (p[a] - c.slice0) / c.delta + 0.5,
         );
         Some((f, t))
     }
 
     /// The volume point at continuous texel coordinates t of face f (inverse of
-    /// [`Self::locate`]).
+    /// [`Self::locate`]). As the light pass places its texels.
     pub fn point(&self, f: usize, t: Vec3) -> Option<Vec3> {
-        let face = self.faces[f]?;
-        let dir = face.direction(t.x, t.y);
-        Some(self.light + dir * (face.d0 + (t.z - 0.5) * face.delta))
+        let c = self.faces[f]?;
+        let (b, cc) = ((c.axis + 1) % 3, (c.axis + 2) % 3);
+        let duv = [c.lo[0] + t.x * c.du[0], c.lo[1] + t.y * c.du[1]];
+        let p_a = c.slice0 + c.sign * (t.z - 0.5) * c.delta;
+        let q_a = p_a - c.r_a;
+        let mut p = Vec3::ZERO;
+        p[c.axis] = p_a;
+        p[b] = 0.5 + c.d_r * duv[0] + c.sign * q_a * (c.uv_r[0] + duv[0]);
+        p[cc] = 0.5 + c.d_r * duv[1] + c.sign * q_a * (c.uv_r[1] + duv[1]);
+        Some(p)
     }
 
-    /// The uniform block's `light_faces`: per face (u0, v0, 1/du, d0), (width, height,
-    /// slices, 1/delta), (origin x, y, z, 1/dv); zeros for a face left out.
-    pub fn params(&self) -> [[f32; 4]; 3 * CUBE_FACES] {
-        let mut out = [[0.0; 4]; 3 * CUBE_FACES];
+    /// The uniform block's `light_faces`, four vectors per face (zeros for one left out):
+    /// (u0 − u_r, v0 − v_r, 1/du, 1/dv), (width, height, slices, 1/delta),
+    /// (origin x, y, z, slice 0's p_a), (u_r, v_r, D_r, r_a).
+    pub fn params(&self) -> [[f32; 4]; FACE_VECS * CUBE_FACES] {
+        let mut out = [[0.0; 4]; FACE_VECS * CUBE_FACES];
         for (f, face) in self.faces.iter().enumerate() {
             if let Some(c) = face {
-                out[3 * f] = [c.lo[0], c.lo[1], 1.0 / c.du[0], c.d0];
-                out[3 * f + 1] = [
+                let [x, y, z] = c.origin.map(|o| o as f32);
+                out[FACE_VECS * f] = [c.lo[0], c.lo[1], 1.0 / c.du[0], 1.0 / c.du[1]];
+                out[FACE_VECS * f + 1] = [
                     c.size[0] as f32,
                     c.size[1] as f32,
                     c.slices as f32,
                     1.0 / c.delta.max(1e-30),
                 ];
-                let [x, y, z] = c.origin.map(|o| o as f32);
-                out[3 * f + 2] = [x, y, z, 1.0 / c.du[1]];
+                out[FACE_VECS * f + 2] = [x, y, z, c.slice0];
+                out[FACE_VECS * f + 3] = [c.uv_r[0], c.uv_r[1], c.d_r, c.r_a];
             }
         }
         out
@@ -326,8 +378,8 @@ impl CubeFace {
     pub fn direction(&self, x: f32, y: f32) -> Vec3 {
         let mut dir = Vec3::ZERO;
         dir[self.axis] = self.sign;
-        dir[(self.axis + 1) % 3] = self.lo[0] + x * self.du[0];
-        dir[(self.axis + 2) % 3] = self.lo[1] + y * self.du[1];
+        dir[(self.axis + 1) % 3] = self.uv_r[0] + self.lo[0] + x * self.du[0];
+        dir[(self.axis + 2) % 3] = self.uv_r[1] + self.lo[1] + y * self.du[1];
         dir
     }
 }
@@ -436,6 +488,9 @@ mod tests {
             Vec3::new(2.0, 2.0, 2.0),  // outside, diagonal
             Vec3::new(-0.3, 0.4, 9.0), // far, above
             Vec3::new(3.0, -0.2, 0.5), // beside
+            // Far away, where p − L has lost the texels' precision in f32.
+            Vec3::new(-4.0e5, 2.4e5, 2.66e5),
+            Vec3::new(0.2, 0.7, -3.0e6),
         ]
     }
 

@@ -19,21 +19,16 @@ static SHEAR_SPIRV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/light_shea
 /// The light pass for one set of shader features: the per-voxel march, or the shear.
 pub struct LightVolumePass {
     pipeline: ComputePipeline,
-    /// One invocation per column (the shear) instead of one per voxel: the columns' layers
-    /// along z (1 for a sheared grid, one per face for a point light's cube grid).
-    columns: Option<u32>,
+    /// One invocation per column (the shear) instead of one per voxel.
+    columns: bool,
 }
 
 impl LightVolumePass {
     /// Compiles the pass for `method` (the shear, or else the march) with `features` as
     /// specialization constants.
     pub fn new(ctx: &Arc<Context>, features: &Features, method: LightMethod) -> Result<Self> {
-        let columns = (method == LightMethod::Shear).then_some(if features.cube_grid {
-            super::light_shear::CUBE_FACES as u32
-        } else {
-            1
-        });
-        let (name, spirv) = if columns.is_some() {
+        let columns = method == LightMethod::Shear;
+        let (name, spirv) = if columns {
             ("light_shear", SHEAR_SPIRV)
         } else {
             ("light_volume", MARCH_SPIRV)
@@ -56,17 +51,19 @@ impl LightVolumePass {
         Ok(LightVolumePass { pipeline, columns })
     }
 
-    /// Records the pass: `light` is written whole and left ready for sampling; `buffers` are
-    /// the occupancy grid and the per-slice sample counters.
+    /// Records the pass: `light.0` is written whole and left ready for sampling, the shear
+    /// dispatching `light.1` layers of columns (one per face kept of a point light's cube
+    /// grid, else one); `buffers` are the occupancy grid and the per-slice sample counters.
     pub fn record(
         &self,
         ctx: &Context,
         cmd: vk::CommandBuffer,
         params: vk::Buffer,
         density: (&Image, &Sampler),
-        light: &Image,
+        light: (&Image, u32),
         buffers: (&Buffer, &Buffer),
     ) {
+        let (light, layers) = light;
         self.pipeline.bind_uniform(0, params);
         self.pipeline
             .bind_image(1, density.0.view, Some(density.1.handle));
@@ -82,7 +79,7 @@ impl LightVolumePass {
             Access::COMPUTE_WRITE,
         );
         let e = light.extent;
-        let depth = self.columns.unwrap_or(e.depth);
+        let depth = if self.columns { layers } else { e.depth };
         self.pipeline.dispatch(cmd, [e.width, e.height, depth]);
         // The march samples what this pass wrote.
         barrier(

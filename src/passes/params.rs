@@ -1,7 +1,7 @@
 //! The uniform block every pass reads (`Params` in shaders/common/params.glsl) and the
 //! specialization constants, derived from a scene. Pure conversion, no device calls.
 
-use super::light_shear::{Affine, CubeFrame, ShearFrame, CUBE_FACES, IDENTITY};
+use super::light_shear::{Affine, CubeFrame, ShearFrame, CUBE_FACES, FACE_VECS, IDENTITY};
 use crate::color::{gradient, GRADIENT_LEN};
 use crate::scene::{CrustShape, LightFormat, LightKind, LightMethod, Scene, ShadowMode, MAX_CUTS};
 use crate::shape::MAX_BITES;
@@ -42,7 +42,9 @@ pub struct GpuParams {
     pub light_unmap: Affine,
     /// The cube grid's faces, for a point light's shear ([`CubeFrame::params`]); zeros
     /// otherwise.
-    pub light_faces: [[f32; 4]; 3 * CUBE_FACES],
+    pub light_faces: [[f32; 4]; FACE_VECS * CUBE_FACES],
+    /// The cube grid's faces in dispatch order ([`CubeFrame::order`]).
+    pub light_face_order: [[f32; 4]; 2],
 }
 
 impl GpuParams {
@@ -81,6 +83,7 @@ impl GpuParams {
             .chain(&self.light_map)
             .chain(&self.light_unmap)
             .chain(&self.light_faces)
+            .chain(&self.light_face_order)
         {
             c.iter()
                 .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
@@ -331,7 +334,8 @@ pub fn gpu_params(scene: &Scene) -> GpuParams {
         gradient: ramp.map(|c| c3(c, 0.0)),
         light_map: shear.map_or(IDENTITY, |f| f.map),
         light_unmap: shear.map_or(IDENTITY, |f| f.unmap),
-        light_faces: cube.map_or([[0.0; 4]; 3 * CUBE_FACES], |c| c.params()),
+        light_faces: cube.map_or([[0.0; 4]; FACE_VECS * CUBE_FACES], |c| c.params()),
+        light_face_order: cube.map_or([[0.0; 4]; 2], |c| c.order()),
     }
 }
 
@@ -380,6 +384,12 @@ pub fn light_grid_extent(scene: &Scene) -> [u32; 3] {
         .unwrap_or([n; 3])
 }
 
+/// Layers of columns the shear's light pass dispatches: one per face kept of a point
+/// light's cube grid, or one.
+pub fn light_columns(scene: &Scene) -> u32 {
+    cube_frame(scene).map_or(1, |c| c.faces().len() as u32)
+}
+
 /// Unit vector toward a directional light (against the way its light travels); zero when
 /// the direction is.
 fn toward_light(l: &crate::scene::Light) -> Vec3 {
@@ -394,7 +404,8 @@ mod tests {
     fn block_size_matches_std140() {
         // 13 vec4 + 1 uvec4 + 8 vec4 cuts + 3 vec4 + 2 per bite + the gradient + the two
         // light maps and the cube grid's faces, 16 bytes each.
-        let vec4s = 13 + 1 + MAX_CUTS + 3 + 2 * MAX_BITES + GRADIENT_LEN + 6 + 3 * CUBE_FACES;
+        let vec4s =
+            13 + 1 + MAX_CUTS + 3 + 2 * MAX_BITES + GRADIENT_LEN + 6 + FACE_VECS * CUBE_FACES + 2;
         assert_eq!(gpu_params(&Scene::default()).to_bytes().len(), vec4s * 16);
         assert_eq!(std::mem::size_of::<GpuParams>(), vec4s * 16);
     }
@@ -489,7 +500,10 @@ mod tests {
         assert_eq!(light_grid_extent(&s), cube_frame(&s).unwrap().extent);
         s.render.light_method = LightMethod::March;
         assert!(!Features::of(&s).cube_grid);
-        assert_eq!(gpu_params(&s).light_faces, [[0.0; 4]; 3 * CUBE_FACES]);
+        assert_eq!(
+            gpu_params(&s).light_faces,
+            [[0.0; 4]; FACE_VECS * CUBE_FACES]
+        );
         assert_eq!(light_grid_extent(&s), [s.render.light_res; 3]);
     }
 }

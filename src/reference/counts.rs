@@ -207,24 +207,29 @@ impl Model<'_> {
         let Some(grid) = crate::passes::light_shear::CubeFrame::new(to_f32(light), n) else {
             return 0.0;
         };
-        let light = grid.light.to_array().map(f64::from);
         let mut total = 0.0;
-        for face in grid.faces.iter().flatten() {
+        for (f, face) in grid.faces.iter().enumerate() {
+            let Some(face) = face else { continue };
             let rows: Vec<u32> = (0..face.size[1]).step_by(stride as usize).collect();
             let per_row = |j: u32| {
                 let mut sum = 0.0;
                 for i in (0..face.size[0]).step_by(stride as usize) {
-                    let dir = face.direction(i as f32 + 0.5, j as f32 + 0.5).to_array();
-                    let dir = dir.map(f64::from);
+                    let (x, y) = (i as f32 + 0.5, j as f32 + 0.5);
+                    let dir = face.direction(x, y).to_array().map(f64::from);
                     let lambda = dot3([0, 1, 2].map(|k| dir[k] * self.vol_size[k])).sqrt();
                     let w = scale(dir, 1.0 / lambda);
-                    let Some((s0, s1)) = self.interval(light, w) else {
+                    // From slice 0's point, as the shader walks the column.
+                    let Some(o) = grid.point(f, glam::Vec3::new(x, y, 0.5)) else {
                         continue;
                     };
-                    let mut prev = 0.0f64;
+                    let o = o.to_array().map(f64::from);
+                    let Some((s0, s1)) = self.interval(o, w) else {
+                        continue;
+                    };
+                    let step = f64::from(face.delta) * lambda;
+                    let mut prev = -f64::from(face.d0) * lambda;
                     for k in 0..face.slices {
-                        let s =
-                            (f64::from(face.d0) + f64::from(k) * f64::from(face.delta)) * lambda;
+                        let s = f64::from(k) * step;
                         let (a, b) = (prev.max(s0), s.min(s1));
                         // As add_segment_depth in shaders/common/model.glsl.
                         if b - a > 1e-4 * hs {

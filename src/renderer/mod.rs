@@ -5,7 +5,7 @@ use crate::error::{Error, Result};
 use crate::passes::light_sweep::LightSweepPass;
 use crate::passes::light_volume::LightVolumePass;
 use crate::passes::march::{MarchInputs, MarchPass};
-use crate::passes::params::{gpu_params, light_grid_extent, Features, LightKey};
+use crate::passes::params::{gpu_params, light_columns, light_grid_extent, Features, LightKey};
 use crate::scene::{LightFormat, LightMethod, Scene};
 use crate::vk::commands::{barrier, one_shot, Access};
 use crate::vk::memory::{Buffer, Image, Sampler};
@@ -64,7 +64,8 @@ pub struct Renderer {
     sampler: Sampler,
     density: Image,
     placeholder_light: Image,
-    light: Option<(LightKey, Image)>,
+    /// The cached light volume, its key and the shear's dispatch layers.
+    light: Option<(LightKey, Image, u32)>,
     light_passes: HashMap<(Features, LightMethod), LightVolumePass>,
     sweep_passes: HashMap<Features, LightSweepPass>,
     march_passes: HashMap<Features, MarchPass>,
@@ -300,7 +301,7 @@ impl Renderer {
     fn prepare_light(&mut self, scene: &Scene) -> Result<bool> {
         let r = &scene.render;
         let key = LightKey::of(scene);
-        if self.light.as_ref().is_some_and(|(k, _)| *k == key) {
+        if self.light.as_ref().is_some_and(|(k, _, _)| *k == key) {
             return Ok(false);
         }
         self.light = None;
@@ -337,7 +338,7 @@ impl Renderer {
         };
         let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
         let image = Image::new(&self.ctx, "light volume", extent, format, true, usage)?;
-        self.light = Some((key, image));
+        self.light = Some((key, image, light_columns(scene)));
         Ok(true)
     }
 
@@ -376,7 +377,8 @@ impl Renderer {
         counters: &Buffer,
     ) {
         let (ctx, density, sampler) = (&self.ctx, &self.density, &self.sampler);
-        let (Some((key, light)), Some((_, occupancy))) = (&self.light, &self.occupancy) else {
+        let (Some((key, light, layers)), Some((_, occupancy))) = (&self.light, &self.occupancy)
+        else {
             return;
         };
         if key.method() == LightMethod::Sweep {
@@ -405,7 +407,7 @@ impl Renderer {
                 cmd,
                 ubo,
                 (density, sampler),
-                light,
+                (light, *layers),
                 (occupancy, counters),
             )
         });
@@ -423,7 +425,7 @@ impl Renderer {
             return;
         };
         let light = match (&self.light, features.needs_light_volume()) {
-            (Some((_, image)), true) => image,
+            (Some((_, image, _)), true) => image,
             _ => &self.placeholder_light,
         };
         let (ctx, density, sampler) = (&self.ctx, &self.density, &self.sampler);
