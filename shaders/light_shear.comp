@@ -13,7 +13,8 @@
 // For a point light the grid is projective: six faces of a cube around the light
 // (P.light_faces, CubeFrame in src/passes/light_shear.rs), each with depth slices, packed
 // into one image. A column at fixed (u, v) of a face is the ray from the light along
-// (±1, u, v); the thread for it (z = face) walks it outward from the light.
+// (±1, u, v); the thread for it (z: a dispatch layer per face kept) walks it outward from
+// the light.
 
 layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
