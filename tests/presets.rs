@@ -245,3 +245,22 @@ fn the_shear_is_as_accurate_as_the_march_where_the_sweep_diffuses() {
     assert!(errs[2] < 1.25 * errs[0] + 1e-4, "{errs:?}");
     assert!(errs[1] > 10.0 * errs[2], "{errs:?}");
 }
+
+/// The scene files shipped in scenes/ load, validate, and say what their comments say.
+#[test]
+fn shipped_scene_files_load_and_validate() {
+    let mut names = Vec::new();
+    for entry in std::fs::read_dir("scenes").unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        let s = Scene::from_toml(&text, &path).unwrap_or_else(|e| panic!("{e}"));
+        s.validate().unwrap();
+        names.push(path.file_name().unwrap().to_string_lossy().into_owned());
+        if names.last().unwrap() == "lamp.toml" {
+            assert_eq!(s.light.kind, miga::scene::LightKind::Point);
+            assert_eq!(s.light_method(), miga::scene::LightMethod::Shear);
+            assert_eq!(s.cut.len(), 1);
+        }
+    }
+    assert!(names.iter().any(|n| n == "lamp.toml"), "{names:?}");
+}
