@@ -13,8 +13,7 @@
 // For a point light the grid is projective: six faces of a cube around the light
 // (P.light_faces, CubeFrame in src/passes/light_shear.rs), each with depth slices, packed
 // into one image. A column at fixed (u, v) of a face is the ray from the light along
-// (±1, u, v); the thread for it (z: a dispatch layer per face kept) walks it outward from
-// the light.
+// (±1, u, v); the thread for it walks it outward from the light.
 
 layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
@@ -33,18 +32,33 @@ vec3 unmap(vec3 t) {
     return vec3(dot(P.light_unmap[0], h), dot(P.light_unmap[1], h), dot(P.light_unmap[2], h));
 }
 
-// One column of the cube grid around a point light, on the face that dispatch layer
-// gl_GlobalInvocationID.z fills. Its slice points are placed from the face's reference
-// point (see params.glsl), so that they keep their precision however far the light is.
+// One column of the cube grid around a point light: each workgroup fills a tile of 8×8
+// columns, the tiles numbered face after face (P.light_columns). Its slice points are
+// placed from the face's reference point (see params.glsl), so that they keep their
+// precision however far the light is.
 void cube_column() {
-    uvec3 id = gl_GlobalInvocationID;
-    uint f = uint(P.light_face_order[id.z / 4u][id.z % 4u]);
+    uint tile = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+    uvec4 totals = P.light_columns[3];
+    if (tile >= totals.y) {
+        return;
+    }
+    uint kept = 0u;
+    for (uint i = 1u; i < totals.x; ++i) {
+        if (tile >= P.light_columns[i / 2u][2u * (i % 2u) + 1u]) {
+            kept = i;
+        }
+    }
+    uint f = P.light_columns[kept / 2u][2u * (kept % 2u)];
+    tile -= P.light_columns[kept / 2u][2u * (kept % 2u) + 1u];
     vec4 g0 = P.light_faces[FACE_VECS * f];
     vec4 g1 = P.light_faces[FACE_VECS * f + 1u];
     vec4 g2 = P.light_faces[FACE_VECS * f + 2u];
     vec4 g3 = P.light_faces[FACE_VECS * f + 3u];
     int slices = int(g1.z);
-    if (slices == 0 || id.x >= uint(g1.x) || id.y >= uint(g1.y)) {
+    uvec2 size = uvec2(g1.xy);
+    uint tiles_x = (size.x + 7u) / 8u;
+    uvec2 id = uvec2(tile % tiles_x, tile / tiles_x) * 8u + gl_LocalInvocationID.xy;
+    if (id.x >= size.x || id.y >= size.y) {
         return;
     }
     uint a = f / 2u;
@@ -52,7 +66,7 @@ void cube_column() {
     uint c = (a + 2u) % 3u;
     float sgn = f % 2u == 0u ? 1.0 : -1.0;
     // u − u_r and u of the column.
-    vec2 duv = g0.xy + (vec2(id.xy) + 0.5) / g0.zw;
+    vec2 duv = g0.xy + (vec2(id) + 0.5) / g0.zw;
     vec2 uv = g3.xy + duv;
     vec3 dir = vec3(0.0);
     dir[a] = sgn;
@@ -78,7 +92,7 @@ void cube_column() {
         float s = float(k) * step_s;
         samples += add_segment_depth(tau, o, w, max(prev, span.x), min(s, span.y));
         tau = min(tau, P.shadow.y);
-        imageStore(light_img, ivec3(g2.xyz) + ivec3(ivec2(id.xy), k), vec4(tau));
+        imageStore(light_img, ivec3(g2.xyz) + ivec3(ivec2(id), k), vec4(tau));
         prev = s;
     }
     if (COUNT_SAMPLES) {

@@ -66,6 +66,8 @@ layout(std140, set = 0, binding = 0) uniform Params {
     // origin xyz, slice 0's p_a), [4f + 3] (u_r, v_r, D_r, r_a); zero slices for a face left
     // out. See CubeFace in src/passes/light_shear.rs.
     vec4 light_faces[FACE_VECS * CUBE_FACES];
-    // The faces kept, in the order of the light pass's dispatch layers (as floats).
-    vec4 light_face_order[2];
+    // The cube grid's tiles of 8×8 columns, numbered face after face, one workgroup each in
+    // the light pass: (face, first tile) of the faces kept, two pairs per vector, and
+    // (faces kept, tiles) in [3].
+    uvec4 light_columns[4];
 } P;

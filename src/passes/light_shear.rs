@@ -107,6 +107,9 @@ pub const CUBE_FACES: usize = 6;
 /// Vectors of the uniform block per face of the cube grid.
 pub const FACE_VECS: usize = 4;
 
+/// Workgroups per row of the cube grid's dispatch of tiles.
+pub const TILE_ROW: u32 = 1024;
+
 /// One face of a [`CubeFrame`]: the pyramid of volume points p whose offset d = p − L from
 /// the light is largest along axis a, on the side `sign`. A point there has depth
 /// D = sign·d_a and projective coordinates u = d_b / D, v = d_c / D (b, c the next axes),
@@ -250,21 +253,43 @@ impl CubeFrame {
         self.extent.iter().map(|&e| u64::from(e)).product()
     }
 
-    /// The faces kept, in order: layer z of the light pass's dispatch fills `faces()[z]`
-    /// (a layer per face of the cube would cost lavapipe ~80 ms of empty workgroups).
-    pub fn faces(&self) -> Vec<usize> {
-        (0..CUBE_FACES)
-            .filter(|&f| self.faces[f].is_some())
-            .collect()
+    /// The light pass runs one workgroup per tile of 8×8 columns of the faces kept, tiles
+    /// numbered face after face: no workgroup for the packing's padding or for a face left
+    /// out, and about the same work in any contiguous share of the dispatch (lavapipe
+    /// splits it so; a layer of workgroups per face of the cube cost it ~80 ms of empty
+    /// ones, and faces of unequal size one core's idling). Returns each kept face with its
+    /// first tile, and the total.
+    pub fn tiles(&self) -> (Vec<(usize, u32)>, u32) {
+        let mut out = Vec::new();
+        let mut total = 0;
+        for (f, face) in self.faces.iter().enumerate() {
+            if let Some(c) = face {
+                out.push((f, total));
+                total += c.size[0].div_ceil(8) * c.size[1].div_ceil(8);
+            }
+        }
+        (out, total)
     }
 
-    /// The uniform block's `light_face_order`: [`Self::faces`], padded with 0.
-    pub fn order(&self) -> [[f32; 4]; 2] {
-        let mut out = [[0.0; 4]; 2];
-        for (i, f) in self.faces().into_iter().enumerate() {
-            out[i / 4][i % 4] = f as f32;
+    /// The uniform block's `light_columns`: (face, first tile) of each face kept, two
+    /// pairs per vector, and (faces kept, tiles) in the last.
+    pub fn column_table(&self) -> [[u32; 4]; 4] {
+        let (faces, total) = self.tiles();
+        let mut out = [[0; 4]; 4];
+        for (i, (f, start)) in faces.iter().enumerate() {
+            out[i / 2][2 * (i % 2)] = *f as u32;
+            out[i / 2][2 * (i % 2) + 1] = *start;
         }
+        out[3] = [faces.len() as u32, total, 0, 0];
         out
+    }
+
+    /// Threads of the light pass's dispatch: a workgroup of 8×8 per tile, [`TILE_ROW`]
+    /// workgroups wide (fewer for a small grid), as many rows as the tiles need.
+    pub fn dispatch(&self) -> [u32; 2] {
+        let total = self.tiles().1.max(1);
+        let width = total.min(TILE_ROW);
+        [8 * width, 8 * total.div_ceil(width)]
     }
 
     /// The face holding volume point p, and p's continuous texel coordinates in it (texel
@@ -581,6 +606,43 @@ mod tests {
             assert!(g.texels() <= 10 * n3, "{light}: {} texels", g.texels());
         }
         assert!(CubeFrame::new(Vec3::new(f32::NAN, 0.0, 0.0), n).is_none());
+    }
+
+    #[test]
+    fn the_dispatch_numbers_every_tile_once() {
+        for light in lights() {
+            for n in [3, 64, 700] {
+                let g = CubeFrame::new(light, n).unwrap();
+                let (faces, total) = g.tiles();
+                let sizes: Vec<u32> = faces
+                    .iter()
+                    .map(|&(f, _)| {
+                        g.faces[f]
+                            .unwrap()
+                            .size
+                            .map(|s| s.div_ceil(8))
+                            .iter()
+                            .product()
+                    })
+                    .collect();
+                assert_eq!(total, sizes.iter().sum::<u32>());
+                let mut next = 0;
+                for (&(_, start), size) in faces.iter().zip(&sizes) {
+                    assert_eq!(start, next);
+                    next += size;
+                }
+                let [x, y] = g.dispatch().map(|t| t / 8);
+                assert!(x <= TILE_ROW && x * y >= total && x * (y - 1) < total);
+                let table = g.column_table();
+                assert_eq!(table[3][..2], [faces.len() as u32, total]);
+                for (i, &(f, start)) in faces.iter().enumerate() {
+                    assert_eq!(
+                        table[i / 2][2 * (i % 2)..2 * (i % 2) + 2],
+                        [f as u32, start]
+                    );
+                }
+            }
+        }
     }
 
     #[test]

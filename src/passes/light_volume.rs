@@ -52,18 +52,18 @@ impl LightVolumePass {
     }
 
     /// Records the pass: `light.0` is written whole and left ready for sampling, the shear
-    /// dispatching `light.1` layers of columns (one per face kept of a point light's cube
-    /// grid, else one); `buffers` are the occupancy grid and the per-slice sample counters.
+    /// dispatching `light.1` threads, one per column ([`super::params::light_columns`]);
+    /// `buffers` are the occupancy grid and the per-slice sample counters.
     pub fn record(
         &self,
         ctx: &Context,
         cmd: vk::CommandBuffer,
         params: vk::Buffer,
         density: (&Image, &Sampler),
-        light: (&Image, u32),
+        light: (&Image, [u32; 2]),
         buffers: (&Buffer, &Buffer),
     ) {
-        let (light, layers) = light;
+        let (light, columns) = light;
         self.pipeline.bind_uniform(0, params);
         self.pipeline
             .bind_image(1, density.0.view, Some(density.1.handle));
@@ -79,8 +79,12 @@ impl LightVolumePass {
             Access::COMPUTE_WRITE,
         );
         let e = light.extent;
-        let depth = if self.columns { layers } else { e.depth };
-        self.pipeline.dispatch(cmd, [e.width, e.height, depth]);
+        let size = if self.columns {
+            [columns[0], columns[1], 1]
+        } else {
+            [e.width, e.height, e.depth]
+        };
+        self.pipeline.dispatch(cmd, size);
         // The march samples what this pass wrote.
         barrier(
             ctx,

@@ -43,8 +43,8 @@ pub struct GpuParams {
     /// The cube grid's faces, for a point light's shear ([`CubeFrame::params`]); zeros
     /// otherwise.
     pub light_faces: [[f32; 4]; FACE_VECS * CUBE_FACES],
-    /// The cube grid's faces in dispatch order ([`CubeFrame::order`]).
-    pub light_face_order: [[f32; 4]; 2],
+    /// The cube grid's tiles of columns, face after face ([`CubeFrame::column_table`]).
+    pub light_columns: [[u32; 4]; 4],
 }
 
 impl GpuParams {
@@ -83,8 +83,11 @@ impl GpuParams {
             .chain(&self.light_map)
             .chain(&self.light_unmap)
             .chain(&self.light_faces)
-            .chain(&self.light_face_order)
         {
+            c.iter()
+                .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
+        }
+        for c in &self.light_columns {
             c.iter()
                 .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
         }
@@ -335,7 +338,7 @@ pub fn gpu_params(scene: &Scene) -> GpuParams {
         light_map: shear.map_or(IDENTITY, |f| f.map),
         light_unmap: shear.map_or(IDENTITY, |f| f.unmap),
         light_faces: cube.map_or([[0.0; 4]; FACE_VECS * CUBE_FACES], |c| c.params()),
-        light_face_order: cube.map_or([[0.0; 4]; 2], |c| c.order()),
+        light_columns: cube.map_or([[0; 4]; 4], |c| c.column_table()),
     }
 }
 
@@ -384,10 +387,16 @@ pub fn light_grid_extent(scene: &Scene) -> [u32; 3] {
         .unwrap_or([n; 3])
 }
 
-/// Layers of columns the shear's light pass dispatches: one per face kept of a point
-/// light's cube grid, or one.
-pub fn light_columns(scene: &Scene) -> u32 {
-    cube_frame(scene).map_or(1, |c| c.faces().len() as u32)
+/// Threads (x, y) of the shear's light pass, one per column: the sheared grid's columns, or
+/// the cube grid's flat dispatch ([`CubeFrame::dispatch`]); unused by the other methods.
+pub fn light_columns(scene: &Scene) -> [u32; 2] {
+    cube_frame(scene).map_or_else(
+        || {
+            let [x, y, _] = light_grid_extent(scene);
+            [x, y]
+        },
+        |c| c.dispatch(),
+    )
 }
 
 /// Unit vector toward a directional light (against the way its light travels); zero when
@@ -405,7 +414,7 @@ mod tests {
         // 13 vec4 + 1 uvec4 + 8 vec4 cuts + 3 vec4 + 2 per bite + the gradient + the two
         // light maps and the cube grid's faces, 16 bytes each.
         let vec4s =
-            13 + 1 + MAX_CUTS + 3 + 2 * MAX_BITES + GRADIENT_LEN + 6 + FACE_VECS * CUBE_FACES + 2;
+            13 + 1 + MAX_CUTS + 3 + 2 * MAX_BITES + GRADIENT_LEN + 6 + FACE_VECS * CUBE_FACES + 4;
         assert_eq!(gpu_params(&Scene::default()).to_bytes().len(), vec4s * 16);
         assert_eq!(std::mem::size_of::<GpuParams>(), vec4s * 16);
     }

@@ -64,8 +64,8 @@ pub struct Renderer {
     sampler: Sampler,
     density: Image,
     placeholder_light: Image,
-    /// The cached light volume, its key and the shear's dispatch layers.
-    light: Option<(LightKey, Image, u32)>,
+    /// The cached light volume, its key and the shear's threads (one per column).
+    light: Option<(LightKey, Image, [u32; 2])>,
     light_passes: HashMap<(Features, LightMethod), LightVolumePass>,
     sweep_passes: HashMap<Features, LightSweepPass>,
     march_passes: HashMap<Features, MarchPass>,
