@@ -356,10 +356,41 @@ impl CubeFrame {
     }
 }
 
-/// Packs the faces into one image: in order of depth (slices), then area, each goes to the
-/// current layer (a slab of the image along z as deep as its first face) on a shelf with
-/// room, or on a new shelf, or else opens a new layer. Returns the image's extent.
+/// Packs the faces into one image: in layers along z ([`pack_layers`]), or side by side in a
+/// row along x or y where that saves a third of the texels or more (a light near the box,
+/// whose faces differ most in depth; short of that the layers' layout stores faster on
+/// lavapipe, 96 against 106 ms for the 3.7 N³ grid of a light at (1.7, 1.4, 1.6)). A row is
+/// not taken when it would be longer than 2048 texels and than the layers' longest side
+/// (the common limit on a 3D image's side). Returns the image's extent.
 fn pack(faces: &mut [Option<CubeFace>; CUBE_FACES]) -> [u32; 3] {
+    let mut best = *faces;
+    let mut extent = pack_layers(&mut best);
+    let limit = extent.iter().copied().max().unwrap_or(1).max(2048);
+    let texels = |e: &[u32; 3]| e.iter().map(|&x| u64::from(x)).product::<u64>();
+    for axis in [0, 1] {
+        let mut row = *faces;
+        let mut at = 0;
+        let mut e = [1, 1, 1];
+        for c in row.iter_mut().flatten() {
+            c.origin = [0; 3];
+            c.origin[axis] = at;
+            at += c.size[axis];
+            e[1 - axis] = e[1 - axis].max(c.size[1 - axis]);
+            e[2] = e[2].max(c.slices);
+        }
+        e[axis] = at.max(1);
+        if e[axis] <= limit && 3 * texels(&e) <= 2 * texels(&extent) {
+            (best, extent) = (row, e);
+        }
+    }
+    *faces = best;
+    extent
+}
+
+/// Packs the faces in layers along z: in order of depth (slices), then area, each goes to
+/// the current layer (a slab of the image as deep as its first face) on a shelf with room,
+/// or on a new shelf, or else opens a new layer. Returns the image's extent.
+fn pack_layers(faces: &mut [Option<CubeFace>; CUBE_FACES]) -> [u32; 3] {
     let width = faces.iter().flatten().map(|c| c.size[0]).max().unwrap_or(1);
     let height = faces.iter().flatten().map(|c| c.size[1]).max().unwrap_or(1);
     let mut order: Vec<usize> = (0..CUBE_FACES).filter(|&f| faces[f].is_some()).collect();
@@ -602,7 +633,7 @@ mod tests {
         assert!(g.faces.iter().all(Option::is_some));
         for light in lights() {
             let g = CubeFrame::new(light, n).unwrap();
-            // Measured 1.4–9.5 N³: each face is a pyramid of rays in a prism of texels.
+            // Measured 1.0–9.1 N³: each face is a pyramid of rays in a prism of texels.
             assert!(g.texels() <= 10 * n3, "{light}: {} texels", g.texels());
         }
         assert!(CubeFrame::new(Vec3::new(f32::NAN, 0.0, 0.0), n).is_none());
