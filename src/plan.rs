@@ -180,7 +180,15 @@ fn features(scene: &Scene, f: &Features, left_out: &mut Vec<String>) -> Vec<Plan
     }
     vec![
         feature("shadows", f.shadow_mode != 0, shadows.into()),
-        feature("light", f.light_kind != 0, light.into()),
+        feature(
+            "light",
+            f.light_kind != 0,
+            if f.cube_grid {
+                format!("{light}, its light volume on a cube grid around it")
+            } else {
+                light.into()
+            },
+        ),
         feature("crust", f.crust_shape != 0, crust_value(scene, crust)),
         feature("cuts", f.num_cuts != 0, f.num_cuts.to_string()),
         feature("bites", f.num_bites != 0, f.num_bites.to_string()),
@@ -242,14 +250,20 @@ fn resources(scene: &Scene, dims: [usize; 3], f: &Features) -> Vec<PlannedResour
         bytes: 4 * voxels,
     }];
     if f.needs_light_volume() {
-        let n = u64::from(scene.render.light_res);
+        // light_res³, or the shear's sheared or cube grid (wider across the light).
+        let e = crate::passes::params::light_grid_extent(scene);
+        let n = scene.render.light_res;
         let lf = scene.render.light_format;
         let (format, texel) = (lf.name(), lf.texel_bytes());
         out.push(PlannedResource {
             name: "light volume",
-            size: format!("{n}^3"),
+            size: if e == [n; 3] {
+                format!("{n}^3")
+            } else {
+                format!("{}x{}x{}", e[0], e[1], e[2])
+            },
             format,
-            bytes: texel * n * n * n,
+            bytes: texel * e.iter().map(|&d| u64::from(d)).product::<u64>(),
         });
     } else {
         // The march's descriptor layout has a light-volume slot; a 1-voxel image fills it.
@@ -295,6 +309,7 @@ fn human_bytes(b: u64) -> String {
 mod tests {
     use super::*;
     use crate::scene::{Cut, LightFormat};
+    use glam::Vec3;
 
     fn runs(plan: &Plan, name: &str) -> bool {
         plan.passes.iter().any(|p| p.name == name && p.runs)
@@ -312,7 +327,8 @@ mod tests {
 
     #[test]
     fn the_default_slice_runs_everything() {
-        let plan = Plan::of(&Scene::builtin_default(), [128; 3]);
+        let s = Scene::builtin_default();
+        let plan = Plan::of(&s, [128; 3]);
         assert!(runs(&plan, "light_shear") && runs(&plan, "march"));
         for (method, pass) in [
             (LightMethod::Sweep, "light_sweep"),
@@ -340,7 +356,11 @@ mod tests {
             .iter()
             .find(|r| r.name == "light volume")
             .unwrap();
-        assert_eq!(light.bytes, 2 * 128 * 128 * 128);
+        // The shear's grid: N + 1 slices of at least N² and at most (2N)² texels (2 bytes).
+        let n = 128u64;
+        assert!(light.bytes >= 2 * (n + 1) * n * n && light.bytes <= 2 * (n + 1) * 4 * n * n);
+        let e = crate::passes::params::light_grid_extent(&s);
+        assert_eq!(light.size, format!("{}x{}x{}", e[0], e[1], e[2]));
         // Only the carving the default slice has no use for is left out.
         assert_eq!(plan.left_out.len(), 2, "{:?}", plan.left_out);
         assert!(plan
@@ -399,16 +419,50 @@ mod tests {
     }
 
     #[test]
+    fn a_point_lights_plan_names_its_cube_grid() {
+        let mut s = Scene::builtin_default();
+        s.light.kind = LightKind::Point;
+        let plan = Plan::of(&s, [128; 3]);
+        assert!(runs(&plan, "light_shear"));
+        let light = plan.features.iter().find(|f| f.name == "light").unwrap();
+        assert!(light.value.contains("cube grid"), "{}", light.value);
+        let e = crate::passes::light_shear::CubeFrame::new(Vec3::splat(2.0), 128)
+            .unwrap()
+            .extent;
+        let volume = plan
+            .resources
+            .iter()
+            .find(|r| r.name == "light volume")
+            .unwrap();
+        assert_eq!(volume.size, format!("{}x{}x{}", e[0], e[1], e[2]));
+        assert_eq!(
+            volume.bytes,
+            2 * e.iter().map(|&d| u64::from(d)).product::<u64>()
+        );
+    }
+
+    #[test]
     fn resources_are_sized_to_the_plan() {
         let mut s = Scene::builtin_default();
         s.render.light_res = 40;
         s.render.light_format = LightFormat::R32f;
         s.image.width = 10;
         s.image.height = 20;
+        s.render.light_method = LightMethod::March;
         let plan = Plan::of(&s, [16, 8, 4]);
         let bytes = |n: &str| plan.resources.iter().find(|r| r.name == n).unwrap().bytes;
         assert_eq!(bytes("density"), 4 * 16 * 8 * 4);
         assert_eq!(bytes("light volume"), 4 * 40 * 40 * 40);
+        // The shear's grid along an axis light: 40 × 40 columns of 41 slices.
+        s.light.direction = [0.0, -1.0, 0.0];
+        s.render.light_method = LightMethod::Shear;
+        let plan = Plan::of(&s, [16, 8, 4]);
+        let light = plan
+            .resources
+            .iter()
+            .find(|r| r.name == "light volume")
+            .unwrap();
+        assert_eq!(light.bytes, 4 * 40 * 40 * 41);
         assert_eq!(bytes("frame"), 16 * 200);
         assert_eq!(bytes("occupancy"), 4 * 2);
     }
