@@ -34,7 +34,7 @@ struct Run {
     method: &'static str,
     steps: u32,
     light_res: u32,
-    /// Texels of the light volume (light_res³, but sheared wider for the shear).
+    /// Texels the light pass writes (light_res³, but the shear's sheared or cube grid).
     light_texels: f64,
     shadow_steps: u32,
     #[serde(flatten)]
@@ -180,10 +180,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 method: method_label(&s),
                 steps,
                 light_res,
-                light_texels: miga::passes::params::light_grid_extent(&s)
-                    .iter()
-                    .map(|&e| f64::from(e))
-                    .product(),
+                light_texels: miga::passes::params::light_texels_written(&s) as f64,
                 shadow_steps,
                 measured,
                 samples,

@@ -253,6 +253,15 @@ impl CubeFrame {
         self.extent.iter().map(|&e| u64::from(e)).product()
     }
 
+    /// Texels of the faces, the ones the light pass writes (the image's others are padding).
+    pub fn face_texels(&self) -> u64 {
+        self.faces
+            .iter()
+            .flatten()
+            .map(|c| u64::from(c.size[0]) * u64::from(c.size[1]) * u64::from(c.slices))
+            .sum()
+    }
+
     /// The light pass runs one workgroup per tile of 8×8 columns of the faces kept, tiles
     /// numbered face after face: no workgroup for the packing's padding or for a face left
     /// out, and about the same work in any contiguous share of the dispatch (lavapipe
@@ -592,6 +601,7 @@ mod tests {
                     assert!((back - q).length() < 1e-4, "{light}: {q} -> {t} -> {back}");
                     let end = [c.size[0], c.size[1], c.slices];
                     assert!((0..3).all(|i| c.origin[i] + end[i] <= g.extent[i]), "{c:?}");
+                    assert!(g.face_texels() <= g.texels());
                 }
             }
         }

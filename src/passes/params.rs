@@ -387,6 +387,20 @@ pub fn light_grid_extent(scene: &Scene) -> [u32; 3] {
         .unwrap_or([n; 3])
 }
 
+/// Texels the light pass writes: the shear's grid (for a cube grid, its faces without the
+/// packing's padding), or light_res³.
+pub fn light_texels_written(scene: &Scene) -> u64 {
+    cube_frame(scene).map_or_else(
+        || {
+            light_grid_extent(scene)
+                .iter()
+                .map(|&e| u64::from(e))
+                .product()
+        },
+        |c| c.face_texels(),
+    )
+}
+
 /// Threads (x, y) of the shear's light pass, one per column: the sheared grid's columns, or
 /// the cube grid's flat dispatch ([`CubeFrame::dispatch`]); unused by the other methods.
 pub fn light_columns(scene: &Scene) -> [u32; 2] {
