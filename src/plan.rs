@@ -251,7 +251,7 @@ fn resources(scene: &Scene, dims: [usize; 3], f: &Features) -> Vec<PlannedResour
     }];
     if f.needs_light_volume() {
         // light_res³, or the shear's sheared or cube grid (wider across the light).
-        let e = crate::passes::params::light_grid_extent(scene);
+        let e = crate::passes::params::LightGrid::of(scene).extent();
         let n = scene.render.light_res;
         let lf = scene.render.light_format;
         let (format, texel) = (lf.name(), lf.texel_bytes());
@@ -359,7 +359,7 @@ mod tests {
         // The shear's grid: N + 1 slices of at least N² and at most (2N)² texels (2 bytes).
         let n = 128u64;
         assert!(light.bytes >= 2 * (n + 1) * n * n && light.bytes <= 2 * (n + 1) * 4 * n * n);
-        let e = crate::passes::params::light_grid_extent(&s);
+        let e = crate::passes::params::LightGrid::of(&s).extent();
         assert_eq!(light.size, format!("{}x{}x{}", e[0], e[1], e[2]));
         // Only the carving the default slice has no use for is left out.
         assert_eq!(plan.left_out.len(), 2, "{:?}", plan.left_out);

@@ -180,7 +180,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 method: method_label(&s),
                 steps,
                 light_res,
-                light_texels: miga::passes::params::light_texels_written(&s) as f64,
+                light_texels: miga::passes::params::LightGrid::of(&s).texels_written() as f64,
                 shadow_steps,
                 measured,
                 samples,

@@ -44,15 +44,8 @@ impl ShearFrame {
     /// slices. None when the direction is zero.
     pub fn new(toward_light: Vec3, extent: Vec3, n: u32) -> Option<Self> {
         let w = toward_light / extent;
-        let aw = w.abs();
-        let a = if aw.x >= aw.y && aw.x >= aw.z {
-            0
-        } else if aw.y >= aw.z {
-            1
-        } else {
-            2
-        };
-        if !w.is_finite() || aw[a] <= 0.0 {
+        let a = longest_axis(w);
+        if !w.is_finite() || w[a].abs() <= 0.0 {
             return None;
         }
         let (b, c) = ((a + 1) % 3, (a + 2) % 3);
@@ -94,10 +87,17 @@ impl ShearFrame {
             unmap,
         })
     }
+}
 
-    /// Texels in the grid.
-    pub fn texels(&self) -> u64 {
-        self.extent.iter().map(|&e| u64::from(e)).product()
+/// The axis along which v is longest (the first of equals), as the shaders pick it.
+fn longest_axis(v: Vec3) -> usize {
+    let a = v.abs();
+    if a.x >= a.y && a.x >= a.z {
+        0
+    } else if a.y >= a.z {
+        1
+    } else {
+        2
     }
 }
 
@@ -144,8 +144,7 @@ pub struct CubeFace {
     pub r_a: f32,
     pub d_r: f32,
     pub uv_r: [f32; 2],
-    /// Image texel of the face's texel (0, 0) in slice 0: the faces are packed side by side
-    /// in layers along z.
+    /// Image texel of the face's texel (0, 0) in slice 0, where [`pack`] put the face.
     pub origin: [u32; 3],
 }
 
@@ -305,14 +304,7 @@ impl CubeFrame {
     /// centres at + ½; z counts slices from the face's first). As the march's lookup.
     pub fn locate(&self, p: Vec3) -> Option<(usize, Vec3)> {
         let d = p - self.light;
-        let ad = d.abs();
-        let a = if ad.x >= ad.y && ad.x >= ad.z {
-            0
-        } else if ad.y >= ad.z {
-            1
-        } else {
-            2
-        };
+        let a = longest_axis(d);
         let f = 2 * a + usize::from(d[a] < 0.0);
         let c = self.faces[f]?;
         let q_a = p[a] - c.r_a;

@@ -52,7 +52,7 @@ impl LightVolumePass {
     }
 
     /// Records the pass: `light.0` is written whole and left ready for sampling, the shear
-    /// dispatching `light.1` threads, one per column ([`super::params::light_columns`]);
+    /// dispatching `light.1` threads, one per column ([`super::params::LightGrid::columns`]);
     /// `buffers` are the occupancy grid and the per-slice sample counters.
     pub fn record(
         &self,

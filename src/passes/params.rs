@@ -146,7 +146,7 @@ impl Features {
             count_samples: false,
             num_bites: scene.bite.len() as u32,
             slices: scene.slices.active(),
-            cube_grid: cube_frame(scene).is_some(),
+            cube_grid: matches!(LightGrid::of(scene), LightGrid::Cube(_)),
         }
     }
 
@@ -304,8 +304,15 @@ pub fn gpu_params(scene: &Scene) -> GpuParams {
     let (slice_n, slice_lo, slice_len) = scene.slices.frame();
     let ramp = gradient(m.crumb_color, m.crust_color, m.gradient);
     let aspect = scene.image.width as f32 / scene.image.height as f32;
-    let shear = shear_frame(scene);
-    let cube = cube_frame(scene);
+    let grid = LightGrid::of(scene);
+    let (map, unmap) = match &grid {
+        LightGrid::Sheared(f) => (f.map, f.unmap),
+        _ => (IDENTITY, IDENTITY),
+    };
+    let (faces, columns) = match &grid {
+        LightGrid::Cube(c) => (c.params(), c.column_table()),
+        _ => ([[0.0; 4]; FACE_VECS * CUBE_FACES], [[0; 4]; 4]),
+    };
     GpuParams {
         cam_pos: c3(
             scene.camera.position,
@@ -335,82 +342,76 @@ pub fn gpu_params(scene: &Scene) -> GpuParams {
         slice_range: [slice_lo, slice_len, scene.slices.gap, 0.0],
         bites,
         gradient: ramp.map(|c| c3(c, 0.0)),
-        light_map: shear.map_or(IDENTITY, |f| f.map),
-        light_unmap: shear.map_or(IDENTITY, |f| f.unmap),
-        light_faces: cube.map_or([[0.0; 4]; FACE_VECS * CUBE_FACES], |c| c.params()),
-        light_columns: cube.map_or([[0; 4]; 4], |c| c.column_table()),
+        light_map: map,
+        light_unmap: unmap,
+        light_faces: faces,
+        light_columns: columns,
     }
 }
 
-/// The sheared grid of `scene`'s light volume, when the shear fills it (a directional
-/// light, precomputed shadows, `light_method = "shear"` or `"auto"`).
-pub fn shear_frame(scene: &Scene) -> Option<ShearFrame> {
-    let l = &scene.light;
-    let r = &scene.render;
-    if l.kind != LightKind::Directional
-        || r.shadows != ShadowMode::Precomputed
-        || scene.light_method() != LightMethod::Shear
-    {
-        return None;
+/// The grid of a scene's light volume: light_res³ voxel centres (the march and the sweep),
+/// or the shear's grid, sheared along a directional light or a cube around a point light.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LightGrid {
+    Voxels(u32),
+    Sheared(ShearFrame),
+    Cube(Box<CubeFrame>),
+}
+
+impl LightGrid {
+    /// The grid `scene`'s light pass fills (light_res³ also when it has no light pass).
+    pub fn of(scene: &Scene) -> Self {
+        let l = &scene.light;
+        let r = &scene.render;
+        let n = r.light_res;
+        if r.shadows != ShadowMode::Precomputed || scene.light_method() != LightMethod::Shear {
+            return LightGrid::Voxels(n);
+        }
+        let extent = Vec3::from(scene.volume.extent);
+        let grid = match l.kind {
+            LightKind::Directional => {
+                ShearFrame::new(toward_light(l), extent, n).map(LightGrid::Sheared)
+            }
+            LightKind::Point => {
+                let vol_min = Vec3::from(scene.volume.center) - 0.5 * extent;
+                CubeFrame::new((Vec3::from(l.position) - vol_min) / extent, n)
+                    .map(|c| LightGrid::Cube(Box::new(c)))
+            }
+            LightKind::None => None,
+        };
+        grid.unwrap_or(LightGrid::Voxels(n))
     }
-    ShearFrame::new(
-        toward_light(l),
-        Vec3::from(scene.volume.extent),
-        r.light_res,
-    )
-}
 
-/// The cube grid of `scene`'s light volume, when the shear fills it for a point light.
-pub fn cube_frame(scene: &Scene) -> Option<CubeFrame> {
-    let l = &scene.light;
-    if l.kind != LightKind::Point
-        || scene.render.shadows != ShadowMode::Precomputed
-        || scene.light_method() != LightMethod::Shear
-    {
-        return None;
+    /// Texels of the light volume's image along each axis.
+    pub fn extent(&self) -> [u32; 3] {
+        match self {
+            LightGrid::Voxels(n) => [*n; 3],
+            LightGrid::Sheared(f) => f.extent,
+            LightGrid::Cube(c) => c.extent,
+        }
     }
-    let extent = Vec3::from(scene.volume.extent);
-    let vol_min = Vec3::from(scene.volume.center) - 0.5 * extent;
-    CubeFrame::new(
-        (Vec3::from(l.position) - vol_min) / extent,
-        scene.render.light_res,
-    )
-}
 
-/// Texels of `scene`'s light volume along each image axis: the shear's sheared or cube
-/// grid, or else light_res³.
-pub fn light_grid_extent(scene: &Scene) -> [u32; 3] {
-    let n = scene.render.light_res;
-    shear_frame(scene)
-        .map(|f| f.extent)
-        .or_else(|| cube_frame(scene).map(|c| c.extent))
-        .unwrap_or([n; 3])
-}
+    /// Texels the light pass writes (for a cube grid, its faces without the packing's
+    /// padding).
+    pub fn texels_written(&self) -> u64 {
+        match self {
+            LightGrid::Cube(c) => c.face_texels(),
+            _ => self.extent().iter().map(|&e| u64::from(e)).product(),
+        }
+    }
 
-/// Texels the light pass writes: the shear's grid (for a cube grid, its faces without the
-/// packing's padding), or light_res³.
-pub fn light_texels_written(scene: &Scene) -> u64 {
-    cube_frame(scene).map_or_else(
-        || {
-            light_grid_extent(scene)
-                .iter()
-                .map(|&e| u64::from(e))
-                .product()
-        },
-        |c| c.face_texels(),
-    )
-}
-
-/// Threads (x, y) of the shear's light pass, one per column: the sheared grid's columns, or
-/// the cube grid's flat dispatch ([`CubeFrame::dispatch`]); unused by the other methods.
-pub fn light_columns(scene: &Scene) -> [u32; 2] {
-    cube_frame(scene).map_or_else(
-        || {
-            let [x, y, _] = light_grid_extent(scene);
-            [x, y]
-        },
-        |c| c.dispatch(),
-    )
+    /// Threads (x, y) of the shear's light pass, one per column: the sheared grid's columns,
+    /// or the cube grid's dispatch of tiles ([`CubeFrame::dispatch`]); unused by the other
+    /// methods.
+    pub fn columns(&self) -> [u32; 2] {
+        match self {
+            LightGrid::Cube(c) => c.dispatch(),
+            _ => {
+                let [x, y, _] = self.extent();
+                [x, y]
+            }
+        }
+    }
 }
 
 /// Unit vector toward a directional light (against the way its light travels); zero when
@@ -520,13 +521,19 @@ mod tests {
         assert!(Features::of(&s).cube_grid);
         let faces = gpu_params(&s).light_faces;
         assert!(faces.iter().any(|f| f[2] > 0.0));
-        assert_eq!(light_grid_extent(&s), cube_frame(&s).unwrap().extent);
+        let LightGrid::Cube(cube) = LightGrid::of(&s) else {
+            panic!("a point light's shear fills a cube grid");
+        };
+        assert_eq!(
+            cube.extent,
+            CubeFrame::new(Vec3::splat(2.0), 128).unwrap().extent
+        );
         s.render.light_method = LightMethod::March;
         assert!(!Features::of(&s).cube_grid);
         assert_eq!(
             gpu_params(&s).light_faces,
             [[0.0; 4]; FACE_VECS * CUBE_FACES]
         );
-        assert_eq!(light_grid_extent(&s), [s.render.light_res; 3]);
+        assert_eq!(LightGrid::of(&s).extent(), [s.render.light_res; 3]);
     }
 }

@@ -5,7 +5,7 @@
 //! keeps the shaders free of counters (an atomic per sample would perturb the timings it is
 //! meant to explain).
 
-use super::{add, scale, Model};
+use super::{add, dot, scale, sub, Model};
 use crate::scene::{LightMethod, Scene};
 
 /// Samples of one frame.
@@ -147,7 +147,6 @@ impl Model<'_> {
                 // substep per shadow step of each segment between texels, clipped to the
                 // material.
                 let (w, _) = self.toward_light([0.5; 3]);
-                let to_f32 = |v: [f64; 3]| glam::Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32);
                 let Some(frame) = crate::passes::light_shear::ShearFrame::new(
                     to_f32(w).normalize(),
                     to_f32(self.vol_size),
@@ -192,9 +191,7 @@ impl Model<'_> {
             }
         }
     }
-}
 
-impl Model<'_> {
     /// Samples of the shear for a point light: every column of every face of the cube grid,
     /// walked outward from the light, one midpoint substep per shadow step of each segment
     /// between slices, clipped to the material (every `stride`-th column, scaled up).
@@ -203,7 +200,6 @@ impl Model<'_> {
             return 0.0;
         };
         let light = super::div(sub(pos, self.vol_min), self.vol_size);
-        let to_f32 = |v: [f64; 3]| glam::Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32);
         let Some(grid) = crate::passes::light_shear::CubeFrame::new(to_f32(light), n) else {
             return 0.0;
         };
@@ -246,12 +242,9 @@ impl Model<'_> {
     }
 }
 
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+/// The f32 vector the GPU's grids are built from.
+fn to_f32(v: [f64; 3]) -> glam::Vec3 {
+    glam::Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32)
 }
 
 fn dot3(a: [f64; 3]) -> f64 {

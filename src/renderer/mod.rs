@@ -5,7 +5,7 @@ use crate::error::{Error, Result};
 use crate::passes::light_sweep::LightSweepPass;
 use crate::passes::light_volume::LightVolumePass;
 use crate::passes::march::{MarchInputs, MarchPass};
-use crate::passes::params::{gpu_params, light_columns, light_grid_extent, Features, LightKey};
+use crate::passes::params::{gpu_params, Features, LightGrid, LightKey};
 use crate::scene::{LightFormat, LightMethod, Scene};
 use crate::vk::commands::{barrier, one_shot, Access};
 use crate::vk::memory::{Buffer, Image, Sampler};
@@ -311,7 +311,8 @@ impl Renderer {
         };
         let texel = r.light_format.texel_bytes();
         // The shear's grids are wider across the light than the volume.
-        let dims = light_grid_extent(scene);
+        let grid = LightGrid::of(scene);
+        let dims = grid.extent();
         let max3 = self.ctx.properties.limits.max_image_dimension3_d;
         if dims.iter().any(|&d| d > max3) {
             return Err(Error::DeviceLimit {
@@ -338,7 +339,7 @@ impl Renderer {
         };
         let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
         let image = Image::new(&self.ctx, "light volume", extent, format, true, usage)?;
-        self.light = Some((key, image, light_columns(scene)));
+        self.light = Some((key, image, grid.columns()));
         Ok(true)
     }
 
@@ -377,7 +378,7 @@ impl Renderer {
         counters: &Buffer,
     ) {
         let (ctx, density, sampler) = (&self.ctx, &self.density, &self.sampler);
-        let (Some((key, light, layers)), Some((_, occupancy))) = (&self.light, &self.occupancy)
+        let (Some((key, light, columns)), Some((_, occupancy))) = (&self.light, &self.occupancy)
         else {
             return;
         };
@@ -407,7 +408,7 @@ impl Renderer {
                 cmd,
                 ubo,
                 (density, sampler),
-                (light, *layers),
+                (light, *columns),
                 (occupancy, counters),
             )
         });
