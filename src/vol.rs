@@ -201,6 +201,55 @@ fn sanitize_densities(
     Ok(())
 }
 
+/// Checks, before any long work, that files can be written at `paths` the way the atomic
+/// writers will write them: each path names a file (not a directory) in a directory that
+/// exists and takes a new file. Nothing is left behind.
+pub fn check_writable(paths: &[&Path]) -> Result<()> {
+    for path in paths {
+        let io = |message: String| Error::Io {
+            path: path.to_path_buf(),
+            source: std::io::Error::other(message),
+        };
+        if path.is_dir() {
+            return Err(io("is a directory; give a file name".into()));
+        }
+        let Some(file_name) = path.file_name() else {
+            return Err(io("not a file path; give a file name".into()));
+        };
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        if !dir.is_dir() {
+            return Err(io(format!(
+                "directory {} does not exist; create it or write elsewhere",
+                dir.display()
+            )));
+        }
+        let probe = dir.join(format!(
+            ".{}.probe{}",
+            file_name.to_string_lossy(),
+            std::process::id()
+        ));
+        match std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&probe)
+        {
+            Ok(_) => {
+                let _ = std::fs::remove_file(&probe);
+            }
+            Err(e) => {
+                return Err(io(format!(
+                    "cannot create a file in {}: {e}; choose a writable directory",
+                    dir.display()
+                )))
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Writes `bytes` to `path` through a temporary sibling file and a rename.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     write_all_atomic(&[(path, bytes)])
@@ -251,6 +300,29 @@ pub fn write_all_atomic(files: &[(&Path, &[u8])]) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn check_writable_refuses_missing_directories_and_directories_and_leaves_nothing() {
+        let dir = std::env::temp_dir().join(format!("miga-writable-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let ok = dir.join("out.png");
+        check_writable(&[&ok]).unwrap();
+        assert!(!ok.exists());
+        assert_eq!(
+            std::fs::read_dir(&dir).unwrap().count(),
+            0,
+            "no probe left behind"
+        );
+        let missing = dir.join("absent").join("out.png");
+        let err = check_writable(&[&ok, &missing]).unwrap_err().to_string();
+        assert!(
+            err.contains("absent") && err.contains("does not exist"),
+            "{err}"
+        );
+        let err = check_writable(&[&dir]).unwrap_err().to_string();
+        assert!(err.contains("is a directory"), "{err}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 
     #[test]
     fn round_trip_keeps_every_byte() {

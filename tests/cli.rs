@@ -311,6 +311,20 @@ fn corrupt_vol_files_are_refused_with_the_reason() {
         stderr(&out)
     );
     assert!(!png.exists());
+    // `stats` validates the file the same way `render` does: the same voxel named, exit 2,
+    // and clamping only when asked for.
+    let out = miga(&["stats", vol.to_str().unwrap(), "--json"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("voxel (1, 1, 0)") && stderr(&out).contains("--clamp-density"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(out.stdout.is_empty());
+    let out = miga(&["stats", vol.to_str().unwrap(), "--json", "--clamp-density"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let stats: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(stats["dims"], serde_json::json!([4, 4, 4]));
     let out = miga(&[
         "render",
         "--volume",
@@ -493,5 +507,46 @@ fn a_failing_exr_leaves_no_png_behind() {
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     assert!(stderr(&out).contains("x.exr"), "{}", stderr(&out));
     assert!(files_in(&dir).is_empty(), "left {:?}", files_in(&dir));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// An output path that cannot be written fails at once, before the crumb grows or the frame
+/// renders (the progress lines of that work never appear), with exit 2 and the path named.
+#[test]
+fn unwritable_output_paths_fail_before_any_work() {
+    let dir = temp_dir("unwritable");
+    let missing = dir.join("no-such-dir").join("o.png");
+    let exr_missing = dir.join("no-such-dir").join("o.exr");
+    let ok_png = dir.join("ok.png");
+    let cases: Vec<Vec<&str>> = vec![
+        vec!["render", "-o", missing.to_str().unwrap()],
+        vec![
+            "render",
+            "-o",
+            ok_png.to_str().unwrap(),
+            "--exr",
+            exr_missing.to_str().unwrap(),
+        ],
+        vec!["render", "-o", dir.to_str().unwrap()],
+        vec!["generate", "--size", "32", "-o", missing.to_str().unwrap()],
+    ];
+    for args in cases {
+        let out = miga(&args);
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains("does not exist") || err.contains("is a directory"),
+            "{args:?}: {err}"
+        );
+        assert!(
+            !err.contains("grew") && !err.contains("rendering"),
+            "{args:?}: {err}"
+        );
+    }
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        0,
+        "nothing written"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -264,3 +264,42 @@ fn shipped_scene_files_load_and_validate() {
     }
     assert!(names.iter().any(|n| n == "lamp.toml"), "{names:?}");
 }
+
+/// `miga presets --toml NAME` prints a scene file that loads back to the same preset, with
+/// its cuts and bites as `[[cut]]` / `[[bite]]` tables and no empty `cut = []` / `bite = []`
+/// lines above the tables (TOML's inline form for an empty array).
+#[test]
+fn presets_toml_round_trips_and_prints_tables_only() {
+    let bin = env!("CARGO_BIN_EXE_miga");
+    for p in &PRESETS {
+        let out = std::process::Command::new(bin)
+            .args(["presets", "--toml", p.name])
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", p.name);
+        let text = String::from_utf8(out.stdout).unwrap();
+        for line in text.lines() {
+            assert!(
+                !line.starts_with("cut =") && !line.starts_with("bite ="),
+                "{}: {line}",
+                p.name
+            );
+        }
+        let expected = preset(p.name).unwrap();
+        let path = std::path::Path::new("preset.toml");
+        let back = Scene::from_toml(&text, path).unwrap_or_else(|e| panic!("{}: {e}", p.name));
+        assert_eq!(back, expected, "{}", p.name);
+        assert_eq!(
+            text.matches("[[cut]]").count(),
+            expected.cut.len(),
+            "{}",
+            p.name
+        );
+        assert_eq!(
+            text.matches("[[bite]]").count(),
+            expected.bite.len(),
+            "{}",
+            p.name
+        );
+    }
+}

@@ -34,6 +34,10 @@ pub struct Args {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let mut scene = args.scene.load()?;
     args.flags.apply(&mut scene)?;
+    // A bad output path fails now, not after the crumb has grown and the frame rendered.
+    let mut outputs = vec![args.output.as_path()];
+    outputs.extend(args.exr.as_deref());
+    miga::vol::check_writable(&outputs)?;
     let ctx = open_context(&args.scene)?;
     let volume = load_volume(&scene, &args.scene)?;
     let plan = miga::plan::Plan::of(&scene, volume.dims);

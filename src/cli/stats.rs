@@ -15,11 +15,21 @@ pub struct Args {
     /// Also write the slice z = N/2 as a greyscale PNG (white = dough).
     #[arg(long)]
     pub slice_png: Option<PathBuf>,
+    /// Clamp densities into [0, 1] (NaN to 0) instead of rejecting the file, as `render` does.
+    #[arg(long)]
+    pub clamp_density: bool,
 }
 
 /// Runs `miga stats`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let volume = Volume::read(&args.volume, DensityPolicy::Clamp)?;
+    // The same validation as `render`: a density outside [0, 1], NaN or Inf is an error that
+    // names the voxel, unless the user asks for clamping.
+    let policy = if args.clamp_density {
+        DensityPolicy::Clamp
+    } else {
+        DensityPolicy::Reject
+    };
+    let volume = Volume::read(&args.volume, policy)?;
     let s = miga::crumb::stats::measure(&volume);
     if let Some(png) = &args.slice_png {
         write_slice(&volume, png)?;

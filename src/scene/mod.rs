@@ -24,8 +24,12 @@ pub struct Scene {
     pub noise: NoiseParams,
     pub material: Material,
     pub crust: Crust,
+    /// Half-spaces cut away (`[[cut]]` tables); none are printed when there are none, since
+    /// TOML would put `cut = []` above every table.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub cut: Vec<Cut>,
-    /// Ellipsoids taken out of the material.
+    /// Ellipsoids taken out of the material (`[[bite]]` tables).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub bite: Vec<Bite>,
     /// The material cut into slices with gaps between them.
     pub slices: Slices,
