@@ -55,6 +55,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         scene.render.shadows.name()
     );
     let frame = renderer.render(&scene)?;
+    let device = ctx.device_name.clone();
     drop(renderer);
     drop(ctx);
     if debug.errors() > 0 {
@@ -71,6 +72,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if args.json {
         let r = &scene.render;
         let value = json!({
+            "device": device,
             "width": frame.width,
             "height": frame.height,
             "shadows": r.shadows.name(),
