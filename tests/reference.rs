@@ -332,7 +332,7 @@ fn light_method_key_parses_and_the_sweep_refuses_point_lights() {
     assert!(err.contains("slices") && err.contains("sweep"), "{err}");
 }
 
-/// The stiff case the README shows: extinction 1e4 at 140 steps (σh ≈ 124) on the crumb,
+/// The stiff case docs/render-model.md shows: extinction 1e4 at 140 steps (σh ≈ 124) on the crumb,
 /// with naive shadows. The lit layer is 1/σ = 1e-4 deep, far below a step; shading at the
 /// segment's emission-weighted depth instead of its midpoint keeps the error bounded.
 #[test]

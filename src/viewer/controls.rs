@@ -36,7 +36,7 @@ pub enum Action {
     Quit,
 }
 
-/// Every bound key, in the order the README lists them.
+/// Every bound key, in the order docs/viewer.md lists them.
 pub const BOUND_KEYS: [KeyCode; 19] = [
     KeyCode::ArrowLeft,
     KeyCode::ArrowRight,
