@@ -1,6 +1,8 @@
-//! `miga stats`: measures a crumb volume.
+//! `miga stats`: measures a crumb volume, and the cells on its cut face; or the cells on a
+//! photograph or render of a cut face, measured the same way.
 
 use anyhow::Context;
+use miga::crumb::face::{FaceImage, FaceStats};
 use miga::vol::{DensityPolicy, Volume};
 use std::path::PathBuf;
 
@@ -8,7 +10,21 @@ use std::path::PathBuf;
 #[derive(clap::Args)]
 pub struct Args {
     /// Mitsuba .vol file to measure.
-    pub volume: PathBuf,
+    #[arg(required_unless_present = "image", conflicts_with = "image")]
+    pub volume: Option<PathBuf>,
+    /// Measure the cells on this PNG of a cut face (a photo or a render) instead of a volume.
+    #[arg(long, value_name = "FACE.png")]
+    pub image: Option<PathBuf>,
+    /// The scene whose first `[[cut]]` is the face to measure (default: the built-in slice's).
+    #[arg(long, conflicts_with_all = ["preset", "image"])]
+    pub scene: Option<PathBuf>,
+    /// The preset whose first `[[cut]]` is the face to measure.
+    #[arg(long, conflicts_with = "image")]
+    pub preset: Option<String>,
+    /// The face's plane instead of the scene's cut, in volume space: `z=0.5` (also x, y) or
+    /// `NX,NY,NZ,OFFSET` for the plane dot(n, p) = offset.
+    #[arg(long, conflicts_with = "image")]
+    pub plane: Option<String>,
     /// Print the statistics as one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
@@ -29,20 +45,132 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     } else {
         DensityPolicy::Reject
     };
-    let volume = Volume::read(&args.volume, policy)?;
+    if let Some(image) = &args.image {
+        let face = read_face(image)?.measure();
+        if args.json {
+            let value = serde_json::json!({ "image": image, "face": face });
+            println!("{value}");
+        } else {
+            print_face(&face);
+        }
+        return Ok(());
+    }
+    let path = args
+        .volume
+        .as_ref()
+        .context("give a volume to measure, or --image FACE.png")?;
+    let (normal, offset) = face_plane(&args)?;
+    let volume = Volume::read(path, policy)?;
     let s = miga::crumb::stats::measure(&volume);
+    let origin = plane_origin(normal, offset);
+    let face = FaceImage::from_plane(&volume, origin, normal).measure();
     if let Some(png) = &args.slice_png {
         write_slice(&volume, png)?;
     }
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string(&s).context("encoding the statistics")?
-        );
+        let mut value = serde_json::to_value(&s).context("encoding the statistics")?;
+        value["face"] = serde_json::to_value(&face).context("encoding the statistics")?;
+        value["face_plane"] = serde_json::json!({ "normal": normal, "offset": offset });
+        println!("{value}");
     } else {
         print_table(&s);
+        eprintln!(
+            "cut face          plane {normal:?} · p = {offset} (volume space), {}×{} samples",
+            face.grid[0], face.grid[1]
+        );
+        print_face(&face);
     }
     Ok(())
+}
+
+/// The plane to measure: `--plane`, else the scene's first cut, else z = 0.5.
+fn face_plane(args: &Args) -> anyhow::Result<([f64; 3], f64)> {
+    if let Some(spec) = &args.plane {
+        return Ok(parse_plane(spec)?);
+    }
+    let scene = super::common::load_scene(args.scene.as_deref(), args.preset.as_deref())?;
+    Ok(scene.cut.first().map_or(([0.0, 0.0, 1.0], 0.5), |c| {
+        (c.normal.map(f64::from), f64::from(c.offset))
+    }))
+}
+
+/// `x=V`, `y=V`, `z=V` or `NX,NY,NZ,OFFSET`.
+fn parse_plane(spec: &str) -> miga::Result<([f64; 3], f64)> {
+    let bad = || {
+        miga::Error::invalid(
+            "--plane",
+            spec,
+            "AXIS=VALUE (x, y or z, e.g. z=0.5) or NX,NY,NZ,OFFSET with a nonzero normal, \
+             in volume space",
+        )
+    };
+    let (normal, offset) = if let Some((axis, value)) = spec.split_once('=') {
+        let n = match axis.trim() {
+            "x" => [1.0, 0.0, 0.0],
+            "y" => [0.0, 1.0, 0.0],
+            "z" => [0.0, 0.0, 1.0],
+            _ => return Err(bad()),
+        };
+        (n, value.trim().parse::<f64>().map_err(|_| bad())?)
+    } else {
+        let v: Vec<f64> = spec
+            .split(',')
+            .map(|x| x.trim().parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(|_| bad())?;
+        let [x, y, z, o] = v[..] else {
+            return Err(bad());
+        };
+        ([x, y, z], o)
+    };
+    let len2 = normal.iter().map(|x| x * x).sum::<f64>();
+    if !(len2 > 0.0 && len2.is_finite() && offset.is_finite()) {
+        return Err(bad());
+    }
+    Ok((normal, offset))
+}
+
+/// The point of the plane dot(n, p) = offset nearest the origin.
+fn plane_origin(n: [f64; 3], offset: f64) -> [f64; 3] {
+    let len2 = n.iter().map(|x| x * x).sum::<f64>();
+    n.map(|x| x * offset / len2)
+}
+
+/// A PNG of a cut face as luminance (Rec. 709 weights on the decoded values).
+fn read_face(path: &std::path::Path) -> miga::Result<FaceImage> {
+    let img = image::open(path).map_err(|e| miga::Error::Image {
+        path: path.to_path_buf(),
+        message: format!("{e}; give a PNG of a cut face"),
+    })?;
+    let rgb = img.to_rgb32f();
+    let (w, h) = (rgb.width() as usize, rgb.height() as usize);
+    if w < 8 || h < 8 {
+        return Err(miga::Error::invalid(
+            "--image",
+            format!("{w}×{h} pixels"),
+            "a face image of at least 8×8 pixels",
+        ));
+    }
+    let luma = rgb
+        .pixels()
+        .map(|p| 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2])
+        .collect();
+    Ok(FaceImage::from_luma(w, h, luma))
+}
+
+fn print_face(f: &FaceStats) {
+    eprintln!(
+        "face cells        {} ({:.1} across), mean diameter {:.2}% of the face's {:.0}, skewness {:.2}",
+        f.cells,
+        f.cells_across,
+        100.0 * f.mean_cell_diameter_rel,
+        f.face_diameter,
+        f.cell_diameters.skewness
+    );
+    eprintln!(
+        "face void         {:.3} of {} pixels (local-mean threshold)",
+        f.void_fraction, f.face_pixels
+    );
 }
 
 fn print_table(s: &miga::crumb::stats::CrumbStats) {

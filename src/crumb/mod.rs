@@ -12,6 +12,7 @@
 //! [`generate_against`] takes the scene's outline.
 
 pub mod compress;
+pub mod face;
 pub mod flows;
 pub mod grow;
 pub mod ode;

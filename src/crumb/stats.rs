@@ -36,7 +36,12 @@ impl SizeDist {
             p10: q(0.1),
             p90: q(0.9),
             max: d[d.len() - 1],
-            skewness: if var > 0.0 { m3 / var.powf(1.5) } else { 0.0 },
+            // Equal sizes leave a variance of rounding noise, whose ratio means nothing.
+            skewness: if var > 1e-12 * mean * mean {
+                m3 / var.powf(1.5)
+            } else {
+                0.0
+            },
         }
     }
 }
