@@ -25,5 +25,7 @@ for name in $(awk '{print $1}' "$tmp/presets.txt"); do
     done
     echo "rendered $name"
 done
-python3 scripts/gallery_md.py "$tmp" "$runs" > docs/gallery.md
+commit=$(git rev-parse --short HEAD)
+[[ -z "$(git status --porcelain --untracked-files=no)" ]] || commit="$commit (with uncommitted changes)"
+python3 scripts/gallery_md.py "$tmp" "$runs" "$commit" > docs/gallery.md
 echo "wrote docs/gallery.md"
