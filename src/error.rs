@@ -72,6 +72,11 @@ pub enum Error {
     #[error("{}: not a usable Mitsuba .vol file: {reason}", path.display())]
     Vol { path: PathBuf, reason: String },
 
+    /// An OpenVDB file that cannot be read, or whose grid miga cannot render; the reason
+    /// names the grid.
+    #[error("{}: cannot use this OpenVDB file: {reason}", path.display())]
+    Vdb { path: PathBuf, reason: String },
+
     /// An image that could not be encoded or written.
     #[error("could not write image {}: {message}", path.display())]
     Image { path: PathBuf, message: String },

@@ -173,8 +173,9 @@ impl Volume {
     }
 }
 
-/// Checks (or clamps) that every density is finite and in [0, 1].
-fn sanitize_densities(
+/// Checks (or clamps) that every density is finite and in [0, 1]: the one density policy every
+/// volume reader applies (`.vol` and OpenVDB alike).
+pub(crate) fn sanitize_densities(
     data: &mut [f32],
     dims: [usize; 3],
     policy: DensityPolicy,
