@@ -107,9 +107,9 @@ pub fn make_volume(scene: &Scene, size: usize) -> Result<Volume> {
                 .map(|(v, _)| v)
         }
         VolumeSource::Noise => crate::noise::generate(&scene.noise, size, scene.volume.seed),
-        VolumeSource::File => Err(Error::invalid(
+        VolumeSource::File | VolumeSource::Vdb => Err(Error::invalid(
             "volume.source",
-            "\"file\"",
+            format!("\"{:?}\"", scene.volume.source).to_lowercase(),
             "\"crumb\" or \"noise\" to make a volume (a file is read, not made)",
         )),
     }

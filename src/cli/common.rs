@@ -14,10 +14,16 @@ pub struct SceneArgs {
     /// Start from a preset scene (`miga presets` lists them) instead of a scene file.
     #[arg(long, conflicts_with = "scene")]
     pub preset: Option<String>,
-    /// Render this Mitsuba .vol file instead of the scene's volume.
+    /// Render this volume file instead of the scene's volume: a Mitsuba .vol, or an OpenVDB
+    /// .vdb (by its extension; one float grid, densified over its active bounding box).
     #[arg(long)]
     pub volume: Option<PathBuf>,
-    /// Clamp densities of a loaded .vol into [0, 1] (NaN to 0) instead of rejecting the file.
+    /// The OpenVDB grid to read (overrides [volume] grid); by default the file's only float
+    /// grid, or its float grid named "density".
+    #[arg(long)]
+    pub grid: Option<String>,
+    /// Clamp densities of a loaded .vol or .vdb into [0, 1] (NaN to 0) instead of rejecting
+    /// the file.
     #[arg(long)]
     pub clamp_density: bool,
     /// Seed of the generated crumb (overrides [volume] seed).
@@ -36,8 +42,15 @@ impl SceneArgs {
     pub fn load(&self) -> miga::Result<Scene> {
         let mut scene = load_scene(self.scene.as_deref(), self.preset.as_deref())?;
         if let Some(path) = &self.volume {
-            scene.volume.source = VolumeSource::File;
+            scene.volume.source = if miga::vdb::is_vdb_path(path) {
+                VolumeSource::Vdb
+            } else {
+                VolumeSource::File
+            };
             scene.volume.path = Some(path.clone());
+        }
+        if let Some(grid) = &self.grid {
+            scene.volume.grid = Some(grid.clone());
         }
         scene.volume.seed = self.seed.unwrap_or(scene.volume.seed);
         scene.volume.size = self.size.unwrap_or(scene.volume.size);
@@ -62,14 +75,22 @@ pub fn load_volume(scene: &Scene, args: &SceneArgs) -> miga::Result<Volume> {
         DensityPolicy::Reject
     };
     match (&scene.volume.source, &scene.volume.path) {
-        (VolumeSource::File, Some(path)) => {
-            let path = match &args.scene {
-                Some(s) if path.is_relative() && args.volume.is_none() => {
-                    s.parent().map_or(path.clone(), |dir| dir.join(path))
-                }
-                _ => path.clone(),
-            };
-            Volume::read(&path, policy)
+        (VolumeSource::File, Some(path)) => Volume::read(&volume_path(path, args), policy),
+        (VolumeSource::Vdb, Some(path)) => {
+            let path = volume_path(path, args);
+            let grid = scene.volume.grid.as_deref();
+            let vdb = miga::vdb::read(&path, grid, policy)?;
+            let (center, extent) = vdb.center_extent();
+            eprintln!(
+                "miga: read grid `{}` of {}: {:?} voxels from index {:?}; the file places it \
+                 at center {center:?}, extent {extent:?} (the scene's volume.center and \
+                 volume.extent place it here)",
+                vdb.grid,
+                path.display(),
+                vdb.volume.dims,
+                vdb.index_min
+            );
+            Ok(vdb.volume)
         }
         (VolumeSource::Noise, _) => noise_volume(scene),
         _ => {
@@ -89,6 +110,16 @@ pub fn load_volume(scene: &Scene, args: &SceneArgs) -> miga::Result<Volume> {
             );
             Ok(volume)
         }
+    }
+}
+
+/// A scene's relative volume path is relative to the scene file; `--volume` to the caller.
+fn volume_path(path: &std::path::Path, args: &SceneArgs) -> PathBuf {
+    match &args.scene {
+        Some(s) if path.is_relative() && args.volume.is_none() => {
+            s.parent().map_or(path.to_path_buf(), |dir| dir.join(path))
+        }
+        _ => path.to_path_buf(),
     }
 }
 

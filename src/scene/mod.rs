@@ -62,6 +62,8 @@ pub enum VolumeSource {
     Crumb,
     /// Read from a Mitsuba `.vol` file at `path`.
     File,
+    /// Read from a float grid of the OpenVDB file at `path` (`grid` names it).
+    Vdb,
     /// Seeded noise from `[noise]` (sponge).
     Noise,
 }
@@ -72,6 +74,9 @@ pub enum VolumeSource {
 pub struct VolumeCfg {
     pub source: VolumeSource,
     pub path: Option<PathBuf>,
+    /// The OpenVDB grid to read for `source = "vdb"`; by default the file's only float grid,
+    /// or its float grid named "density".
+    pub grid: Option<String>,
     /// Grid resolution N (N×N×N) for generated volumes.
     pub size: u32,
     pub seed: u64,
@@ -320,6 +325,7 @@ impl Default for VolumeCfg {
         VolumeCfg {
             source: VolumeSource::Crumb,
             path: None,
+            grid: None,
             size: 128,
             seed: 1,
             center: [0.0, 0.0, 0.0],
@@ -480,6 +486,29 @@ impl Scene {
                 "(missing)",
                 "a .vol file path when volume.source = \"file\"",
             ));
+        }
+        if v.source == VolumeSource::Vdb && v.path.is_none() {
+            return Err(Error::invalid(
+                "volume.path",
+                "(missing)",
+                "a .vdb file path when volume.source = \"vdb\"",
+            ));
+        }
+        if let Some(grid) = &v.grid {
+            if v.source != VolumeSource::Vdb {
+                return Err(Error::invalid(
+                    "volume.grid",
+                    format!("\"{grid}\""),
+                    "only with volume.source = \"vdb\" (an OpenVDB file: --volume FILE.vdb)",
+                ));
+            }
+            if grid.is_empty() {
+                return Err(Error::invalid(
+                    "volume.grid",
+                    "\"\"",
+                    "the name of a grid in the file",
+                ));
+            }
         }
         finite3("volume.center", v.center)?;
         for (axis, e) in v.extent.iter().enumerate() {

@@ -118,6 +118,24 @@ fn out_of_range_values_name_key_value_and_range() {
             ".vol",
         ),
         (
+            "[volume]\nsource = \"vdb\"",
+            "volume.path",
+            "missing",
+            ".vdb",
+        ),
+        (
+            "[volume]\npath = \"a.vol\"\nsource = \"file\"\ngrid = \"density\"",
+            "volume.grid",
+            "\"density\"",
+            "only with volume.source = \"vdb\"",
+        ),
+        (
+            "[volume]\npath = \"a.vdb\"\nsource = \"vdb\"\ngrid = \"\"",
+            "volume.grid",
+            "\"\"",
+            "the name of a grid",
+        ),
+        (
             "[crust]\nthickness = 0.7",
             "crust.thickness",
             "0.7",
@@ -154,4 +172,19 @@ fn out_of_range_values_name_key_value_and_range() {
 fn too_many_cuts_are_refused() {
     let text = "[[cut]]\n".repeat(MAX_CUTS + 1);
     assert!(parse(&text).unwrap_err().to_string().contains("at most 8"));
+}
+
+#[test]
+fn a_vdb_volume_with_a_grid_parses_and_unknown_volume_keys_are_refused() {
+    let s = parse("[volume]\nsource = \"vdb\"\npath = \"smoke.vdb\"\ngrid = \"heat\"").unwrap();
+    assert_eq!(s.volume.source, VolumeSource::Vdb);
+    assert_eq!(s.volume.grid.as_deref(), Some("heat"));
+    let err = parse("[volume]\nsource = \"vdb\"\npath = \"a.vdb\"\ngrids = \"x\"")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("grids"), "{err}");
+    let err = parse("[volume]\nsource = \"openvdb\"")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("vdb"), "the allowed sources are listed: {err}");
 }
