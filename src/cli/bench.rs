@@ -51,20 +51,22 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut results: Vec<(String, Measured)> = Vec::new();
     {
         let mut renderer = Renderer::new(&ctx, &volume)?;
+        let bar = super::progress::Bar::counting("bench", modes.len());
         for mode in modes {
             let mut s = scene.clone();
             s.render.shadows = mode;
             let m = measure(&mut renderer, &s, args.measure.frames, &reference)?;
-            eprintln!(
+            bar.inc();
+            bar.note(&format!(
                 "miga: {:<12} ({:<5}) {:>10.2} ms  RMSE {:.5}  max {:.4}",
                 mode.name(),
                 method_label(&s),
                 m.total_gpu_ms,
                 m.rmse,
                 m.max_err
-            );
+            ));
             for p in &m.passes {
-                eprintln!("    {:<14} {:>10.2} ms", p.name, p.gpu_ms);
+                bar.note(&format!("    {:<14} {:>10.2} ms", p.name, p.gpu_ms));
             }
             results.push((mode.name().to_string(), m));
         }

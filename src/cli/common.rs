@@ -75,7 +75,7 @@ pub fn load_volume(scene: &Scene, args: &SceneArgs) -> miga::Result<Volume> {
         _ => {
             let size = scene.volume.size as usize;
             let started = std::time::Instant::now();
-            let mut progress = super::progress::Bar::new("growing crumb");
+            let progress = super::progress::Bar::new("growing crumb");
             let outline = miga::crumb::Outline::of(&scene.crust);
             let seed = scene.volume.seed;
             let (volume, _) =

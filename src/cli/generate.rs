@@ -38,7 +38,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         return write_noise(&scene, &args);
     }
     let start = Instant::now();
-    let mut bar = super::progress::Bar::new("growing");
+    let bar = super::progress::Bar::new("growing");
     let outline = miga::crumb::Outline::of(&scene.crust);
     let result =
         miga::crumb::generate_against(&scene.crumb, outline, size, seed, &mut |f| bar.set(f));

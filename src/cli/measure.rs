@@ -48,7 +48,9 @@ impl Reference {
     pub fn new(scene: &Scene, volume: &Volume, count: u32) -> Self {
         let started = Instant::now();
         let pixels = stratified_pixels(scene.image.width, scene.image.height, count, 7);
-        let values = Model::new(scene, volume).evaluate(&pixels);
+        let bar = super::progress::Bar::new("reference");
+        let values = Model::new(scene, volume).evaluate_with_progress(&pixels, &mut |f| bar.set(f));
+        bar.finish();
         let seconds = started.elapsed().as_secs_f64();
         eprintln!(
             "miga: reference on {} pixels in {seconds:.1} s",

@@ -1,5 +1,6 @@
 //! `miga ode-bench`: the solvers' work–precision table.
 
+use super::plot;
 use anyhow::Context;
 use miga::crumb::ode::bench::{self, BenchRow};
 use std::path::PathBuf;
@@ -16,11 +17,20 @@ pub struct Args {
     /// A short ladder of settings (seconds instead of tens of seconds).
     #[arg(long)]
     pub quick: bool,
+    /// Draw the work–precision diagram (time against error, one panel per problem, one line
+    /// per solver) into this file: SVG or PNG by its extension.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
 }
 
 /// Runs `miga ode-bench`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let rows = bench::run(args.quick);
+    if let Some(path) = &args.plot {
+        plot::target(path)?;
+    }
+    let bar = super::progress::Bar::new("ode-bench");
+    let rows = bench::run(args.quick, &mut |f| bar.set(f));
+    bar.finish();
     eprintln!(
         "{:<22} {:<9} {:<11} {:>10} {:>11} {:>9}  status",
         "problem", "solver", "setting", "error", "seconds", "steps"
@@ -34,6 +44,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     if let Some(path) = &args.csv {
         miga::vol::write_atomic(path, csv(&rows).as_bytes())?;
+    }
+    if let Some(path) = &args.plot {
+        plot::write(&figure(&rows), path)?;
+        eprintln!("miga: wrote {}", path.display());
     }
     if args.json {
         let out = serde_json::json!({ "rows": rows });
@@ -56,4 +70,49 @@ fn csv(rows: &[BenchRow]) -> String {
         );
     }
     s
+}
+
+/// Errors below this (double precision's round-off) are drawn at it, so that a log axis can
+/// show an exact result.
+const ERROR_FLOOR: f64 = 1e-16;
+
+/// The work–precision diagram: per problem a panel of wall time against error, one line per
+/// solver through its ladder of steps or tolerances; failed runs (no error) are left out.
+pub fn figure(rows: &[BenchRow]) -> plot::Figure {
+    let mut problems: Vec<&str> = Vec::new();
+    let mut solvers: Vec<&str> = Vec::new();
+    for r in rows {
+        if !problems.contains(&r.problem.as_str()) {
+            problems.push(&r.problem);
+        }
+        if !solvers.contains(&r.solver.as_str()) {
+            solvers.push(&r.solver);
+        }
+    }
+    let panels = problems
+        .iter()
+        .map(|&problem| plot::Panel {
+            title: problem.to_string(),
+            x_label: "error against the reference (relative, max over components)".into(),
+            y_label: "wall time per integration (s)".into(),
+            legend: plot::Corner::LowerLeft,
+            series: solvers
+                .iter()
+                .map(|&solver| plot::Series {
+                    name: solver.to_string(),
+                    mark: plot::Mark::Joined,
+                    points: rows
+                        .iter()
+                        .filter(|r| r.problem == problem && r.solver == solver)
+                        .filter_map(|r| r.error.map(|e| (e.max(ERROR_FLOOR), r.seconds)))
+                        .collect(),
+                })
+                .filter(|s| !s.points.is_empty())
+                .collect(),
+        })
+        .collect();
+    plot::Figure {
+        title: "miga ode-bench: work–precision".into(),
+        panels,
+    }
 }

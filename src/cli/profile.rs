@@ -8,11 +8,13 @@
 
 use super::common::{load_volume, open_context, SceneArgs};
 use super::measure::{measure, method_label, MeasureArgs, Measured, Reference};
+use super::plot;
 use miga::reference::{Model, SampleCounts};
 use miga::renderer::Renderer;
 use miga::scene::{LightMethod, Scene, ShadowMode};
 use serde::Serialize;
 use serde_json::json;
+use std::path::PathBuf;
 
 /// Arguments of `miga profile`.
 #[derive(clap::Args)]
@@ -27,6 +29,16 @@ pub struct Args {
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Draw each pass's measured time against its fitted cost model (one series per pass,
+    /// the line where they agree) into this file: SVG or PNG by its extension.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+}
+
+/// One pass's fitted model: its label with R², and per run (model's time, measured time).
+struct PassFit {
+    name: String,
+    points: Vec<(f64, f64)>,
 }
 
 #[derive(Serialize)]
@@ -128,6 +140,9 @@ fn count_samples(
 
 /// Runs `miga profile`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    if let Some(path) = &args.plot {
+        plot::target(path)?;
+    }
     let mut scene = args.scene.load()?;
     args.measure.apply(&mut scene)?;
     let volume = load_volume(&scene, &args.scene)?;
@@ -159,6 +174,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut runs = Vec::new();
     {
         let mut renderer = Renderer::new(&ctx, &volume)?;
+        let bar = super::progress::Bar::counting("profile", configs.len());
         for (steps, mode, method, light_res, shadow_steps) in configs {
             let mut s: Scene = scene.clone();
             s.render.steps = steps;
@@ -171,11 +187,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             }
             let measured = measure(&mut renderer, &s, args.measure.frames, &reference)?;
             let samples = count_samples(&mut renderer, &s, &volume, args.count_stride)?;
-            eprintln!(
+            bar.note(&format!(
                 "miga: {:<6} {:>4} steps, light {:>4}^3 x {:>4} {:>10.2} ms  ({:.3e} primary, {:.3e} secondary, {:.3e} light-volume samples)",
                 method_label(&s), steps, light_res, shadow_steps, measured.total_gpu_ms,
                 samples.primary, samples.secondary, samples.light_volume
-            );
+            ));
             runs.push(Run {
                 method: method_label(&s),
                 steps,
@@ -185,6 +201,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 measured,
                 samples,
             });
+            bar.inc();
         }
     }
     drop(ctx);
@@ -192,7 +209,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         return Err(miga::Error::Validation(debug.errors()).into());
     }
     let table = table2(&runs, res, shadow);
-    let model = cost_model(&runs);
+    let (model, fits) = cost_model(&runs);
+    if let Some(path) = &args.plot {
+        plot::write(&figure(&fits, &scene), path)?;
+        eprintln!("miga: wrote {}", path.display());
+    }
     if args.json {
         let value = json!({
             "width": scene.image.width,
@@ -243,14 +264,19 @@ fn table2(runs: &[Run], res: u32, shadow: u32) -> Vec<serde_json::Value> {
 /// The cost model, fitted per pass on the passes' own timestamps: the march as
 /// a + b · primary + c · secondary samples over every run, and each light method's pass as
 /// a + e · voxels + d · light-volume samples over the runs that have it (the sweep: a + e ·
-/// voxels). On stderr and as JSON.
-fn cost_model(runs: &[Run]) -> serde_json::Value {
+/// voxels). On stderr and as JSON, and per pass the model's and the measured times.
+fn cost_model(runs: &[Run]) -> (serde_json::Value, Vec<PassFit>) {
+    let mut fits = Vec::new();
     let x: Vec<Vec<f64>> = runs
         .iter()
         .map(|r| vec![r.samples.primary, r.samples.secondary])
         .collect();
     let y: Vec<f64> = runs.iter().map(|r| r.measured.march_ms).collect();
     let march = fit(&x, &y).map(|(c, r2)| {
+        fits.push(PassFit {
+            name: format!("march pass (R² {r2:.3})"),
+            points: predicted(&x, &c).zip(y.iter().copied()).collect(),
+        });
         eprintln!(
             "miga: march ≈ {:.2} ms + {:.2} ns/primary + {:.2} ns/secondary sample (R² {:.4}, {} runs)",
             c[0], c[1] * 1e6, c[2] * 1e6, r2, runs.len()
@@ -282,6 +308,10 @@ fn cost_model(runs: &[Run]) -> serde_json::Value {
             .collect();
         let y: Vec<f64> = lit.iter().map(|r| r.measured.light_ms).collect();
         if let Some((c, r2)) = fit(&x, &y) {
+            fits.push(PassFit {
+                name: format!("light pass, {method} (R² {r2:.3})"),
+                points: predicted(&x, &c).zip(y.iter().copied()).collect(),
+            });
             let ns_sample = c.get(2).map(|v| v * 1e6);
             eprintln!(
                 "miga: light pass ({method}) ≈ {:.2} ms + {:.2} ns/voxel{} (R² {:.4}, {} runs)",
@@ -305,7 +335,54 @@ fn cost_model(runs: &[Run]) -> serde_json::Value {
             );
         }
     }
-    json!({ "march": march, "light": light })
+    (json!({ "march": march, "light": light }), fits)
+}
+
+/// The fitted model's value on each row of `x` (coefficient 0 is the intercept).
+fn predicted<'a>(x: &'a [Vec<f64>], coef: &'a [f64]) -> impl Iterator<Item = f64> + 'a {
+    x.iter()
+        .map(move |r| coef[0] + r.iter().zip(&coef[1..]).map(|(v, c)| v * c).sum::<f64>())
+}
+
+/// Measured pass times against the cost model's, one series per pass, and the line where
+/// model and measurement agree.
+fn figure(fits: &[PassFit], scene: &Scene) -> plot::Figure {
+    let mut series: Vec<plot::Series> = fits
+        .iter()
+        .map(|f| plot::Series {
+            name: f.name.clone(),
+            mark: plot::Mark::Points,
+            points: f.points.clone(),
+        })
+        .collect();
+    let all = || {
+        fits.iter()
+            .flat_map(|f| f.points.iter().flat_map(|p| [p.0, p.1]))
+    };
+    let lo = all().filter(|v| *v > 0.0).fold(f64::INFINITY, f64::min);
+    let hi = all().fold(0.0, f64::max);
+    if lo < hi {
+        series.push(plot::Series {
+            name: "model = measured".into(),
+            mark: plot::Mark::Line,
+            points: vec![(lo, lo), (hi, hi)],
+        });
+    }
+    plot::Figure {
+        title: format!(
+            "miga profile: pass times against the cost model ({}×{})",
+            scene.image.width, scene.image.height
+        ),
+        panels: vec![plot::Panel {
+            title:
+                "march ≈ a + b·primary + c·secondary samples; light ≈ a + e·voxels (+ d·samples)"
+                    .into(),
+            x_label: "cost model (ms)".into(),
+            y_label: "measured GPU time of the pass (ms)".into(),
+            legend: plot::Corner::UpperLeft,
+            series,
+        }],
+    }
 }
 
 #[cfg(test)]

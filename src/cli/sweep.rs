@@ -26,7 +26,8 @@ pub struct Args {
     /// Write the table as CSV here.
     #[arg(long)]
     pub csv: Option<PathBuf>,
-    /// Draw error against time (log-log, one series per method) into this PNG.
+    /// Draw error against time (one series per method, the frontier ringed) into this file:
+    /// SVG or PNG by its extension; log axes where the data spans a decade.
     #[arg(long)]
     pub plot: Option<PathBuf>,
     /// Print one JSON object on stdout.
@@ -207,8 +208,51 @@ fn csv(rows: &[Row]) -> String {
     t
 }
 
+/// Error against GPU time, one series per method (in a fixed order, so each keeps its
+/// colour), with the frontier ringed and joined.
+fn figure(rows: &[Row], scene: &Scene) -> plot::Figure {
+    let mut series: Vec<plot::Series> = ["none", "naive", "march", "sweep", "shear"]
+        .iter()
+        .map(|&method| plot::Series {
+            name: method.to_string(),
+            mark: plot::Mark::Points,
+            points: rows
+                .iter()
+                .filter(|r| r.method == method)
+                .map(|r| (r.measured.total_gpu_ms, r.measured.rmse))
+                .collect(),
+        })
+        .filter(|s| !s.points.is_empty())
+        .collect();
+    series.push(plot::Series {
+        name: "frontier".to_string(),
+        mark: plot::Mark::Frontier,
+        points: rows
+            .iter()
+            .filter(|r| r.frontier)
+            .map(|r| (r.measured.total_gpu_ms, r.measured.rmse))
+            .collect(),
+    });
+    plot::Figure {
+        title: format!(
+            "miga sweep: error against time ({}×{})",
+            scene.image.width, scene.image.height
+        ),
+        panels: vec![plot::Panel {
+            title: "each shadow method over steps, light-volume resolution and format".into(),
+            x_label: "GPU time per frame (ms)".into(),
+            y_label: "RMSE against the CPU reference".into(),
+            legend: plot::Corner::LowerLeft,
+            series,
+        }],
+    }
+}
+
 /// Runs `miga sweep`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    if let Some(path) = &args.plot {
+        plot::target(path)?;
+    }
     let mut scene = args.scene.load()?;
     if args.quick {
         scene.image.width = (scene.image.width / 4).max(8);
@@ -228,10 +272,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut rows = Vec::new();
     {
         let mut renderer = Renderer::new(&ctx, &volume)?;
+        let bar = super::progress::Bar::counting("sweep", configs.len());
         for (i, s) in configs.iter().enumerate() {
             let m = measure(&mut renderer, s, measure_args.frames, &reference)?;
+            bar.inc();
             let r = &s.render;
-            eprintln!(
+            bar.note(&format!(
                 "miga: [{}/{}] {:<6} steps {:>4} shadow {:>3} res {:>4} {:>9.2} ms RMSE {:.5}",
                 i + 1,
                 configs.len(),
@@ -241,7 +287,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 r.light_res,
                 m.total_gpu_ms,
                 m.rmse
-            );
+            ));
             rows.push(Row {
                 method: method_label(s),
                 steps: r.steps,
@@ -252,6 +298,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 frontier: false,
             });
         }
+        bar.finish();
     }
     drop(ctx);
     if debug.errors() > 0 {
@@ -265,16 +312,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         eprintln!("miga: wrote {}", path.display());
     }
     if let Some(path) = &args.plot {
-        let points: Vec<plot::Point> = rows
-            .iter()
-            .map(|r| plot::Point {
-                series: r.method,
-                x: r.measured.total_gpu_ms,
-                y: r.measured.rmse,
-                frontier: r.frontier,
-            })
-            .collect();
-        plot::draw(&points, path)?;
+        plot::write(&figure(&rows, &scene), path)?;
         eprintln!("miga: wrote {}", path.display());
     }
     if args.json {

@@ -372,14 +372,27 @@ impl<'a> Model<'a> {
 
     /// The radiance of each pixel, on all cores.
     pub fn evaluate(&self, pixels: &[(u32, u32)]) -> Vec<V3> {
+        self.evaluate_with_progress(pixels, &mut |_| {})
+    }
+
+    /// [`Model::evaluate`], calling `progress` on this thread with the fraction of pixels done
+    /// each time a worker finishes a chunk.
+    pub fn evaluate_with_progress(
+        &self,
+        pixels: &[(u32, u32)],
+        progress: &mut dyn FnMut(f32),
+    ) -> Vec<V3> {
         let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
         let mut out = vec![[0.0; 3]; pixels.len()];
         let chunk = pixels.len().div_ceil(threads * 8).max(1);
         let next = std::sync::atomic::AtomicUsize::new(0);
         let results = std::sync::Mutex::new(&mut out);
+        let (done_tx, done_rx) = std::sync::mpsc::channel::<usize>();
         std::thread::scope(|s| {
             for _ in 0..threads {
-                s.spawn(|| loop {
+                let done_tx = done_tx.clone();
+                let (next, results) = (&next, &results);
+                s.spawn(move || loop {
                     let start = next.fetch_add(chunk, std::sync::atomic::Ordering::Relaxed);
                     if start >= pixels.len() {
                         break;
@@ -392,9 +405,20 @@ impl<'a> Model<'a> {
                     if let Ok(mut r) = results.lock() {
                         r[start..end].copy_from_slice(&part);
                     }
+                    // The receiver lives until every worker is done; a failed send loses
+                    // only a progress report.
+                    let _ = done_tx.send(end - start);
                 });
             }
+            // The workers hold the only senders left: the loop ends when the last one is done.
+            drop(done_tx);
+            let mut done = 0usize;
+            for n in done_rx {
+                done += n;
+                progress(done as f32 / pixels.len().max(1) as f32);
+            }
         });
+        progress(1.0);
         out
     }
 }

@@ -81,15 +81,23 @@ fn methods(t_end: f64, quick: bool) -> Vec<(Method, String)> {
     out
 }
 
-/// Runs the work–precision table. `quick` uses a short ladder.
-pub fn run(quick: bool) -> Vec<BenchRow> {
+/// Runs the work–precision table. `quick` uses a short ladder. `progress` receives the
+/// fraction of the problems' runs done so far.
+pub fn run(quick: bool, progress: &mut dyn FnMut(f32)) -> Vec<BenchRow> {
     let mut rows = Vec::new();
-    for p in bench_problems() {
-        let Some(r) = reference(&p) else { continue };
-        for (m, setting) in methods(p.t_end, quick) {
-            rows.push(measure(&p, m, setting, &r));
+    let problems = bench_problems();
+    let total = problems.len().max(1) as f32;
+    for (i, p) in problems.iter().enumerate() {
+        progress(i as f32 / total);
+        let Some(r) = reference(p) else { continue };
+        let ladder = methods(p.t_end, quick);
+        let n = ladder.len() as f32;
+        for (j, (m, setting)) in ladder.into_iter().enumerate() {
+            rows.push(measure(p, m, setting, &r));
+            progress((i as f32 + (j + 1) as f32 / n) / total);
         }
     }
+    progress(1.0);
     rows
 }
 
@@ -123,7 +131,14 @@ fn measure(p: &Problem, m: Method, setting: String, r: &V3) -> BenchRow {
 mod tests {
     #[test]
     fn crumb_ode_bench_rows_are_honest() {
-        let rows = super::run(true);
+        let mut reported = Vec::new();
+        let rows = super::run(true, &mut |f| reported.push(f));
+        // Progress rises from 0 to 1 and never goes back.
+        assert_eq!(
+            (reported.first(), reported.last()),
+            (Some(&0.0), Some(&1.0))
+        );
+        assert!(reported.windows(2).all(|w| w[0] <= w[1]), "{reported:?}");
         assert_eq!(rows.len(), 5 * 6);
         for r in &rows {
             assert_eq!(r.error.is_some(), r.status == "ok", "{r:?}");
