@@ -353,3 +353,19 @@ fn a_stiff_crumb_stays_close_to_the_exact_reference() {
     // Measured 0.071; shading at the midpoint instead gives 0.129.
     assert!(e.rmse < 0.1, "{e:?}");
 }
+
+#[test]
+fn progress_reports_rise_to_one_and_leave_the_values_unchanged() {
+    let v = smooth_volume(12);
+    let s = common::smooth_scene(24, 16);
+    let pixels = miga::reference::stratified_pixels(24, 16, 24 * 16, 5);
+    let model = Model::new(&s, &v);
+    let mut reported = Vec::new();
+    let with = model.evaluate_with_progress(&pixels, &mut |f| reported.push(f));
+    assert_eq!(with, model.evaluate(&pixels));
+    // One report per finished chunk (at least one per worker's first chunk), then 1.
+    assert!(reported.len() >= 2, "{reported:?}");
+    assert!(reported.windows(2).all(|w| w[0] <= w[1]), "{reported:?}");
+    assert!(reported.iter().all(|f| (0.0..=1.0).contains(f)));
+    assert_eq!(reported.last(), Some(&1.0));
+}

@@ -1,0 +1,164 @@
+//! `--plot` and the progress bars through the binary: plots drawn from a real run, bad plot
+//! paths refused before any work, and piped output free of bars.
+
+mod common;
+
+use common::{miga, stderr, temp_dir};
+
+/// What `svg` holds in its `<text>` elements, trimmed.
+fn texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let body = &t[t.find('>')? + 1..];
+            Some(body[..body.find("</text>")?].trim().to_string())
+        })
+        .collect()
+}
+
+/// Asserts that `out` wrote exactly one JSON object on stdout and no bar (no carriage
+/// return, no escape sequence) on stderr; returns the object.
+fn one_json_object_and_no_bar(out: &std::process::Output) -> serde_json::Value {
+    assert!(out.status.success(), "{}", stderr(out));
+    let text = String::from_utf8(out.stdout.clone()).expect("stdout is UTF-8");
+    assert_eq!(text.lines().count(), 1, "stdout: {text}");
+    let v: serde_json::Value = serde_json::from_str(&text).expect("stdout is one JSON value");
+    assert!(v.is_object());
+    let err = stderr(out);
+    assert!(
+        !err.contains('\r') && !err.contains('\x1b'),
+        "bar on piped stderr: {err:?}"
+    );
+    v
+}
+
+#[test]
+fn ode_bench_draws_its_work_precision_diagram_as_svg_and_png() {
+    let dir = temp_dir("ode-plot");
+    let svg = dir.join("wp.svg");
+    let out = miga(&[
+        "ode-bench",
+        "--quick",
+        "--json",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    let v = one_json_object_and_no_bar(&out);
+    let rows = v["rows"].as_array().unwrap();
+    let doc = std::fs::read_to_string(&svg).unwrap();
+    let t = texts(&doc);
+    let ok: Vec<&serde_json::Value> = rows.iter().filter(|r| r["error"].is_number()).collect();
+    // One panel per problem, one legend entry per solver with a finished run in it.
+    let mut pairs: Vec<(String, String)> = ok
+        .iter()
+        .map(|r| (r["problem"].to_string(), r["solver"].to_string()))
+        .collect();
+    pairs.sort();
+    pairs.dedup();
+    for r in rows {
+        assert!(
+            t.contains(&r["problem"].as_str().unwrap().to_string()),
+            "{r}"
+        );
+    }
+    for solver in ["rk4", "adaptive", "implicit"] {
+        let panels = pairs
+            .iter()
+            .filter(|p| p.1 == format!("\"{solver}\""))
+            .count();
+        assert_eq!(
+            t.iter().filter(|x| *x == solver).count(),
+            panels,
+            "{solver}"
+        );
+    }
+    assert!(t.iter().any(|x| x == "wall time per integration (s)"));
+    // A dot per finished run plus one per legend entry; failed runs are not drawn.
+    let dots = doc
+        .split("<circle")
+        .skip(1)
+        .filter(|c| c.contains("r=\"4\""))
+        .count();
+    assert_eq!(dots, ok.len() + pairs.len());
+    // Errors and times span decades here: log axes, labelled 10⁻ⁿ beyond 0.01.
+    assert!(t.iter().any(|x| x.starts_with("10⁻")), "{t:?}");
+
+    let png = dir.join("wp.png");
+    let out = miga(&["ode-bench", "--quick", "--plot", png.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let img = image::open(&png).unwrap().to_rgb8();
+    assert!(
+        img.width() > 1000 && img.height() > 600,
+        "{:?}",
+        img.dimensions()
+    );
+    let dark = img.pixels().filter(|p| p.0.iter().all(|&c| c < 60)).count();
+    assert!(dark > 2000, "text and axes drawn: {dark} dark pixels");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_bad_plot_path_is_refused_before_any_work() {
+    let dir = temp_dir("bad-plot");
+    let bad = dir.join("plot.jpg");
+    let bad = bad.to_str().unwrap();
+    for cmd in [
+        vec!["ode-bench", "--quick", "--plot", bad],
+        vec!["sweep", "--quick", "--size", "16", "--plot", bad],
+        vec!["profile", "--size", "16", "--plot", bad],
+    ] {
+        let out = miga(&cmd);
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{cmd:?}: {err}");
+        // The only line is the error: nothing grown, measured or tabulated first.
+        assert_eq!(err.lines().count(), 1, "{cmd:?}: {err}");
+        assert!(err.starts_with("error:") && err.contains(".svg") && err.contains(".png"));
+        assert!(out.stdout.is_empty());
+    }
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        0,
+        "nothing written"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_missing_font_is_a_clear_error_before_any_work() {
+    let dir = temp_dir("no-font");
+    let svg = dir.join("wp.svg");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_miga"))
+        .args(["ode-bench", "--quick", "--plot", svg.to_str().unwrap()])
+        .env("MIGA_FONT", dir.join("no-such-font.ttf"))
+        .output()
+        .unwrap();
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("no-such-font.ttf") && err.contains("MIGA_FONT"),
+        "{err}"
+    );
+    assert!(!svg.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn piped_json_runs_get_one_object_on_stdout_and_no_bar() {
+    let dir = temp_dir("piped");
+    let vol = dir.join("c.vol");
+    let out = miga(&[
+        "generate",
+        "--size",
+        "24",
+        "-o",
+        vol.to_str().unwrap(),
+        "--json",
+    ]);
+    let v = one_json_object_and_no_bar(&out);
+    assert_eq!(v["output"], vol.to_str().unwrap());
+    let out = miga(&["ode-bench", "--quick", "--json"]);
+    let v = one_json_object_and_no_bar(&out);
+    assert_eq!(v["rows"].as_array().map(Vec::len), Some(30));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
