@@ -162,3 +162,63 @@ fn piped_json_runs_get_one_object_on_stdout_and_no_bar() {
     assert_eq!(v["rows"].as_array().map(Vec::len), Some(30));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn sweep_replots_a_committed_table_without_measuring() {
+    let dir = temp_dir("replot");
+    let svg = dir.join("sweep.svg");
+    let table = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/sweep-quick.csv");
+    let out = miga(&["sweep", "--replot", table, "--plot", svg.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = std::fs::read_to_string(table).unwrap();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    let mut methods: Vec<&str> = rows.iter().map(|r| r[0]).collect();
+    methods.sort();
+    methods.dedup();
+    let frontier = rows.iter().filter(|r| r[10] == "true").count();
+    let doc = std::fs::read_to_string(&svg).unwrap();
+    let circles = |r: &str| {
+        doc.split("<circle")
+            .skip(1)
+            .filter(|c| c.contains(r))
+            .count()
+    };
+    // A dot per row and per legend entry; a ring per frontier row and one in the legend.
+    assert_eq!(circles("r=\"4\""), rows.len() + methods.len());
+    assert_eq!((circles("r=\"8\""), circles("r=\"7\"")), (frontier, 1));
+    let t = texts(&doc);
+    for label in methods
+        .iter()
+        .copied()
+        .chain(["frontier", "GPU time per frame (ms)"])
+    {
+        assert!(t.iter().any(|x| x == label), "no {label:?} in {t:?}");
+    }
+
+    let bad = dir.join("bad.csv");
+    std::fs::write(
+        &bad,
+        "method,total_gpu_ms,rmse,frontier\nnone,12.5,oops,true\n",
+    )
+    .unwrap();
+    let png = dir.join("bad.png");
+    let out = miga(&[
+        "sweep",
+        "--replot",
+        bad.to_str().unwrap(),
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("bad.csv:2") && err.contains("`oops` is not a number"),
+        "{err}"
+    );
+    assert!(!png.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -10,7 +10,7 @@ use miga::scene::{LightFormat, LightMethod, Scene, ShadowMode};
 use serde::Serialize;
 use serde_json::json;
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `miga sweep`.
 #[derive(clap::Args)]
@@ -30,6 +30,9 @@ pub struct Args {
     /// SVG or PNG by its extension; log axes where the data spans a decade.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// Measure nothing: redraw `--plot` from a table an earlier run wrote with `--csv`.
+    #[arg(long, requires = "plot", value_name = "CSV")]
+    pub replot: Option<PathBuf>,
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
@@ -208,18 +211,21 @@ fn csv(rows: &[Row]) -> String {
     t
 }
 
+/// One point of the plot: method, GPU ms per frame, RMSE, whether on the frontier.
+type PlotPoint<'a> = (&'a str, f64, f64, bool);
+
 /// Error against GPU time, one series per method (in a fixed order, so each keeps its
-/// colour), with the frontier ringed and joined.
-fn figure(rows: &[Row], scene: &Scene) -> plot::Figure {
+/// colour), with the frontier ringed and joined; `size` is the image's, when known.
+fn figure(points: &[PlotPoint], size: Option<(u32, u32)>) -> plot::Figure {
     let mut series: Vec<plot::Series> = ["none", "naive", "march", "sweep", "shear"]
         .iter()
         .map(|&method| plot::Series {
             name: method.to_string(),
             mark: plot::Mark::Points,
-            points: rows
+            points: points
                 .iter()
-                .filter(|r| r.method == method)
-                .map(|r| (r.measured.total_gpu_ms, r.measured.rmse))
+                .filter(|p| p.0 == method)
+                .map(|p| (p.1, p.2))
                 .collect(),
         })
         .filter(|s| !s.points.is_empty())
@@ -227,17 +233,13 @@ fn figure(rows: &[Row], scene: &Scene) -> plot::Figure {
     series.push(plot::Series {
         name: "frontier".to_string(),
         mark: plot::Mark::Frontier,
-        points: rows
-            .iter()
-            .filter(|r| r.frontier)
-            .map(|r| (r.measured.total_gpu_ms, r.measured.rmse))
-            .collect(),
+        points: points.iter().filter(|p| p.3).map(|p| (p.1, p.2)).collect(),
     });
     plot::Figure {
-        title: format!(
-            "miga sweep: error against time ({}×{})",
-            scene.image.width, scene.image.height
-        ),
+        title: match size {
+            Some((w, h)) => format!("miga sweep: error against time ({w}×{h})"),
+            None => "miga sweep: error against time".to_string(),
+        },
         panels: vec![plot::Panel {
             title: "each shadow method over steps, light-volume resolution and format".into(),
             x_label: "GPU time per frame (ms)".into(),
@@ -248,8 +250,74 @@ fn figure(rows: &[Row], scene: &Scene) -> plot::Figure {
     }
 }
 
+/// The plot's points from a table written by `--csv`: method, total_gpu_ms, rmse, frontier.
+fn read_csv(path: &Path) -> miga::Result<Vec<(String, f64, f64, bool)>> {
+    let text = std::fs::read_to_string(path).map_err(|source| miga::Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let bad = |line: usize, what: String| {
+        let allowed = format!("a table written by `miga sweep --csv` ({what})");
+        miga::Error::invalid("--replot", format!("{}:{line}", path.display()), &allowed)
+    };
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .ok_or_else(|| bad(1, format!("no `{name}` column")))
+    };
+    let cols = [
+        col("method")?,
+        col("total_gpu_ms")?,
+        col("rmse")?,
+        col("frontier")?,
+    ];
+    let mut out = Vec::new();
+    for (i, line) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+        let cells: Vec<&str> = line.split(',').collect();
+        let cell = |c: usize| cells.get(c).copied().unwrap_or("");
+        let number = |c: usize| {
+            cell(c)
+                .parse::<f64>()
+                .map_err(|_| bad(i + 2, format!("`{}` is not a number", cell(c))))
+        };
+        let frontier = match cell(cols[3]) {
+            "true" => true,
+            "false" => false,
+            other => {
+                return Err(bad(
+                    i + 2,
+                    format!("frontier `{other}` is not true or false"),
+                ))
+            }
+        };
+        out.push((
+            cell(cols[0]).to_string(),
+            number(cols[1])?,
+            number(cols[2])?,
+            frontier,
+        ));
+    }
+    Ok(out)
+}
+
+/// `--replot`: draws the plot of an earlier run from its table, measuring nothing.
+fn replot(csv: &Path, path: &Path) -> anyhow::Result<()> {
+    plot::target(path)?;
+    let rows = read_csv(csv)?;
+    let points: Vec<PlotPoint> = rows.iter().map(|r| (r.0.as_str(), r.1, r.2, r.3)).collect();
+    plot::write(&figure(&points, None), path)?;
+    eprintln!("miga: wrote {}", path.display());
+    Ok(())
+}
+
 /// Runs `miga sweep`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    if let (Some(csv), Some(path)) = (&args.replot, &args.plot) {
+        return replot(csv, path);
+    }
     if let Some(path) = &args.plot {
         plot::target(path)?;
     }
@@ -312,7 +380,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         eprintln!("miga: wrote {}", path.display());
     }
     if let Some(path) = &args.plot {
-        plot::write(&figure(&rows, &scene), path)?;
+        let points: Vec<PlotPoint> = rows
+            .iter()
+            .map(|r| {
+                (
+                    r.method,
+                    r.measured.total_gpu_ms,
+                    r.measured.rmse,
+                    r.frontier,
+                )
+            })
+            .collect();
+        let size = (scene.image.width, scene.image.height);
+        plot::write(&figure(&points, Some(size)), path)?;
         eprintln!("miga: wrote {}", path.display());
     }
     if args.json {

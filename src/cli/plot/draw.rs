@@ -197,43 +197,14 @@ impl Axes<'_> {
             .filter(|&(x, y)| visible(x, self.xs) && visible(y, self.ys))
             .collect();
         let name = s.name.clone();
-        match s.mark {
-            Mark::Points | Mark::Joined => {
-                let c = (self.colour)(&s.name);
-                if s.mark == Mark::Joined {
-                    chart
-                        .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))
-                        .map_err(msg)?;
-                }
-                let joined = s.mark == Mark::Joined;
-                chart
-                    .draw_series(pts.iter().map(|&q| Circle::new(q, 4, c.filled())))
-                    .map_err(msg)?
-                    .label(name)
-                    .legend(move |(x, y)| {
-                        let w = if joined { 10 } else { 0 };
-                        EmptyElement::at((x, y))
-                            + PathElement::new(vec![(-w, 0), (w, 0)], c.stroke_width(2))
-                            + Circle::new((0, 0), 4, c.filled())
-                    });
-            }
+        let c = (self.colour)(&s.name);
+        // (joining line, marker style, marker radius, legend marker radius)
+        let (line, dot, radius, legend_radius) = match s.mark {
+            Mark::Points => (None, c.filled(), 4, 4),
+            Mark::Joined => (Some(c.stroke_width(2)), c.filled(), 4, 4),
             Mark::Frontier => {
                 pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-                chart
-                    .draw_series(LineSeries::new(pts.clone(), BLACK.stroke_width(1)))
-                    .map_err(msg)?;
-                chart
-                    .draw_series(
-                        pts.iter()
-                            .map(|&q| Circle::new(q, 8, BLACK.stroke_width(2))),
-                    )
-                    .map_err(msg)?
-                    .label(name)
-                    .legend(|(x, y)| {
-                        EmptyElement::at((x, y))
-                            + PathElement::new(vec![(-10, 0), (10, 0)], BLACK.stroke_width(1))
-                            + Circle::new((0, 0), 7, BLACK.stroke_width(2))
-                    });
+                (Some(BLACK.stroke_width(1)), BLACK.stroke_width(2), 8, 7)
             }
             Mark::Line => {
                 chart
@@ -241,8 +212,24 @@ impl Axes<'_> {
                     .map_err(msg)?
                     .label(name)
                     .legend(|(x, y)| PathElement::new(vec![(x - 10, y), (x + 10, y)], GREY));
+                return Ok(());
             }
+        };
+        if let Some(style) = line {
+            chart
+                .draw_series(LineSeries::new(pts.clone(), style))
+                .map_err(msg)?;
         }
+        chart
+            .draw_series(pts.iter().map(|&q| Circle::new(q, radius, dot)))
+            .map_err(msg)?
+            .label(name)
+            .legend(move |(x, y)| {
+                let w = if line.is_some() { 10 } else { 0 };
+                EmptyElement::at((x, y))
+                    + PathElement::new(vec![(-w, 0), (w, 0)], line.unwrap_or(dot))
+                    + Circle::new((0, 0), legend_radius, dot)
+            });
         Ok(())
     }
 }
