@@ -15,6 +15,7 @@ pub mod reference;
 pub mod renderer;
 pub mod scene;
 pub mod shape;
+pub mod trace;
 pub mod viewer;
 pub mod vk;
 pub mod vol;

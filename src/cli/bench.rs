@@ -1,12 +1,14 @@
 //! `miga bench`: GPU time per pass and error against the reference for a scene; with
 //! `--compare`, naive against precomputed shadows on the same scene and settings, in one run,
 //! with the shadowless frame, so that each method's shadow work (its frame less that one) is
-//! compared too.
+//! compared too. `--paper` reruns the paper's Tables 1 and 2 instead (see `paper.rs`).
 
 use super::common::{load_volume, open_context, SceneArgs};
 use super::measure::{measure, method_label, MeasureArgs, Measured, Reference};
+use super::trace::{volume_phase, TraceArgs};
 use miga::renderer::Renderer;
-use miga::scene::{LightMethod, ShadowMode};
+use miga::scene::{LightMethod, Scene, ShadowMode};
+use miga::trace::Trace;
 use serde_json::json;
 
 /// Arguments of `miga bench`.
@@ -28,20 +30,34 @@ pub struct Args {
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Rerun the paper's Table 1 (the six presets, fps) and Table 2 (primary against shadow
+    /// time at 128 and 256 steps) on this device, beside its GTX 480 figures; 1440x990 unless
+    /// --width/--height say otherwise.
+    #[arg(long, conflicts_with_all = ["compare", "trace", "steps"])]
+    pub paper: bool,
+    #[command(flatten)]
+    pub trace: TraceArgs,
 }
 
 /// Runs `miga bench`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    if args.paper {
+        return super::paper::run(&args);
+    }
+    args.trace.check()?;
+    let mut trace = Trace::new();
     let mut scene = args.scene.load()?;
     args.measure.apply(&mut scene)?;
     scene.render.steps = args.steps.unwrap_or(scene.render.steps);
     let r = &mut scene.render;
     r.light_method = args.light_method.unwrap_or(r.light_method);
     scene.validate()?;
-    let volume = load_volume(&scene, &args.scene)?;
-    let ctx = open_context(&args.scene)?;
+    let volume = trace.time(volume_phase(&scene), || load_volume(&scene, &args.scene))?;
+    let ctx = trace.time("open device", || open_context(&args.scene))?;
     let debug = ctx.debug_state();
-    let reference = Reference::new(&scene, &volume, args.measure.pixels);
+    let reference = trace.time("reference", || {
+        Reference::new(&scene, &volume, args.measure.pixels)
+    });
     let modes = if args.compare {
         // The shadowless frame too: what each shadow method adds to it is its shadow work.
         vec![ShadowMode::Naive, ShadowMode::Precomputed, ShadowMode::None]
@@ -50,11 +66,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let mut results: Vec<(String, Measured)> = Vec::new();
     {
-        let mut renderer = Renderer::new(&ctx, &volume)?;
+        let mut renderer = trace.time("create renderer", || Renderer::new(&ctx, &volume))?;
+        renderer.set_trace(trace);
         for mode in modes {
             let mut s = scene.clone();
             s.render.shadows = mode;
-            let m = measure(&mut renderer, &s, args.measure.frames, &reference)?;
+            let m = measure_traced(&mut renderer, &s, args.measure.frames, &reference)?;
             eprintln!(
                 "miga: {:<12} ({:<5}) {:>10.2} ms  RMSE {:.5}  max {:.4}",
                 mode.name(),
@@ -68,11 +85,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             }
             results.push((mode.name().to_string(), m));
         }
+        trace = renderer.take_trace().unwrap_or_default();
     }
     drop(ctx);
     if debug.errors() > 0 {
         return Err(miga::Error::Validation(debug.errors()).into());
     }
+    args.trace.write(&trace, "miga bench")?;
     let r = &scene.render;
     let mut value = json!({
         "width": scene.image.width,
@@ -119,4 +138,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         println!("{value}");
     }
     Ok(())
+}
+
+/// [`measure`], with the frames it rendered tagged in the renderer's trace: the shadow mode,
+/// and `warm_up` true on the first (untimed) one.
+fn measure_traced(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    frames: u32,
+    reference: &Reference,
+) -> miga::Result<Measured> {
+    let from = renderer.trace_mut().map_or(0, |t| t.frames_recorded());
+    let measured = measure(renderer, scene, frames, reference)?;
+    if let Some(trace) = renderer.trace_mut() {
+        let mode = scene.render.shadows.name();
+        trace.tag_frames(from, |i| json!({ "mode": mode, "warm_up": i == 0 }));
+    }
+    Ok(measured)
 }

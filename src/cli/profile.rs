@@ -207,37 +207,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The paper's Table 2: per method and steps, the frame, the primary rays (the march without
-/// shadows at the same steps) and the shadow work (the rest), on stderr and as JSON rows.
-fn table2(runs: &[Run], res: u32, shadow: u32) -> Vec<serde_json::Value> {
-    eprintln!(
-        "  {:<6} {:>5} {:>10} {:>12} {:>11} {:>8}",
-        "method", "steps", "total ms", "primary ms", "shadow ms", "shadow%"
-    );
-    let mut rows = Vec::new();
-    let standard = |r: &&Run| r.light_res == res && r.shadow_steps == shadow;
-    for r in runs
+/// The paper's Table 2 from the runs at the scene's own light resolution and shadow steps.
+fn table2(runs: &[Run], res: u32, shadow: u32) -> Vec<super::table2::Row> {
+    let standard: Vec<super::table2::Run> = runs
         .iter()
-        .filter(standard)
-        .filter(|r| r.steps == 128 || r.steps == 256)
-    {
-        let primary = runs
-            .iter()
-            .find(|p| p.method == "none" && p.steps == r.steps && standard(p))
-            .map_or(r.measured.march_ms, |p| p.measured.march_ms);
-        let total = r.measured.total_gpu_ms;
-        let shadow = (total - primary).max(0.0);
-        let pct = 100.0 * shadow / total.max(1e-9);
-        eprintln!(
-            "  {:<6} {:>5} {:>10.2} {:>12.2} {:>11.2} {:>7.1}%",
-            r.method, r.steps, total, primary, shadow, pct
-        );
-        rows.push(json!({
-            "method": r.method, "steps": r.steps, "total_ms": total,
-            "primary_ms": primary, "shadow_ms": shadow, "shadow_percent": pct,
-        }));
-    }
-    rows
+        .filter(|r| r.light_res == res && r.shadow_steps == shadow)
+        .map(|r| super::table2::Run {
+            method: r.method,
+            steps: r.steps,
+            measured: &r.measured,
+        })
+        .collect();
+    super::table2::table2(&standard)
 }
 
 /// The cost model, fitted per pass on the passes' own timestamps: the march as

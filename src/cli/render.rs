@@ -1,10 +1,12 @@
 //! `miga render`: one frame of a scene to PNG (and EXR), with per-pass GPU timings.
 
 use super::common::{load_volume, open_context, RenderFlags, SceneArgs};
+use super::trace::{volume_phase, TraceArgs};
 use miga::output;
-use miga::renderer::Renderer;
+use miga::renderer::{Frame, Renderer};
+use miga::trace::Trace;
 use serde_json::json;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `miga render`.
 #[derive(clap::Args)]
@@ -28,20 +30,25 @@ pub struct Args {
     /// Print the plan derived from the scene (passes, features, resources, what was left out).
     #[arg(long)]
     pub explain: bool,
+    #[command(flatten)]
+    pub trace: TraceArgs,
 }
 
 /// Runs `miga render`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    args.trace.check()?;
+    let mut trace = Trace::new();
     let mut scene = args.scene.load()?;
     args.flags.apply(&mut scene)?;
-    let ctx = open_context(&args.scene)?;
-    let volume = load_volume(&scene, &args.scene)?;
+    let ctx = trace.time("open device", || open_context(&args.scene))?;
+    let volume = trace.time(volume_phase(&scene), || load_volume(&scene, &args.scene))?;
     let plan = miga::plan::Plan::of(&scene, volume.dims);
     if args.explain {
         eprint!("{}", plan.to_text());
     }
     let debug = ctx.debug_state();
-    let mut renderer = Renderer::new(&ctx, &volume)?;
+    let mut renderer = trace.time("create renderer", || Renderer::new(&ctx, &volume))?;
+    renderer.set_trace(trace);
     eprintln!(
         "miga: rendering {}x{} on {} ({} steps, shadows {})",
         scene.image.width,
@@ -51,12 +58,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         scene.render.shadows.name()
     );
     let frame = renderer.render(&scene)?;
+    let mut trace = renderer.take_trace().unwrap_or_default();
     drop(renderer);
     drop(ctx);
     if debug.errors() > 0 {
         return Err(miga::Error::Validation(debug.errors()).into());
     }
-    output::write_outputs(&frame, &args.output, args.exr.as_deref())?;
+    write_images(&frame, &args.output, args.exr.as_deref(), &mut trace)?;
+    args.trace.write(&trace, "miga render")?;
     if args.timings || !args.json {
         for t in &frame.timings {
             eprintln!("  {:<14} {:>10.3} ms", t.name, t.gpu_ms);
@@ -82,4 +91,22 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         println!("{value}");
     }
     Ok(())
+}
+
+/// Encodes the PNG (and EXR) and writes them, both or neither, each step a traced phase.
+fn write_images(frame: &Frame, png: &Path, exr: Option<&Path>, trace: &mut Trace) -> miga::Result<()> {
+    let what = if exr.is_some() { "encode PNG+EXR" } else { "encode PNG" };
+    let encoded = trace.time(what, || -> miga::Result<_> {
+        let exr = match exr {
+            Some(path) => Some((path, output::exr_bytes(frame, path)?)),
+            None => None,
+        };
+        Ok((output::png_bytes(frame, png)?, exr))
+    })?;
+    let (png_data, exr) = encoded;
+    let mut files: Vec<(&Path, &[u8])> = vec![(png, &png_data)];
+    if let Some((path, data)) = &exr {
+        files.push((path, data));
+    }
+    trace.time("write images", || miga::vol::write_all_atomic(&files))
 }

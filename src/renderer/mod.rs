@@ -7,6 +7,7 @@ use crate::passes::light_volume::LightVolumePass;
 use crate::passes::march::{MarchInputs, MarchPass};
 use crate::passes::params::{gpu_params, Features, LightGrid, LightKey};
 use crate::scene::{LightFormat, LightMethod, Scene};
+use crate::trace::{Submission, Trace};
 use crate::vk::commands::{barrier, one_shot, Access};
 use crate::vk::memory::{Buffer, Image, Sampler};
 use crate::vk::profiler::{PassTiming, Profiler};
@@ -16,10 +17,12 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 use std::collections::HashMap;
 use std::sync::Arc;
+use std::time::Instant;
 use transfer::{
     check_memory, clear, copy_to_buffer, counter_buffer, floats, require_format, upload, words,
 };
 
+mod timeline;
 mod transfer;
 
 /// A rendered frame: linear RGBA, row 0 at the top, and the GPU time of each pass.
@@ -77,6 +80,10 @@ pub struct Renderer {
     /// presenting by blit, the one before it while a present may still be reading it.
     kept_frames: std::collections::VecDeque<Image>,
     count_samples: bool,
+    /// The timeline every frame is recorded into, when one is being recorded.
+    trace: Option<Trace>,
+    /// The density upload: when staging began, and its submission.
+    upload: (Instant, Submission),
 }
 
 impl Renderer {
@@ -121,6 +128,7 @@ impl Renderer {
             true,
             usage,
         )?;
+        let staged = Instant::now();
         let bytes: Vec<u8> = volume.data.iter().flat_map(|v| v.to_le_bytes()).collect();
         let mut staging = Buffer::new(
             ctx,
@@ -130,11 +138,18 @@ impl Renderer {
             MemoryLocation::CpuToGpu,
         )?;
         staging.write(&bytes)?;
+        let mut profiler = Profiler::new(ctx, 6)?;
+        let started = Instant::now();
         one_shot(ctx, |cmd| {
-            upload(ctx, cmd, &staging, &density);
+            profiler.reset(cmd);
+            profiler.copy(cmd, "upload density", |cmd| {
+                upload(ctx, cmd, &staging, &density)
+            });
             clear(ctx, cmd, &placeholder_light);
             Ok(())
         })?;
+        let signalled = Instant::now();
+        let spans = profiler.spans()?;
         Ok(Renderer {
             ctx: Arc::clone(ctx),
             sampler: Sampler::linear_clamp(ctx, "trilinear clamp")?,
@@ -144,13 +159,40 @@ impl Renderer {
             light_passes: HashMap::new(),
             sweep_passes: HashMap::new(),
             march_passes: HashMap::new(),
-            profiler: Profiler::new(ctx, 4)?,
+            profiler,
             light_passes_run: 0,
             volume: volume.clone(),
             occupancy: None,
             kept_frames: std::collections::VecDeque::new(),
             count_samples: false,
+            trace: None,
+            upload: (
+                staged,
+                Submission {
+                    started,
+                    signalled,
+                    spans,
+                },
+            ),
         })
+    }
+
+    /// Records every later frame into `trace` (after the density upload, added now).
+    pub fn set_trace(&mut self, mut trace: Trace) {
+        let (staged, upload) = &self.upload;
+        trace.cpu("stage density", *staged, upload.started);
+        trace.submission("upload", upload);
+        self.trace = Some(trace);
+    }
+
+    /// The timeline being recorded, if any.
+    pub fn trace_mut(&mut self) -> Option<&mut Trace> {
+        self.trace.as_mut()
+    }
+
+    /// Stops recording and hands back the timeline.
+    pub fn take_trace(&mut self) -> Option<Trace> {
+        self.trace.take()
     }
 
     /// Count the samples every ray takes (a little extra work per pixel) into [`Frame::samples`].
@@ -177,6 +219,7 @@ impl Renderer {
 
     /// Renders one frame of `scene` (which must be valid) with the uploaded volume.
     pub fn render(&mut self, scene: &Scene) -> Result<Frame> {
+        let frame_started = Instant::now();
         scene.validate()?;
         let (width, height) = (scene.image.width, scene.image.height);
         let ctx = Arc::clone(&self.ctx);
@@ -242,6 +285,7 @@ impl Renderer {
         if run_light && scene.light_method() == LightMethod::Sweep {
             self.ensure_sweep(&features, scene.render.light_res)?;
         }
+        let submitted = Instant::now();
         one_shot(&ctx, |cmd| {
             self.profiler.reset(cmd);
             if run_light {
@@ -250,6 +294,7 @@ impl Renderer {
             self.record_march(cmd, &features, ubo.handle, &out);
             Ok(())
         })?;
+        let signalled = Instant::now();
         if run_light {
             self.light_passes_run += 1;
         }
@@ -269,11 +314,21 @@ impl Renderer {
         while self.kept_frames.len() > 2 {
             self.kept_frames.pop_front();
         }
+        let timings = self.profiler.results()?;
+        if let Some(trace) = &mut self.trace {
+            let sub = Submission {
+                started: submitted,
+                signalled,
+                spans: self.profiler.spans()?,
+            };
+            let args = timeline::settings(scene, &ctx.device_name);
+            trace.frame(frame_started, &sub, Instant::now(), args);
+        }
         Ok(Frame {
             width,
             height,
             rgba,
-            timings: self.profiler.results()?,
+            timings,
             samples,
         })
     }
@@ -441,7 +496,9 @@ impl Renderer {
         };
         self.profiler
             .pass(cmd, "march", |cmd| pass.record(ctx, cmd, &inputs));
-        copy_to_buffer(ctx, cmd, &out.target, &out.readback);
+        self.profiler.copy(cmd, "readback copy", |cmd| {
+            copy_to_buffer(ctx, cmd, &out.target, &out.readback)
+        });
         // The host reads the sample counters after the fence.
         let from = Access {
             stage: vk::PipelineStageFlags::COMPUTE_SHADER,

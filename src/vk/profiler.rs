@@ -13,11 +13,23 @@ pub struct PassTiming {
     pub gpu_ms: f64,
 }
 
-/// A timestamp query pool with room for `capacity` passes.
+/// Start and end of one timed span of GPU work, in device nanoseconds (timestamp ticks times
+/// the device's timestampPeriod) counted from the first timestamp of its command buffer.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GpuSpan {
+    pub name: String,
+    /// A copy (upload, readback) rather than a pass: not part of [`Profiler::results`].
+    pub copy: bool,
+    pub start_ns: f64,
+    pub end_ns: f64,
+}
+
+/// A timestamp query pool with room for `capacity` timed passes and copies.
 pub struct Profiler {
     ctx: Arc<Context>,
     pool: vk::QueryPool,
-    names: Vec<String>,
+    /// What was timed since the last reset, in recording order, and whether it is a copy.
+    names: Vec<(String, bool)>,
     capacity: u32,
 }
 
@@ -56,6 +68,22 @@ impl Profiler {
         name: &str,
         pass: impl FnOnce(vk::CommandBuffer),
     ) {
+        self.timed(cmd, name, false, pass);
+    }
+
+    /// Records a copy (upload, readback) like a pass: its span shows in [`Profiler::spans`],
+    /// but it is not one of the passes that [`Profiler::results`] reports.
+    pub fn copy(&mut self, cmd: vk::CommandBuffer, name: &str, copy: impl FnOnce(vk::CommandBuffer)) {
+        self.timed(cmd, name, true, copy);
+    }
+
+    fn timed(
+        &mut self,
+        cmd: vk::CommandBuffer,
+        name: &str,
+        is_copy: bool,
+        pass: impl FnOnce(vk::CommandBuffer),
+    ) {
         let index = self.names.len() as u32;
         let timed = index < self.capacity;
         let device = &self.ctx.device;
@@ -82,13 +110,27 @@ impl Profiler {
                     2 * index + 1,
                 )
             };
-            self.names.push(name.to_string());
+            self.names.push((name.to_string(), is_copy));
         }
         self.ctx.labels.end(cmd);
     }
 
     /// Reads the timings of the passes recorded since the last reset (after the GPU is done).
     pub fn results(&self) -> Result<Vec<PassTiming>> {
+        Ok(self
+            .spans()?
+            .into_iter()
+            .filter(|s| !s.copy)
+            .map(|s| PassTiming {
+                name: s.name,
+                gpu_ms: (s.end_ns - s.start_ns) * 1e-6,
+            })
+            .collect())
+    }
+
+    /// Reads the spans of the passes and copies recorded since the last reset, in recording
+    /// order (after the GPU is done).
+    pub fn spans(&self) -> Result<Vec<GpuSpan>> {
         if self.names.is_empty() {
             return Ok(Vec::new());
         }
@@ -104,21 +146,46 @@ impl Profiler {
         }
         .vk("vkGetQueryPoolResults")?;
         let period = f64::from(self.ctx.properties.limits.timestamp_period);
-        Ok(self
-            .names
-            .iter()
-            .enumerate()
-            .map(|(i, name)| PassTiming {
-                name: name.clone(),
-                gpu_ms: raw[2 * i + 1].wrapping_sub(raw[2 * i]) as f64 * period * 1e-6,
-            })
-            .collect())
+        Ok(spans_of(&self.names, &raw, period))
     }
+}
+
+/// Spans from raw timestamp pairs: differences taken in integer ticks (exact, wrapping), so
+/// that large absolute counter values lose no precision in f64.
+fn spans_of(names: &[(String, bool)], raw: &[u64], period: f64) -> Vec<GpuSpan> {
+    let first = raw.first().copied().unwrap_or(0);
+    let ns = |tick: u64| tick.wrapping_sub(first) as f64 * period;
+    names
+        .iter()
+        .zip(raw.chunks_exact(2))
+        .map(|((name, copy), pair)| GpuSpan {
+            name: name.clone(),
+            copy: *copy,
+            start_ns: ns(pair[0]),
+            end_ns: ns(pair[0]) + pair[1].wrapping_sub(pair[0]) as f64 * period,
+        })
+        .collect()
 }
 
 impl Drop for Profiler {
     fn drop(&mut self) {
         // SAFETY: no pending command buffer uses the pool.
         unsafe { self.ctx.device.destroy_query_pool(self.pool, None) };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::spans_of;
+
+    #[test]
+    fn spans_count_from_the_first_stamp_in_device_nanoseconds() {
+        let names = vec![("light".to_string(), false), ("copy".to_string(), true)];
+        let base = u64::MAX - 10; // the counter wraps between the two spans
+        let raw = [base, base + 4, base + 6, 5];
+        let spans = spans_of(&names, &raw, 2.5);
+        assert_eq!((spans[0].start_ns, spans[0].end_ns), (0.0, 10.0));
+        assert_eq!((spans[1].start_ns, spans[1].end_ns), (15.0, 40.0));
+        assert!(spans[1].copy && !spans[0].copy);
     }
 }

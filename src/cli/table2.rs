@@ -1,0 +1,57 @@
+//! The paper's Table 2 for miga, shared by `profile` and `bench --paper`: per method and
+//! primary steps, the frame, the primary rays (the march without shadows at the same steps)
+//! and the shadow work (the rest of the frame).
+
+use super::measure::Measured;
+use serde::Serialize;
+
+/// One measured configuration: its shadow method label (`none` is the shadowless frame).
+pub struct Run<'a> {
+    pub method: &'a str,
+    pub steps: u32,
+    pub measured: &'a Measured,
+}
+
+/// One row of Table 2.
+#[derive(Clone, Debug, Serialize)]
+pub struct Row {
+    pub method: String,
+    pub steps: u32,
+    pub total_ms: f64,
+    /// The shadowless frame's march at the same steps (the run's own march when none was run).
+    pub primary_ms: f64,
+    /// `total_ms − primary_ms`, or 0 where noise made the frame faster than the shadowless one.
+    pub shadow_ms: f64,
+    pub shadow_percent: f64,
+}
+
+/// The rows of Table 2 for the runs at 128 and 256 steps, printed on stderr.
+pub fn table2(runs: &[Run]) -> Vec<Row> {
+    eprintln!(
+        "  {:<6} {:>5} {:>10} {:>12} {:>11} {:>8}",
+        "method", "steps", "total ms", "primary ms", "shadow ms", "shadow%"
+    );
+    let mut rows = Vec::new();
+    for r in runs.iter().filter(|r| r.steps == 128 || r.steps == 256) {
+        let primary = runs
+            .iter()
+            .find(|p| p.method == "none" && p.steps == r.steps)
+            .map_or(r.measured.march_ms, |p| p.measured.march_ms);
+        let total = r.measured.total_gpu_ms;
+        let shadow = (total - primary).max(0.0);
+        let pct = 100.0 * shadow / total.max(1e-9);
+        eprintln!(
+            "  {:<6} {:>5} {:>10.2} {:>12.2} {:>11.2} {:>7.1}%",
+            r.method, r.steps, total, primary, shadow, pct
+        );
+        rows.push(Row {
+            method: r.method.to_string(),
+            steps: r.steps,
+            total_ms: total,
+            primary_ms: primary,
+            shadow_ms: shadow,
+            shadow_percent: pct,
+        });
+    }
+    rows
+}
