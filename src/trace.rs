@@ -119,7 +119,11 @@ impl Trace {
     /// The CPU span of a submission (named `name`) and its GPU spans on the GPU track.
     fn submission_events(&self, name: &str, sub: &Submission) -> Vec<Event> {
         let mut cpu = self.span(name, "cpu", sub.started, sub.signalled);
-        let first = sub.spans.iter().map(|s| s.start_ns).fold(f64::INFINITY, f64::min);
+        let first = sub
+            .spans
+            .iter()
+            .map(|s| s.start_ns)
+            .fold(f64::INFINITY, f64::min);
         let last = sub.spans.iter().map(|s| s.end_ns).fold(0.0, f64::max);
         let end_us = cpu.ts + cpu.dur;
         if first.is_finite() {
@@ -195,9 +199,7 @@ impl Trace {
 
     /// The trace as a Chrome trace event format object, its process named `process`.
     pub fn to_json(&self, process: &str) -> Value {
-        let meta = |name: &str, tid: u32, args: Value| {
-            json!({ "name": name, "ph": "M", "pid": 1, "tid": tid, "args": args })
-        };
+        let meta = |name: &str, tid: u32, args: Value| json!({ "name": name, "ph": "M", "pid": 1, "tid": tid, "args": args });
         let mut events = vec![
             meta("process_name", 0, json!({ "name": process })),
             meta("thread_name", GPU_TRACK, json!({ "name": "GPU" })),
@@ -277,17 +279,28 @@ mod tests {
             signalled: t0 + Duration::from_micros(1010),
             spans: vec![gpu("a", 0.0, 300_000.0), gpu("b", 300_000.0, 800_000.0)],
         };
-        trace.frame(t0, &sub, t0 + Duration::from_micros(1500), json!({"steps": 7}));
+        trace.frame(
+            t0,
+            &sub,
+            t0 + Duration::from_micros(1500),
+            json!({"steps": 7}),
+        );
         let v = trace.to_json("test");
         let events = v["traceEvents"].as_array().unwrap();
         let find = |n: &str| events.iter().find(|e| e["name"] == n).unwrap();
         // b ends at the fence (1110 µs); a starts 800 µs before that.
         assert!(near(&find("b")["ts"], 1110.0 - 500.0), "{v}");
-        assert!(near(&find("a")["ts"], 310.0) && near(&find("a")["dur"], 300.0), "{v}");
+        assert!(
+            near(&find("a")["ts"], 310.0) && near(&find("a")["dur"], 300.0),
+            "{v}"
+        );
         let wait = find("submit+wait");
         assert!(near(&wait["args"]["gpu_clock_error_us"], 200.0), "{v}");
         let frame = find("frame 0");
-        assert!(near(&frame["ts"], 100.0) && near(&frame["dur"], 1500.0), "{v}");
+        assert!(
+            near(&frame["ts"], 100.0) && near(&frame["dur"], 1500.0),
+            "{v}"
+        );
         assert_eq!(frame["args"]["steps"], 7);
         assert!(near(&find("readback")["dur"], 490.0), "{v}");
         assert_eq!(events.iter().filter(|e| e["ph"] == "M").count(), 5);
@@ -315,7 +328,13 @@ mod tests {
             .collect();
         assert_eq!(trace.frames_recorded(), 5);
         assert_eq!(frames.len(), 2);
-        assert_eq!((frames[0]["args"]["frame"].as_u64(), frames[1]["args"]["frame"].as_u64()), (Some(3), Some(4)));
+        assert_eq!(
+            (
+                frames[0]["args"]["frame"].as_u64(),
+                frames[1]["args"]["frame"].as_u64()
+            ),
+            (Some(3), Some(4))
+        );
         assert!(frames[0]["args"].get("warm_up").is_none());
         assert_eq!(frames[1]["args"]["warm_up"], true);
     }

@@ -276,3 +276,51 @@ fn a_bad_script_is_refused_with_exit_code_2() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("--script"), "{}", stderr(&o));
 }
+
+#[test]
+fn a_viewer_trace_holds_every_presented_frame_with_the_pass_times_it_printed() {
+    let trace = temp_dir("view-trace").join("v.json");
+    let mut args = vec!["view", "--frames", "3", "--script", "drag=40,0"];
+    args.extend(SIZE);
+    args.extend(["--trace", trace.to_str().unwrap()]);
+    let o = under_xvfb(&args);
+    assert_clean(&o);
+    let events = common::trace_events(&trace);
+    let (gpu, cpu) = common::trace_tracks(&events);
+    let frames = common::trace_spans(&events, cpu, "frame");
+    assert_eq!(frames.len(), 3, "one frame span per presented frame");
+    for f in &frames {
+        assert_eq!(
+            (f["args"]["width"].as_u64(), f["args"]["height"].as_u64()),
+            (Some(160), Some(120))
+        );
+    }
+    assert_eq!(
+        common::trace_spans(&events, cpu, "cpu")
+            .iter()
+            .filter(|e| e["name"] == "present")
+            .count(),
+        3
+    );
+    // Only the first frame runs the light pass (the camera moves, the light does not).
+    let passes = common::trace_spans(&events, gpu, "pass");
+    let marches: Vec<f64> = passes
+        .iter()
+        .filter(|e| e["name"] == "march")
+        .map(|e| e["dur"].as_f64().unwrap())
+        .collect();
+    assert_eq!(marches.len(), 3);
+    assert_eq!(passes.len(), 4, "{passes:?}");
+    // The last frame's march as the viewer printed it (to 0.1 ms).
+    let err = stderr(&o);
+    let printed: f64 = err
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("GPU, last frame: march "))
+        .and_then(|rest| rest.trim_end_matches(" ms").parse().ok())
+        .unwrap_or_else(|| panic!("no last-frame march time in\n{err}"));
+    assert!(
+        (marches[2] / 1e3 - printed).abs() <= 0.051,
+        "{} vs {printed}",
+        marches[2]
+    );
+}

@@ -92,7 +92,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let ctx = open_context(&args.scene)?;
     let debug = ctx.debug_state();
     let device = ctx.device_name.clone();
-    eprintln!("miga: the paper's tables on {device} at {width}x{height}, median of {frames} frame(s)");
+    eprintln!(
+        "miga: the paper's tables on {device} at {width}x{height}, median of {frames} frame(s)"
+    );
     let t1 = table1(&ctx, args, (width, height))?;
     let runs = table2_runs(&ctx, args, &base)?;
     drop(ctx);
@@ -131,7 +133,10 @@ fn table1(ctx: &Arc<Context>, args: &Args, size: (u32, u32)) -> miga::Result<Vec
         let mut renderer = Renderer::new(ctx, &volume)?;
         let m = measure(&mut renderer, &scene, args.measure.frames, &no_reference())?;
         let fps = 1000.0 / m.total_gpu_ms.max(1e-9);
-        eprintln!("miga: {:<8} {:>10.2} ms  {fps:>8.2} fps", paper.preset, m.total_gpu_ms);
+        eprintln!(
+            "miga: {:<8} {:>10.2} ms  {fps:>8.2} fps",
+            paper.preset, m.total_gpu_ms
+        );
         rows.push(Table1Row {
             scene: paper.scene,
             preset: paper.preset,
@@ -162,7 +167,11 @@ fn table2_runs(
             s.render.shadows = mode;
             s.validate()?;
             let m = measure(&mut renderer, &s, args.measure.frames, &no_reference())?;
-            eprintln!("miga: {:<6} {steps:>4} steps {:>10.2} ms", method_label(&s), m.total_gpu_ms);
+            eprintln!(
+                "miga: {:<6} {steps:>4} steps {:>10.2} ms",
+                method_label(&s),
+                m.total_gpu_ms
+            );
             runs.push((method_label(&s), steps, m));
         }
     }
@@ -196,7 +205,11 @@ fn print_table1(rows: &[Table1Row], device: &str) {
 fn print_paper_table2() {
     eprintln!("  the paper ({PAPER_DEVICE}, naive secondary rays, its own scene):");
     for (steps, total, primary, secondary) in TABLE2 {
-        eprintln!("  {:<6} {steps:>5} {total:>10.2} {primary:>12.2} {secondary:>11.2} {:>7.1}%", "paper", 100.0 * secondary / total);
+        eprintln!(
+            "  {:<6} {steps:>5} {total:>10.2} {primary:>12.2} {secondary:>11.2} {:>7.1}%",
+            "paper",
+            100.0 * secondary / total
+        );
     }
 }
 

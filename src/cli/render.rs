@@ -94,8 +94,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 }
 
 /// Encodes the PNG (and EXR) and writes them, both or neither, each step a traced phase.
-fn write_images(frame: &Frame, png: &Path, exr: Option<&Path>, trace: &mut Trace) -> miga::Result<()> {
-    let what = if exr.is_some() { "encode PNG+EXR" } else { "encode PNG" };
+fn write_images(
+    frame: &Frame,
+    png: &Path,
+    exr: Option<&Path>,
+    trace: &mut Trace,
+) -> miga::Result<()> {
+    let what = if exr.is_some() {
+        "encode PNG+EXR"
+    } else {
+        "encode PNG"
+    };
     let encoded = trace.time(what, || -> miga::Result<_> {
         let exr = match exr {
             Some(path) => Some((path, output::exr_bytes(frame, path)?)),

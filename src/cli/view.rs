@@ -1,6 +1,7 @@
 //! `miga view`: the scene in a window, re-rendered as the camera, light and settings change.
 
 use super::common::{load_volume, RenderFlags, SceneArgs};
+use super::trace::{volume_phase, TraceArgs, VIEW_FRAMES_KEPT};
 use anyhow::Context as _;
 use miga::viewer::{self, controls, ViewOptions, ViewReport};
 use miga::vk::ContextOptions;
@@ -26,6 +27,8 @@ pub struct Args {
     /// resize=320x240" (keys by name: Digit2, BracketRight, ArrowLeft, ...).
     #[arg(long)]
     pub script: Option<String>,
+    #[command(flatten)]
+    pub trace: TraceArgs,
 }
 
 /// Runs `miga view`.
@@ -34,9 +37,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Some(text) => controls::parse_script(text)?,
         None => Vec::new(),
     };
+    args.trace.check()?;
+    let mut trace = miga::trace::Trace::keeping_last(VIEW_FRAMES_KEPT);
     let mut scene = args.scene.load()?;
     args.flags.apply(&mut scene)?;
-    let volume = load_volume(&scene, &args.scene)?;
+    let volume = trace.time(volume_phase(&scene), || load_volume(&scene, &args.scene))?;
     let options = ViewOptions {
         context: ContextOptions {
             device: args.scene.device.clone(),
@@ -45,12 +50,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         frames: args.frames,
         vsync: !args.no_vsync,
         script,
+        trace: args.trace.trace.is_some().then_some(trace),
     };
     let report = viewer::run(scene, volume, options)?;
     if report.validation_errors > 0 {
         return Err(miga::Error::Validation(report.validation_errors).into());
     }
     print_report(&report);
+    if let Some(trace) = &report.trace {
+        args.trace.write(trace, "miga view")?;
+    }
     if let Some(path) = &args.screenshot {
         save_screenshot(&report, path)?;
         let source = if report.screenshot_read_back {

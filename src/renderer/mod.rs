@@ -177,24 +177,6 @@ impl Renderer {
         })
     }
 
-    /// Records every later frame into `trace` (after the density upload, added now).
-    pub fn set_trace(&mut self, mut trace: Trace) {
-        let (staged, upload) = &self.upload;
-        trace.cpu("stage density", *staged, upload.started);
-        trace.submission("upload", upload);
-        self.trace = Some(trace);
-    }
-
-    /// The timeline being recorded, if any.
-    pub fn trace_mut(&mut self) -> Option<&mut Trace> {
-        self.trace.as_mut()
-    }
-
-    /// Stops recording and hands back the timeline.
-    pub fn take_trace(&mut self) -> Option<Trace> {
-        self.trace.take()
-    }
-
     /// Count the samples every ray takes (a little extra work per pixel) into [`Frame::samples`].
     pub fn set_count_samples(&mut self, on: bool) {
         self.count_samples = on;

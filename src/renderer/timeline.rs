@@ -1,7 +1,30 @@
-//! The settings a frame's span carries in a trace (see [`crate::trace`]).
+//! The renderer's timeline (see [`crate::trace`]): handing it a trace, and the settings each
+//! frame's span carries.
 
+use super::Renderer;
 use crate::scene::Scene;
+use crate::trace::Trace;
 use serde_json::{json, Value};
+
+impl Renderer {
+    /// Records every later frame into `trace` (after the density upload, added now).
+    pub fn set_trace(&mut self, mut trace: Trace) {
+        let (staged, upload) = &self.upload;
+        trace.cpu("stage density", *staged, upload.started);
+        trace.submission("upload", upload);
+        self.trace = Some(trace);
+    }
+
+    /// The timeline being recorded, if any.
+    pub fn trace_mut(&mut self) -> Option<&mut Trace> {
+        self.trace.as_mut()
+    }
+
+    /// Stops recording and hands back the timeline.
+    pub fn take_trace(&mut self) -> Option<Trace> {
+        self.trace.take()
+    }
+}
 
 /// The settings that decide a frame's cost, and the device it ran on.
 pub(super) fn settings(scene: &Scene, device: &str) -> Value {

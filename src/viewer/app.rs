@@ -32,6 +32,8 @@ pub struct ViewOptions {
     pub vsync: bool,
     /// Inputs to replay, one after each presented frame.
     pub script: Vec<ScriptEvent>,
+    /// Record every rendered frame (and its present) into this timeline until exit.
+    pub trace: Option<crate::trace::Trace>,
 }
 
 /// What a viewer session did.
@@ -58,6 +60,8 @@ pub struct ViewReport {
     /// copying host bytes).
     pub blitted: bool,
     pub validation_errors: u32,
+    /// The timeline given in [`ViewOptions::trace`], with the session's frames.
+    pub trace: Option<crate::trace::Trace>,
 }
 
 /// Opens a window on `scene` and runs until it is closed or `options.frames` were presented.
@@ -88,7 +92,7 @@ pub fn run(scene: Scene, volume: Volume, options: ViewOptions) -> Result<ViewRep
     event_loop
         .run_app(&mut app)
         .map_err(|e| Error::Window(format!("window event loop failed: {e}")))?;
-    app.gpu = None;
+    app.release_gpu();
     app.window = None;
     if let Some(debug) = &app.debug {
         app.report.validation_errors = debug.errors();
@@ -143,13 +147,20 @@ impl App {
             instance: swapchain::instance_extensions(display)?,
             device: swapchain::device_extensions(),
         };
+        let opened = Instant::now();
         let ctx = Context::with_extensions(&self.options.context, &extensions)?;
+        if let Some(trace) = &mut self.options.trace {
+            trace.cpu("open device", opened, Instant::now());
+        }
         self.debug = Some(ctx.debug_state());
         let volume = self
             .volume
             .take()
             .ok_or_else(|| Error::Window("the window was opened twice".into()))?;
-        let renderer = Renderer::new(&ctx, &volume)?;
+        let mut renderer = Renderer::new(&ctx, &volume)?;
+        if let Some(trace) = self.options.trace.take() {
+            renderer.set_trace(trace);
+        }
         // SAFETY: the window lives in `self.window`, which is dropped after `self.gpu`.
         let presenter = unsafe { Presenter::new(&ctx, display, raw_window, self.options.vsync) }?;
         self.report.device_name = ctx.device_name.clone();
@@ -172,7 +183,7 @@ impl App {
         let Some(extent) = gpu.presenter.prepare(size.width, size.height)? else {
             return Ok(()); // minimised: nothing to draw into
         };
-        render_if_needed(
+        let rendered = render_if_needed(
             gpu,
             &mut self.scene,
             &mut self.shown,
@@ -185,10 +196,14 @@ impl App {
             return Ok(());
         };
         let last = self.options.frames == Some(self.report.frames + 1);
-        match gpu
+        let presenting = Instant::now();
+        let presented = gpu
             .presenter
-            .present(bytes, gpu.renderer.last_frame_image(), last)?
-        {
+            .present(bytes, gpu.renderer.last_frame_image(), last)?;
+        if let (true, Some(trace)) = (rendered, gpu.renderer.trace_mut()) {
+            trace.in_frame("present", presenting, Instant::now());
+        }
+        match presented {
             Presented::Stale => {
                 self.report.stale_frames += 1;
                 window.request_redraw();
@@ -305,13 +320,22 @@ impl App {
         Ok(())
     }
 
+    /// Drops the device objects, keeping the renderer's timeline in the report.
+    fn release_gpu(&mut self) {
+        if let Some(gpu) = &mut self.gpu {
+            self.report.trace = gpu.renderer.take_trace();
+        }
+        self.gpu = None;
+    }
+
     fn fail(&mut self, event_loop: &ActiveEventLoop, error: Error) {
         self.error.get_or_insert(error);
         event_loop.exit();
     }
 }
 
-/// Renders the scene at `extent` into `shown` when `changed` or the size differs.
+/// Renders the scene at `extent` into `shown` when `changed` or the size differs; true when
+/// it rendered.
 fn render_if_needed(
     gpu: &mut Gpu,
     scene: &mut Scene,
@@ -319,12 +343,12 @@ fn render_if_needed(
     report: &mut ViewReport,
     changed: bool,
     extent: ash::vk::Extent2D,
-) -> Result<()> {
+) -> Result<bool> {
     let same_size = shown
         .as_ref()
         .is_some_and(|(w, h, _)| (*w, *h) == (extent.width, extent.height));
     if !changed && same_size {
-        return Ok(());
+        return Ok(false);
     }
     scene.image.width = extent.width;
     scene.image.height = extent.height;
@@ -335,7 +359,7 @@ fn render_if_needed(
     let bytes = pixels::swapchain_bytes(&frame, gpu.presenter.order());
     *shown = Some((extent.width, extent.height, bytes));
     report.last = Some(frame);
-    Ok(())
+    Ok(true)
 }
 
 impl ApplicationHandler for App {
@@ -358,7 +382,7 @@ impl ApplicationHandler for App {
 
     fn exiting(&mut self, _event_loop: &ActiveEventLoop) {
         // The swapchain and surface go before the window they present to.
-        self.gpu = None;
+        self.release_gpu();
         self.window = None;
     }
 }

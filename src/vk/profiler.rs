@@ -73,7 +73,12 @@ impl Profiler {
 
     /// Records a copy (upload, readback) like a pass: its span shows in [`Profiler::spans`],
     /// but it is not one of the passes that [`Profiler::results`] reports.
-    pub fn copy(&mut self, cmd: vk::CommandBuffer, name: &str, copy: impl FnOnce(vk::CommandBuffer)) {
+    pub fn copy(
+        &mut self,
+        cmd: vk::CommandBuffer,
+        name: &str,
+        copy: impl FnOnce(vk::CommandBuffer),
+    ) {
         self.timed(cmd, name, true, copy);
     }
 
