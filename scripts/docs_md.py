@@ -214,6 +214,47 @@ def performance_page():
     write("performance.md", lines)
 
 
+# --- the paper's tables (miga bench --paper) --------------------------------------------
+
+
+def paper_page():
+    d = load("paper")
+    if d is None:
+        return
+    pp = d["paper"]
+    lines = ["# The paper's tables on this device", ""]
+    lines += stamp("`miga bench --paper`")
+    lines += [f"`miga bench --paper` reruns Baravalle et al.'s Table 1 and Table 2 at "
+              f"{d['width']}×{d['height']} (median of {d['frames']} frame(s) after a warm-up) "
+              f"and prints them beside the paper's figures on its {pp['device']}. Each preset "
+              "renders as it is shipped, its light volume recomputed every frame.", "",
+              "## Table 1: frames per second", ""]
+    rows = [[r["scene"], f"`{r['preset']}`", r["steps"], r["extinction"], r["shadows"],
+             ms(r["gpu_ms"]), f"{r['fps']:.2f}", r["paper_fps"],
+             f"{r['paper_fps'] / r['fps']:.0f}×"] for r in d["table1"]]
+    lines += table(["scene", "preset", "steps", "k", "shadows", "GPU ms", "fps (here)",
+                    f"fps ({pp['device']})", "paper / here"], rows)
+    lines += ["## Table 2: primary against secondary rays", "",
+              "Primary = the frame without shadows at the same steps; secondary (shadow) = the "
+              "rest of the frame with naive shadow rays, or with the precomputed light volume "
+              "(its light pass and its fetches).", ""]
+    paper2 = {r["steps"]: r for r in pp["table2"]}
+    rows = []
+    for r in d["table2"]:
+        if r["method"] == "none":
+            continue
+        p = paper2.get(r["steps"])
+        paper_cell = (f"{p['total_ms']} / {p['primary_ms']} / {p['secondary_ms']} "
+                      f"({100 * p['secondary_ms'] / p['total_ms']:.0f}%)"
+                      if p and r["method"] == "naive" else "–")
+        rows.append([r["steps"], r["method"], ms(r["total_ms"]), ms(r["primary_ms"]),
+                     ms(r["shadow_ms"]), f"{r['shadow_percent']:.0f}%", paper_cell])
+    lines += table(["steps", "shadows", "total ms", "primary ms", "secondary ms",
+                    "secondary share", f"paper, naive ({pp['device']}): total / primary / "
+                    "secondary ms"], rows)
+    write("paper.md", lines)
+
+
 # --- the crumb (miga generate, miga stats) -----------------------------------------------
 
 
@@ -272,5 +313,6 @@ def ode_page():
 
 sweep_page()
 performance_page()
+paper_page()
 crumb_page()
 ode_page()

@@ -28,6 +28,15 @@ pub enum DensityPolicy {
 }
 
 impl Volume {
+    /// The `volume.center` and `volume.extent` that place the grid where its file's box
+    /// (`bbox`: min x, y, z, then max) puts it.
+    pub fn center_extent(&self) -> ([f32; 3], [f32; 3]) {
+        let b = self.bbox;
+        let center = [0, 1, 2].map(|a| 0.5 * (b[a] + b[a + 3]));
+        let extent = [0, 1, 2].map(|a| b[a + 3] - b[a]);
+        (center, extent)
+    }
+
     /// A volume of `dims` filled with `value`, in the unit box.
     pub fn filled(dims: [usize; 3], value: f32) -> Self {
         Volume {
@@ -202,27 +211,31 @@ pub(crate) fn sanitize_densities(
     Ok(())
 }
 
-/// Checks, before any long work, that files can be written at `paths` the way the atomic
-/// writers will write them: each path names a file (not a directory) in a directory that
-/// exists and takes a new file. Nothing is left behind.
-pub fn check_writable(paths: &[&Path]) -> Result<()> {
-    for path in paths {
-        let io = |message: String| Error::Io {
-            path: path.to_path_buf(),
-            source: std::io::Error::other(message),
+/// Checks, before any long work, that files can be written at each `(option, path)` the way
+/// the atomic writers will write them: the path names a file (not a directory) in a directory
+/// that exists and takes a new file. The error names the option and the path. Nothing is left
+/// behind.
+pub fn check_writable(outputs: &[(&str, &Path)]) -> Result<()> {
+    for &(option, path) in outputs {
+        let refuse = |why: String| {
+            Error::invalid(
+                option,
+                path.display(),
+                &format!("a file in an existing, writable folder ({why})"),
+            )
         };
         if path.is_dir() {
-            return Err(io("is a directory; give a file name".into()));
+            return Err(refuse("it is a directory; give a file name".into()));
         }
         let Some(file_name) = path.file_name() else {
-            return Err(io("not a file path; give a file name".into()));
+            return Err(refuse("it names no file".into()));
         };
         let dir = match path.parent() {
             Some(d) if !d.as_os_str().is_empty() => d,
             _ => Path::new("."),
         };
         if !dir.is_dir() {
-            return Err(io(format!(
+            return Err(refuse(format!(
                 "directory {} does not exist; create it or write elsewhere",
                 dir.display()
             )));
@@ -232,17 +245,17 @@ pub fn check_writable(paths: &[&Path]) -> Result<()> {
             file_name.to_string_lossy(),
             std::process::id()
         ));
-        match std::fs::OpenOptions::new()
+        let created = std::fs::OpenOptions::new()
             .write(true)
             .create_new(true)
-            .open(&probe)
-        {
+            .open(&probe);
+        match created {
             Ok(_) => {
                 let _ = std::fs::remove_file(&probe);
             }
             Err(e) => {
-                return Err(io(format!(
-                    "cannot create a file in {}: {e}; choose a writable directory",
+                return Err(refuse(format!(
+                    "cannot create a file in {}: {e}",
                     dir.display()
                 )))
             }
@@ -307,7 +320,7 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("miga-writable-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let ok = dir.join("out.png");
-        check_writable(&[&ok]).unwrap();
+        check_writable(&[("-o", &ok)]).unwrap();
         assert!(!ok.exists());
         assert_eq!(
             std::fs::read_dir(&dir).unwrap().count(),
@@ -315,13 +328,18 @@ mod tests {
             "no probe left behind"
         );
         let missing = dir.join("absent").join("out.png");
-        let err = check_writable(&[&ok, &missing]).unwrap_err().to_string();
+        let err = check_writable(&[("-o", &ok), ("--exr", &missing)]).unwrap_err();
+        assert_eq!(err.exit_code(), 2);
+        let err = err.to_string();
+        assert!(err.contains("--exr") && err.contains("absent"), "{err}");
+        assert!(err.contains("does not exist"), "{err}");
+        let err = check_writable(&[("--trace", &dir)])
+            .unwrap_err()
+            .to_string();
         assert!(
-            err.contains("absent") && err.contains("does not exist"),
+            err.contains("--trace") && err.contains("is a directory"),
             "{err}"
         );
-        let err = check_writable(&[&dir]).unwrap_err().to_string();
-        assert!(err.contains("is a directory"), "{err}");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -131,6 +131,8 @@ fn json_output_is_one_object_with_the_documented_fields() {
     assert_eq!(v["shadow_steps"], 20);
     assert_eq!(v["light_res"], 16);
     assert_eq!(v["output"], png.to_str().unwrap());
+    // The device, so that a saved result says where it was measured.
+    assert!(v["device"].as_str().is_some_and(|d| !d.is_empty()), "{v}");
     let passes = v["passes"].as_array().unwrap();
     assert_eq!(
         passes.len(),
@@ -517,6 +519,7 @@ fn unwritable_output_paths_fail_before_any_work() {
     let dir = temp_dir("unwritable");
     let missing = dir.join("no-such-dir").join("o.png");
     let exr_missing = dir.join("no-such-dir").join("o.exr");
+    let svg_missing = dir.join("no-such-dir").join("o.svg");
     let ok_png = dir.join("ok.png");
     let cases: Vec<Vec<&str>> = vec![
         vec!["render", "-o", missing.to_str().unwrap()],
@@ -529,6 +532,13 @@ fn unwritable_output_paths_fail_before_any_work() {
         ],
         vec!["render", "-o", dir.to_str().unwrap()],
         vec!["generate", "--size", "32", "-o", missing.to_str().unwrap()],
+        vec!["sweep", "--quick", "--csv", missing.to_str().unwrap()],
+        vec![
+            "ode-bench",
+            "--quick",
+            "--plot",
+            svg_missing.to_str().unwrap(),
+        ],
     ];
     for args in cases {
         let out = miga(&args);
@@ -538,6 +548,8 @@ fn unwritable_output_paths_fail_before_any_work() {
             err.contains("does not exist") || err.contains("is a directory"),
             "{args:?}: {err}"
         );
+        let option = args[args.len() - 2];
+        assert!(err.contains(option), "names {option}: {args:?}: {err}");
         assert!(
             !err.contains("grew") && !err.contains("rendering"),
             "{args:?}: {err}"

@@ -52,6 +52,10 @@ fn sweep_marks_the_pareto_frontier_and_writes_csv_and_plot() {
         "--json",
     ]);
     let v = json_of(&out);
+    assert!(
+        v["device"].as_str().is_some_and(|d| !d.is_empty()),
+        "names its device"
+    );
     let rows = v["configs"].as_array().expect("configs");
     let methods: std::collections::BTreeSet<&str> =
         rows.iter().filter_map(|r| r["method"].as_str()).collect();
@@ -92,6 +96,10 @@ fn bench_compare_reports_both_methods_and_their_ratio() {
         "--json",
     ]);
     let v = json_of(&out);
+    assert!(
+        v["device"].as_str().is_some_and(|d| !d.is_empty()),
+        "names its device"
+    );
     let (naive, pre) = (&v["naive"], &v["precomputed"]);
     for m in [naive, pre] {
         assert!(num(m, "total_gpu_ms") > 0.0, "{m}");
@@ -130,6 +138,10 @@ fn profile_fits_a_cost_model_per_pass() {
         "--json",
     ]);
     let v = json_of(&out);
+    assert!(
+        v["device"].as_str().is_some_and(|d| !d.is_empty()),
+        "names its device"
+    );
     let table = v["table2"].as_array().expect("table2");
     // Five methods at 128 and 256 steps; the shadow work is the frame less the primary rays.
     assert_eq!(table.len(), 10, "{v}");

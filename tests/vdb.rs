@@ -276,3 +276,83 @@ fn a_scene_reads_a_vdb_grid_and_bad_choices_exit_2_writing_nothing() {
     assert_eq!(names.len(), 2, "only the scene and the .vol: {names:?}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `placement = "file"` (or `--placement file`) puts the volume where its file's box does: a
+/// render equals the same scene with that box written as `volume.center`/`extent`, for a VDB
+/// (voxel size and translation) and a `.vol` header; a generated volume cannot take it, and a
+/// degenerate file box is refused naming the key.
+#[test]
+fn placement_file_uses_the_grid_transform_and_the_vol_header_box() {
+    let dir = temp_dir("vdb-placement");
+    // sparse.vdb's voxel size and translation put its 34×13×8 active box at world
+    // [-0.75, -2.25, 2.75] to [16.25, 4.25, 6.75] (see the fixture script).
+    let sparse = fixture("sparse.vdb");
+    let mut vol = sparse_volume();
+    vol.bbox = [-0.75, -2.25, 2.75, 16.25, 4.25, 6.75];
+    let vol_path = dir.join("sparse.vol");
+    vol.write(&vol_path).unwrap();
+    let camera = "[camera]\nposition = [7.75, 1.0, 30.0]\ntarget = [7.75, 1.0, 4.75]\n";
+    let scene = |name: &str, volume: &str| {
+        let path = dir.join(name);
+        std::fs::write(&path, format!("{camera}[volume]\n{volume}")).unwrap();
+        path
+    };
+    let explicit = scene(
+        "explicit.toml",
+        "center = [7.75, 1.0, 4.75]\nextent = [17.0, 6.5, 4.0]\n",
+    );
+    let placed = scene("placed.toml", "center = [0.0, 0.0, 0.0]\n");
+    let reference = dir.join("explicit.png");
+    let v = sparse.to_str().unwrap();
+    let out = render(&[explicit.to_str().unwrap(), "--volume", v], &reference);
+    assert!(out.status.success(), "{}", stderr(&out));
+    for (volume, extra) in [
+        (v, None),
+        (vol_path.to_str().unwrap(), None),
+        (v, Some("x")),
+    ] {
+        let png = dir.join("placed.png");
+        let mut args = vec![placed.to_str().unwrap(), "--volume", volume];
+        args.extend(["--placement", "file"]);
+        if extra.is_some() {
+            args.extend(["--grid", "density"]);
+        }
+        let out = render(&args, &png);
+        assert!(out.status.success(), "{args:?}: {}", stderr(&out));
+        assert!(
+            stderr(&out).contains("extent [17.0, 6.5, 4.0]"),
+            "{}",
+            stderr(&out)
+        );
+        assert_eq!(
+            std::fs::read(&png).unwrap(),
+            std::fs::read(&reference).unwrap()
+        );
+    }
+    // A grown crumb has no file box; a .vol whose header box is flat cannot place a volume.
+    let crumb = scene("crumb.toml", "placement = \"file\"\nsize = 8\n");
+    let png = dir.join("bad.png");
+    let out = render(&[crumb.to_str().unwrap()], &png);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("volume.placement"),
+        "{}",
+        stderr(&out)
+    );
+    vol.bbox = [0.0, 0.0, 0.0, 1.0, 0.0, 1.0];
+    vol.write(&vol_path).unwrap();
+    let args = [
+        placed.to_str().unwrap(),
+        "--volume",
+        vol_path.to_str().unwrap(),
+    ];
+    let out = render(&[&args[..], &["--placement", "file"]].concat(), &png);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("volume.placement"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(!png.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -52,7 +52,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let r = &mut scene.render;
     r.light_method = args.light_method.unwrap_or(r.light_method);
     scene.validate()?;
-    let volume = trace.time(volume_phase(&scene), || load_volume(&scene, &args.scene))?;
+    let volume = trace.time(volume_phase(&scene), || {
+        load_volume(&mut scene, &args.scene)
+    })?;
     let ctx = trace.time("open device", || open_context(&args.scene))?;
     let debug = ctx.debug_state();
     let reference = trace.time("reference", || {
@@ -89,6 +91,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
         trace = renderer.take_trace().unwrap_or_default();
     }
+    let device = ctx.device_name.clone();
     drop(ctx);
     if debug.errors() > 0 {
         return Err(miga::Error::Validation(debug.errors()).into());
@@ -96,6 +99,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     args.trace.write(&trace, "miga bench")?;
     let r = &scene.render;
     let mut value = json!({
+        "device": device,
         "width": scene.image.width,
         "height": scene.image.height,
         "steps": r.steps,

@@ -20,9 +20,9 @@ pub struct Args {
 
 /// Runs `miga check`; fails (exit code 1) when an invariant does not hold.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let scene = args.scene.load()?;
+    let mut scene = args.scene.load()?;
     let ctx = open_context(&args.scene)?;
-    let volume = load_volume(&scene, &args.scene)?;
+    let volume = load_volume(&mut scene, &args.scene)?;
     let debug = ctx.debug_state();
     let checks = {
         let mut renderer = Renderer::new(&ctx, &volume)?;

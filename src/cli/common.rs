@@ -1,6 +1,6 @@
 //! Arguments and steps shared by the subcommands that load a scene and a volume.
 
-use miga::scene::{Scene, VolumeSource};
+use miga::scene::{Placement, Scene, VolumeSource};
 use miga::vk::{Context, ContextOptions};
 use miga::vol::{DensityPolicy, Volume};
 use std::path::PathBuf;
@@ -22,6 +22,10 @@ pub struct SceneArgs {
     /// grid, or its float grid named "density".
     #[arg(long)]
     pub grid: Option<String>,
+    /// Place a loaded .vol or .vdb where the file's own box puts it (its header's bounding box,
+    /// or the grid's voxel size and translation) instead of at volume.center/extent.
+    #[arg(long, value_parser = ["scene", "file"])]
+    pub placement: Option<String>,
     /// Clamp densities of a loaded .vol or .vdb into [0, 1] (NaN to 0) instead of rejecting
     /// the file.
     #[arg(long)]
@@ -52,6 +56,11 @@ impl SceneArgs {
         if let Some(grid) = &self.grid {
             scene.volume.grid = Some(grid.clone());
         }
+        match self.placement.as_deref() {
+            Some("file") => scene.volume.placement = Placement::File,
+            Some(_) => scene.volume.placement = Placement::Scene,
+            None => {}
+        }
         scene.volume.seed = self.seed.unwrap_or(scene.volume.seed);
         scene.volume.size = self.size.unwrap_or(scene.volume.size);
         scene.validate()?;
@@ -68,7 +77,27 @@ pub fn load_scene(scene: Option<&std::path::Path>, preset: Option<&str>) -> miga
 }
 
 /// Reads or grows the scene's volume.
-pub fn load_volume(scene: &Scene, args: &SceneArgs) -> miga::Result<Volume> {
+pub fn load_volume(scene: &mut Scene, args: &SceneArgs) -> miga::Result<Volume> {
+    let volume = read_volume(scene, args)?;
+    if scene.volume.placement == Placement::File {
+        let (center, extent) = volume.center_extent();
+        scene.volume.center = center;
+        scene.volume.extent = extent;
+        // The file's box goes through the same checks as the scene's own keys.
+        scene.validate().map_err(|e| {
+            miga::Error::invalid(
+                "volume.placement",
+                "\"file\"",
+                &format!("a file whose box is a valid volume.center/extent ({e}); use \"scene\""),
+            )
+        })?;
+        eprintln!("miga: the file places the volume at center {center:?}, extent {extent:?}");
+    }
+    Ok(volume)
+}
+
+/// Reads or grows the scene's volume, as the scene says.
+fn read_volume(scene: &Scene, args: &SceneArgs) -> miga::Result<Volume> {
     let policy = if args.clamp_density {
         DensityPolicy::Clamp
     } else {
@@ -83,8 +112,7 @@ pub fn load_volume(scene: &Scene, args: &SceneArgs) -> miga::Result<Volume> {
             let (center, extent) = vdb.center_extent();
             eprintln!(
                 "miga: read grid `{}` of {}: {:?} voxels from index {:?}; the file places it \
-                 at center {center:?}, extent {extent:?} (the scene's volume.center and \
-                 volume.extent place it here)",
+                 at center {center:?}, extent {extent:?} (used with --placement file)",
                 vdb.grid,
                 path.display(),
                 vdb.volume.dims,

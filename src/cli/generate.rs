@@ -32,7 +32,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let size = args.size.unwrap_or(scene.volume.size) as usize;
     let seed = args.seed.unwrap_or(scene.volume.seed);
     miga::crumb::check_size(size)?;
-    miga::vol::check_writable(&[&args.output])?;
+    miga::vol::check_writable(&[("-o", &args.output)])?;
     if scene.volume.source == miga::scene::VolumeSource::Noise {
         scene.volume.size = size as u32;
         scene.volume.seed = seed;

@@ -28,6 +28,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(path) = &args.plot {
         plot::target(path)?;
     }
+    if let Some(path) = &args.csv {
+        miga::vol::check_writable(&[("--csv", path)])?;
+    }
     let bar = super::progress::Bar::new("ode-bench");
     let rows = bench::run(args.quick, &mut |f| bar.set(f));
     bar.finish();

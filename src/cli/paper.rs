@@ -157,7 +157,8 @@ fn table2_runs(
     args: &Args,
     base: &Scene,
 ) -> miga::Result<Vec<(&'static str, u32, Measured)>> {
-    let volume = super::common::load_volume(base, &args.scene)?;
+    let mut base = base.clone();
+    let volume = super::common::load_volume(&mut base, &args.scene)?;
     let mut renderer = Renderer::new(ctx, &volume)?;
     let mut runs = Vec::new();
     for steps in [128, 256] {

@@ -145,7 +145,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let mut scene = args.scene.load()?;
     args.measure.apply(&mut scene)?;
-    let volume = load_volume(&scene, &args.scene)?;
+    let volume = load_volume(&mut scene, &args.scene)?;
     let ctx = open_context(&args.scene)?;
     let debug = ctx.debug_state();
     let reference = Reference::new(&scene, &volume, args.measure.pixels.min(256));
@@ -204,6 +204,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             bar.inc();
         }
     }
+    let device = ctx.device_name.clone();
     drop(ctx);
     if debug.errors() > 0 {
         return Err(miga::Error::Validation(debug.errors()).into());
@@ -216,6 +217,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     if args.json {
         let value = json!({
+            "device": device,
             "width": scene.image.width,
             "height": scene.image.height,
             "frames": args.measure.frames,

@@ -41,11 +41,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut scene = args.scene.load()?;
     args.flags.apply(&mut scene)?;
     // A bad output path fails now, not after the crumb has grown and the frame rendered.
-    let mut outputs = vec![args.output.as_path()];
-    outputs.extend(args.exr.as_deref());
+    let mut outputs = vec![("-o", args.output.as_path())];
+    outputs.extend(args.exr.as_deref().map(|p| ("--exr", p)));
     miga::vol::check_writable(&outputs)?;
     let ctx = trace.time("open device", || open_context(&args.scene))?;
-    let volume = trace.time(volume_phase(&scene), || load_volume(&scene, &args.scene))?;
+    let volume = trace.time(volume_phase(&scene), || {
+        load_volume(&mut scene, &args.scene)
+    })?;
     let plan = miga::plan::Plan::of(&scene, volume.dims);
     if args.explain {
         eprint!("{}", plan.to_text());

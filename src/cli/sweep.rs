@@ -321,6 +321,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(path) = &args.plot {
         plot::target(path)?;
     }
+    if let Some(path) = &args.csv {
+        miga::vol::check_writable(&[("--csv", path)])?;
+    }
     let mut scene = args.scene.load()?;
     if args.quick {
         scene.image.width = (scene.image.width / 4).max(8);
@@ -331,7 +334,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         measure_args.frames = 1;
     }
     measure_args.apply(&mut scene)?;
-    let volume = load_volume(&scene, &args.scene)?;
+    let volume = load_volume(&mut scene, &args.scene)?;
     let n = volume.dims.iter().copied().max().unwrap_or(2) as u32;
     let configs = configurations(&scene, args.quick, n);
     let ctx = open_context(&args.scene)?;
@@ -368,6 +371,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
         bar.finish();
     }
+    let device = ctx.device_name.clone();
     drop(ctx);
     if debug.errors() > 0 {
         return Err(miga::Error::Validation(debug.errors()).into());
@@ -397,6 +401,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     if args.json {
         let value = json!({
+            "device": device,
             "width": scene.image.width,
             "height": scene.image.height,
             "volume_size": volume.dims,

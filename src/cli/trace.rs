@@ -22,7 +22,7 @@ impl TraceArgs {
     /// Refuses an unwritable path; call before the long work starts.
     pub fn check(&self) -> miga::Result<()> {
         match &self.trace {
-            Some(path) => miga::vol::check_writable(&[path]),
+            Some(path) => miga::vol::check_writable(&[("--trace", path)]),
             None => Ok(()),
         }
     }

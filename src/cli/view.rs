@@ -41,7 +41,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut trace = miga::trace::Trace::keeping_last(VIEW_FRAMES_KEPT);
     let mut scene = args.scene.load()?;
     args.flags.apply(&mut scene)?;
-    let volume = trace.time(volume_phase(&scene), || load_volume(&scene, &args.scene))?;
+    let volume = trace.time(volume_phase(&scene), || {
+        load_volume(&mut scene, &args.scene)
+    })?;
     let options = ViewOptions {
         context: ContextOptions {
             device: args.scene.device.clone(),

@@ -72,6 +72,18 @@ pub enum VolumeSource {
     Noise,
 }
 
+/// Where a file's volume is placed in the world.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Placement {
+    /// `volume.center` and `volume.extent` place the grid (any file box is ignored).
+    #[default]
+    Scene,
+    /// The file's own box places it: a `.vol` header's bounding box, or an OpenVDB grid's
+    /// transform (voxel size and translation) over its active box.
+    File,
+}
+
 /// `[volume]`: the density grid and its placement in the world.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -88,6 +100,8 @@ pub struct VolumeCfg {
     pub center: [f32; 3],
     /// World-space size of the volume's box.
     pub extent: [f32; 3],
+    /// For `source = "file"` or `"vdb"`: the scene's `center`/`extent`, or the file's box.
+    pub placement: Placement,
 }
 
 /// `[material]`: extinction and shading.
@@ -334,6 +348,7 @@ impl Default for VolumeCfg {
             seed: 1,
             center: [0.0, 0.0, 0.0],
             extent: [1.0, 1.0, 1.0],
+            placement: Placement::Scene,
         }
     }
 }
@@ -513,6 +528,16 @@ impl Scene {
                     "the name of a grid in the file",
                 ));
             }
+        }
+        if v.placement == Placement::File
+            && !matches!(v.source, VolumeSource::File | VolumeSource::Vdb)
+        {
+            return Err(Error::invalid(
+                "volume.placement",
+                "\"file\"",
+                "\"file\" only for a volume read from a file (volume.source = \"file\" or \"vdb\"); \
+                 otherwise \"scene\"",
+            ));
         }
         finite3("volume.center", v.center)?;
         for (axis, e) in v.extent.iter().enumerate() {

@@ -51,10 +51,7 @@ pub struct VdbVolume {
 impl VdbVolume {
     /// The `volume.center` and `volume.extent` that place the grid where its file puts it.
     pub fn center_extent(&self) -> ([f32; 3], [f32; 3]) {
-        let b = self.volume.bbox;
-        let center = [0, 1, 2].map(|a| 0.5 * (b[a] + b[a + 3]));
-        let extent = [0, 1, 2].map(|a| b[a + 3] - b[a]);
-        (center, extent)
+        self.volume.center_extent()
     }
 }
 

@@ -130,10 +130,11 @@ impl Scale {
     }
 }
 
-/// Checks, before any long work, that `path` names a format this module writes and that a
-/// font for the plot's text can be loaded.
+/// Checks, before any long work, that `path` names a format this module writes, that it can
+/// be written, and that a font for the plot's text can be loaded.
 pub fn target(path: &Path) -> miga::Result<Format> {
     let format = Format::of(path)?;
+    miga::vol::check_writable(&[("--plot", path)])?;
     font(path)?;
     Ok(format)
 }
