@@ -141,12 +141,18 @@ def bench_table(d):
             continue
         label = mode if mode != "precomputed" else f"precomputed ({d['light_method']})"
         share = f"{100 * m['light_ms'] / m['total_gpu_ms']:.1f}%" if m["light_ms"] else "–"
-        work = f"{ms(m['shadow_ms'])} ms" if "shadow_ms" in m else "–"
+        # Shadow work below 1% of the shadowless frame is within the timing noise: a ratio
+        # of it would mean nothing.
+        noise = 0.01 * d["none"]["total_gpu_ms"] if "none" in d else 0.0
+        lost = "shadow_ms" in m and m["shadow_ms"] <= noise
+        work = "–" if "shadow_ms" not in m else (
+            "within noise" if lost else f"{ms(m['shadow_ms'])} ms")
         ratio = "–"
         if naive and mode != "none":
             r_frame = naive["total_gpu_ms"] / m["total_gpu_ms"]
-            r_work = naive.get("shadow_ms", 0) / max(m.get("shadow_ms", 0), 1e-9)
-            ratio = f"{r_frame:.2f}×, {r_work:.1f}×"
+            r_work = ("–" if lost else
+                      f"{naive.get('shadow_ms', 0) / max(m.get('shadow_ms', 0), 1e-9):.1f}×")
+            ratio = f"{r_frame:.2f}×, {r_work}"
         rows.append([label, ms(m["total_gpu_ms"]), ms(m["light_ms"]) if m["light_ms"] else "–",
                      share, work, f"{m['rmse']:.5f}", f"{m['max_err']:.4f}", ratio])
     return table(["shadows", "total GPU ms", "light pass ms", "light share", "shadow work",

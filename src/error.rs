@@ -88,6 +88,11 @@ pub enum Error {
     /// An ODE integration that could not be completed honestly (instability, step underflow).
     #[error("{0}")]
     Ode(String),
+
+    /// A state miga's own code should never reach (a poisoned lock, a freed buffer, invalid
+    /// embedded SPIR-V): a bug, not something the user can fix.
+    #[error("internal error: {0}. This is a bug in miga, not in your input; please report it with the command that ran")]
+    Internal(String),
 }
 
 impl Error {
@@ -100,11 +105,12 @@ impl Error {
         }
     }
 
-    /// Exit code for the CLI: 2 for anything the user or the machine setup can fix, 1 for
-    /// internal failures.
+    /// Exit code for the CLI: 2 for anything the user or the machine setup can fix, 1 for a
+    /// failure of the device or the driver (a Vulkan call, validation), 3 for a bug in miga.
     pub fn exit_code(&self) -> u8 {
         match self {
             Error::Vulkan { .. } | Error::Validation(_) => 1,
+            Error::Internal(_) => 3,
             _ => 2,
         }
     }
@@ -119,5 +125,30 @@ pub trait VkContext<T> {
 impl<T> VkContext<T> for std::result::Result<T, vk::Result> {
     fn vk(self, call: &'static str) -> Result<T> {
         self.map_err(|result| Error::Vulkan { call, result })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The CLI's exit codes tell apart what the user fixes (2), what the device or driver
+    /// failed (1) and what is a bug in miga (3), whose message says so.
+    #[test]
+    fn exit_codes_separate_user_device_and_internal_failures() {
+        let user = Error::invalid("image.width", 0, "1 to 16384");
+        assert_eq!(user.exit_code(), 2);
+        let device = Error::Vulkan {
+            call: "vkQueueSubmit",
+            result: vk::Result::ERROR_DEVICE_LOST,
+        };
+        assert_eq!(device.exit_code(), 1);
+        let bug = Error::Internal("buffer freed".into());
+        assert_eq!(bug.exit_code(), 3);
+        let text = bug.to_string();
+        assert!(
+            text.contains("buffer freed") && text.contains("bug in miga"),
+            "{text}"
+        );
     }
 }

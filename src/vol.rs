@@ -269,46 +269,112 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     write_all_atomic(&[(path, bytes)])
 }
 
-/// Writes several files all or nothing: every temporary sibling is written first, and only
-/// when all succeeded are they renamed into place; on failure none of them is left behind.
+/// Writes several files all or nothing. Every temporary sibling is written first; a failure
+/// there (disk full, permissions) leaves nothing behind and every target as it was. Then each
+/// existing target is set aside as a backup and the temporaries are renamed into place; if a
+/// rename fails, the files already placed are removed and the backups renamed back, so the
+/// targets are again as they were. Only a failure of that restoring rename itself (within one
+/// directory, after a rename there just failed) could leave a target set aside: the error
+/// then names the backup to recover it from.
 pub fn write_all_atomic(files: &[(&Path, &[u8])]) -> Result<()> {
-    let mut temps = Vec::with_capacity(files.len());
-    let cleanup = |temps: &[std::path::PathBuf]| {
-        for t in temps {
-            let _ = std::fs::remove_file(t);
+    write_all_atomic_with(files, &|from, to| std::fs::rename(from, to))
+}
+
+/// [`write_all_atomic`] with the rename it uses given, so tests can make one fail.
+fn write_all_atomic_with(
+    files: &[(&Path, &[u8])],
+    rename: &dyn Fn(&Path, &Path) -> std::io::Result<()>,
+) -> Result<()> {
+    let io = |path: &Path, source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let sibling = |path: &Path, kind: &str| -> Result<std::path::PathBuf> {
+        let name = path
+            .file_name()
+            .ok_or_else(|| io(path, std::io::Error::other("not a file path")))?;
+        let pid = std::process::id();
+        Ok(path.with_file_name(format!(".{}.{kind}{pid}", name.to_string_lossy())))
+    };
+    let remove_all = |paths: &[std::path::PathBuf]| {
+        for p in paths {
+            let _ = std::fs::remove_file(p);
         }
     };
+    let mut temps = Vec::with_capacity(files.len());
     for (path, bytes) in files {
-        let io = |source| Error::Io {
-            path: path.to_path_buf(),
-            source,
+        let tmp = match sibling(path, "tmp") {
+            Ok(t) => t,
+            Err(e) => {
+                remove_all(&temps);
+                return Err(e);
+            }
         };
-        let Some(file_name) = path.file_name() else {
-            cleanup(&temps);
-            return Err(io(std::io::Error::other("not a file path")));
-        };
-        let tmp = path.with_file_name(format!(
-            ".{}.tmp{}",
-            file_name.to_string_lossy(),
-            std::process::id()
-        ));
+        if path.is_dir() {
+            remove_all(&temps);
+            return Err(io(path, std::io::Error::other("is a directory")));
+        }
         if let Err(e) = std::fs::write(&tmp, bytes) {
             let _ = std::fs::remove_file(&tmp);
-            cleanup(&temps);
-            return Err(io(e));
+            remove_all(&temps);
+            return Err(io(path, e));
         }
         temps.push(tmp);
     }
+    // (target, its backup if it existed)
+    let mut placed: Vec<(&Path, Option<std::path::PathBuf>)> = Vec::new();
     for (i, (path, _)) in files.iter().enumerate() {
-        if let Err(source) = std::fs::rename(&temps[i], path) {
-            cleanup(&temps[i..]);
-            return Err(Error::Io {
-                path: path.to_path_buf(),
-                source,
-            });
+        let backup = match path.exists() {
+            true => Some(sibling(path, "bak")?),
+            false => None,
+        };
+        let step = match &backup {
+            Some(b) => rename(path, b).and_then(|()| rename(&temps[i], path)),
+            None => rename(&temps[i], path),
+        };
+        if let Err(source) = step {
+            remove_all(&temps[i..]);
+            placed.push((path, backup.filter(|b| b.exists())));
+            return Err(roll_back(&placed, rename).unwrap_or(io(path, source)));
+        }
+        placed.push((path, backup));
+    }
+    for (_, backup) in &placed {
+        if let Some(b) = backup {
+            let _ = std::fs::remove_file(b);
         }
     }
     Ok(())
+}
+
+/// Undoes the renames of [`write_all_atomic_with`]: removes each new file whose old one was
+/// set aside or absent and puts the old one back. Returns an error only if a backup could not
+/// be put back, naming it.
+fn roll_back(
+    placed: &[(&Path, Option<std::path::PathBuf>)],
+    rename: &dyn Fn(&Path, &Path) -> std::io::Result<()>,
+) -> Option<Error> {
+    for (path, backup) in placed.iter().rev() {
+        match backup {
+            Some(b) => {
+                let _ = std::fs::remove_file(path);
+                if let Err(source) = rename(b, path) {
+                    return Some(Error::Io {
+                        path: path.to_path_buf(),
+                        source: std::io::Error::other(format!(
+                            "writing failed and the previous file could not be put back: it is \
+                             at {} ({source})",
+                            b.display()
+                        )),
+                    });
+                }
+            }
+            None => {
+                let _ = std::fs::remove_file(path);
+            }
+        }
+    }
+    None
 }
 
 #[cfg(test)]
@@ -340,6 +406,42 @@ mod tests {
             err.contains("--trace") && err.contains("is a directory"),
             "{err}"
         );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A rename that fails part way leaves every target as it was: an existing file keeps its
+    /// old bytes, an absent one stays absent, and no temporary or backup is left.
+    #[test]
+    fn a_failed_rename_rolls_every_target_back() {
+        let dir = std::env::temp_dir().join(format!("miga-atomic-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let (a, b, c) = (dir.join("a.png"), dir.join("b.exr"), dir.join("c.json"));
+        std::fs::write(&a, b"old a").unwrap();
+        std::fs::write(&c, b"old c").unwrap();
+        // Fail the rename that would put c's new file in place, after a and b were placed.
+        let fail_c = |from: &Path, to: &Path| {
+            if to == c.as_path() && from.to_string_lossy().contains(".tmp") {
+                Err(std::io::Error::other("injected"))
+            } else {
+                std::fs::rename(from, to)
+            }
+        };
+        let files: [(&Path, &[u8]); 3] = [(&a, b"new a"), (&b, b"new b"), (&c, b"new c")];
+        let err = write_all_atomic_with(&files, &fail_c).unwrap_err();
+        assert!(err.to_string().contains("injected"), "{err}");
+        assert_eq!(std::fs::read(&a).unwrap(), b"old a");
+        assert!(!b.exists());
+        assert_eq!(std::fs::read(&c).unwrap(), b"old c");
+        let mut left: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        left.sort();
+        assert_eq!(left, ["a.png", "c.json"]);
+        // Without a failure every target takes its new bytes and the backups go.
+        write_all_atomic(&files).unwrap();
+        assert_eq!(std::fs::read(&c).unwrap(), b"new c");
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 3);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -18,7 +18,7 @@ fn allocate(
     let mut allocator = ctx
         .allocator
         .lock()
-        .map_err(|_| Error::NoDevice("GPU allocator lock poisoned".into()))?;
+        .map_err(|_| Error::Internal("GPU allocator lock poisoned".into()))?;
     allocator
         .allocate(&AllocationCreateDesc {
             name,
@@ -92,10 +92,10 @@ impl Buffer {
         let allocation = self
             .allocation
             .as_mut()
-            .ok_or(Error::NoDevice("buffer freed".into()))?;
+            .ok_or(Error::Internal("buffer freed".into()))?;
         let slice = allocation
             .mapped_slice_mut()
-            .ok_or_else(|| Error::NoDevice("buffer is not host-visible".into()))?;
+            .ok_or_else(|| Error::Internal("buffer is not host-visible".into()))?;
         let n = bytes.len().min(slice.len());
         slice[..n].copy_from_slice(&bytes[..n]);
         self.sync_host(false)
@@ -107,10 +107,10 @@ impl Buffer {
         let allocation = self
             .allocation
             .as_ref()
-            .ok_or(Error::NoDevice("buffer freed".into()))?;
+            .ok_or(Error::Internal("buffer freed".into()))?;
         let slice = allocation
             .mapped_slice()
-            .ok_or_else(|| Error::NoDevice("buffer is not host-visible".into()))?;
+            .ok_or_else(|| Error::Internal("buffer is not host-visible".into()))?;
         Ok(slice[..self.size as usize].to_vec())
     }
 
@@ -215,7 +215,7 @@ impl Image {
         let a = image
             .allocation
             .as_ref()
-            .ok_or(Error::NoDevice("image freed".into()))?;
+            .ok_or(Error::Internal("image freed".into()))?;
         // SAFETY: fresh allocation sized by the image's own requirements.
         unsafe { device.bind_image_memory(handle, a.memory(), a.offset()) }
             .vk("vkBindImageMemory")?;

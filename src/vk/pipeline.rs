@@ -119,7 +119,7 @@ impl ComputePipeline {
                 .allocate_descriptor_sets(&info)
                 .vk("vkAllocateDescriptorSets")?[0];
             let code = ash::util::read_spv(&mut std::io::Cursor::new(spirv)).map_err(|e| {
-                Error::NoDevice(format!("embedded SPIR-V for {name} is invalid: {e}"))
+                Error::Internal(format!("embedded SPIR-V for {name} is invalid: {e}"))
             })?;
             let module_info = vk::ShaderModuleCreateInfo::default().code(&code);
             let module = device
