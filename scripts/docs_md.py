@@ -63,6 +63,11 @@ def sweep_rows(d):
     return rows
 
 
+def speed(ratio):
+    """A time ratio (other / this) in words."""
+    return f"{ratio:.2f}× faster" if ratio >= 1 else f"{1 / ratio:.2f}× slower"
+
+
 def sweep_findings(d):
     """Plain comparisons read off the table: each method's best error and the cheapest
     precomputed setting that reaches naive's best."""
@@ -86,7 +91,7 @@ def sweep_findings(d):
                 f"- the fastest precomputed setting at or below naive's best error is "
                 f"**{c['method']}** at {c['steps']} steps, {c['light_res']}³: "
                 f"{ms(c['total_gpu_ms'])} ms against naive's {ms(naive['total_gpu_ms'])} ms "
-                f"({naive['total_gpu_ms'] / c['total_gpu_ms']:.2f}× faster)")
+                f"({speed(naive['total_gpu_ms'] / c['total_gpu_ms'])})")
     front = [c["method"] for c in sorted(configs, key=lambda c: c["total_gpu_ms"])
              if c["frontier"]]
     out.append("- frontier, fastest first: " + ", ".join(front))
@@ -273,7 +278,7 @@ def crumb_page():
     lines += ["Each scene's own volume (`miga generate [--preset NAME] -o P.vol && miga stats "
               "P.vol`). Lengths in voxels; the sponge is seeded noise, not grown. "
               "[crumb.md](crumb.md) says what each figure measures.", ""]
-    rows = []
+    rows, face_rows = [], []
     for r in runs:
         s, g = r["stats"], r["generate"]
         c3, c2 = s["cells_3d"], s["cells_2d"]
@@ -287,10 +292,28 @@ def crumb_page():
             f"{s['crust_flattening']:.2f}", f"{s['box_dimension']:.2f}",
             f"{g['total_seconds']:.2f}", f"{r['peak_mb']:.0f}",
         ])
+        f = s.get("face")
+        if f:
+            face_rows.append([
+                r["name"], f"{f['cells']}", f"{f['cells_across']:.1f}",
+                f"{100 * f['mean_cell_diameter_rel']:.2f}%",
+                f"{f['cell_diameters']['skewness']:+.2f}", f"{f['void_fraction']:.3f}",
+                f"{f['face_pixels']}",
+            ])
     lines += table(["scene", "grid", "porosity (interior)",
                     "3D cells: count; mean / median / max diameter; skew",
                     "2D slice cells: count; mean diameter; skew", "wall", "anisotropy",
                     "crust flattening", "box dim", "seconds", "peak MB"], rows)
+    if face_rows:
+        lines += ["## The cut face", "",
+                  "`miga stats` also measures the cells on the scene's cut plane (`--plane` for "
+                  "another) by the local-mean threshold it applies to a photo or a render of a "
+                  "face (`miga stats --image FACE.png`), so a generated slice can be held "
+                  "against a real one: cells of at least 1/65,000 of the face, not cut by its "
+                  "edge.", ""]
+        lines += table(["scene", "cells", "cells across (√cells)",
+                        "mean cell diameter / face diameter", "size skew", "void fraction",
+                        "face samples"], face_rows)
     write("crumb-stats.md", lines)
 
 
