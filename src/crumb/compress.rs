@@ -281,5 +281,4 @@ pub fn compress(v: Volume, outline: &Outline, g: f64, b: f64) -> Volume {
 }
 
 #[cfg(test)]
-#[path = "compress_tests.rs"]
 mod tests;

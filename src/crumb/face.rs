@@ -304,5 +304,4 @@ fn least_axis(n: [f64; 3]) -> [f64; 3] {
 }
 
 #[cfg(test)]
-#[path = "face_tests.rs"]
 mod tests;

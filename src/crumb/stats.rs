@@ -421,5 +421,4 @@ fn slope(p: &[(f64, f64)]) -> Option<f64> {
 }
 
 #[cfg(test)]
-#[path = "stats_tests.rs"]
 mod tests;
