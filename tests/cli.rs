@@ -2,9 +2,8 @@
 
 mod common;
 
-use common::{miga, stderr, temp_dir};
+use common::cli::{json_stdout, miga, miga_command, miga_without_validation, stderr, temp_dir};
 use std::path::Path;
-use std::process::Command;
 
 fn files_in(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)
@@ -18,9 +17,8 @@ fn files_in(dir: &Path) -> Vec<String> {
 #[test]
 fn render_with_no_arguments_writes_the_default_bread_slice() {
     let dir = temp_dir("default");
-    let out = Command::new(env!("CARGO_BIN_EXE_miga"))
+    let out = miga_command()
         .arg("render")
-        .env("MIGA_VALIDATION", "1")
         .current_dir(&dir)
         .output()
         .unwrap();
@@ -121,9 +119,7 @@ fn json_output_is_one_object_with_the_documented_fields() {
         exr.to_str().unwrap(),
         "--json",
     ]);
-    assert!(out.status.success(), "{}", stderr(&out));
-    let v: serde_json::Value =
-        serde_json::from_slice(&out.stdout).expect("stdout is one JSON object");
+    let v = json_stdout(&out);
     assert_eq!(v["width"], 48);
     assert_eq!(v["height"], 32);
     assert_eq!(v["shadows"], "naive");
@@ -171,8 +167,7 @@ fn light_method_flag_picks_the_light_pass() {
         args.extend_from_slice(extra);
         args.push("--json");
         let out = miga(&args);
-        assert!(out.status.success(), "{}", stderr(&out));
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let v = json_stdout(&out);
         v["passes"]
             .as_array()
             .unwrap()
@@ -324,8 +319,7 @@ fn corrupt_vol_files_are_refused_with_the_reason() {
     );
     assert!(out.stdout.is_empty());
     let out = miga(&["stats", vol.to_str().unwrap(), "--json", "--clamp-density"]);
-    assert!(out.status.success(), "{}", stderr(&out));
-    let stats: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let stats = json_stdout(&out);
     assert_eq!(stats["dims"], serde_json::json!([4, 4, 4]));
     let out = miga(&[
         "render",
@@ -348,7 +342,10 @@ fn corrupt_vol_files_are_refused_with_the_reason() {
 fn no_vulkan_driver_is_a_clear_error_with_exit_code_2() {
     let dir = temp_dir("nodriver");
     let png = dir.join("o.png");
-    let out = Command::new(env!("CARGO_BIN_EXE_miga"))
+    // Without validation on purpose: with no driver there is no device for the layers to
+    // check, and requiring them would make a machine without them report the missing layer
+    // instead of the missing driver this test is about.
+    let out = miga_without_validation()
         .args([
             "render",
             "--width",
@@ -362,7 +359,6 @@ fn no_vulkan_driver_is_a_clear_error_with_exit_code_2() {
         ])
         .env("VK_ICD_FILENAMES", dir.join("no_such_icd.json"))
         .env("VK_DRIVER_FILES", dir.join("no_such_icd.json"))
-        .env("MIGA_VALIDATION", "0")
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
@@ -432,8 +428,7 @@ fn check_reports_every_invariant_and_catches_an_unresolved_light_volume() {
     assert_eq!(failed, ["shadow modes agree"]);
     // At the default extinction every invariant holds.
     let out = miga(&["check", "--size", "24", "--width", "32", "--json"]);
-    assert!(out.status.success(), "{}", stderr(&out));
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_stdout(&out);
     assert_eq!(v["passed"], true);
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -1,22 +1,13 @@
 //! CLI-level tests of `miga generate`, `miga stats` and `miga ode-bench`.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
 
-fn miga() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_miga"))
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("miga-crumb-{}", std::process::id()));
-    let _ = std::fs::create_dir_all(&dir);
-    dir.join(name)
-}
+use common::cli::{miga_command, temp_dir};
 
 #[test]
 fn crumb_cli_generate_json_then_stats() {
-    let out = tmp("g.vol");
-    let r = miga()
+    let out = temp_dir("crumb-stats").join("g.vol");
+    let r = miga_command()
         .args(["generate", "--size", "32", "--seed", "5", "--json", "-o"])
         .arg(&out)
         .output();
@@ -32,7 +23,7 @@ fn crumb_cli_generate_json_then_stats() {
     assert_eq!(vol.dims, [32; 3]);
     assert_eq!(v["report"]["crust_outline"], "cylinder");
     let por = v["report"]["porosity"].as_f64().unwrap_or(-1.0);
-    let s = miga()
+    let s = miga_command()
         .args(["stats", "--json"])
         .arg(&out)
         .output()
@@ -45,7 +36,8 @@ fn crumb_cli_generate_json_then_stats() {
 
 #[test]
 fn crumb_cli_bad_inputs_exit_2_and_write_nothing() {
-    let scene = tmp("bad.toml");
+    let dir = temp_dir("crumb-bad");
+    let scene = dir.join("bad.toml");
     let cases = [
         ("[crumb]\nrandomness = 1.5\n", "crumb.randomness"),
         ("[crumb]\nseparation = -1\n", "separation"),
@@ -62,8 +54,8 @@ fn crumb_cli_bad_inputs_exit_2_and_write_nothing() {
     ];
     for (text, key) in cases {
         std::fs::write(&scene, text).unwrap_or_else(|e| panic!("{e}"));
-        let out = tmp("never.vol");
-        let r = miga()
+        let out = dir.join("never.vol");
+        let r = miga_command()
             .arg("generate")
             .arg(&scene)
             .arg("-o")
@@ -75,8 +67,8 @@ fn crumb_cli_bad_inputs_exit_2_and_write_nothing() {
         assert!(err.contains(key), "{text}: {err}");
         assert!(!out.exists(), "{text}");
     }
-    let out = tmp("never0.vol");
-    let r = miga()
+    let out = dir.join("never0.vol");
+    let r = miga_command()
         .args(["generate", "--size", "0", "-o"])
         .arg(&out)
         .output()
@@ -92,8 +84,8 @@ fn crumb_cli_bad_inputs_exit_2_and_write_nothing() {
 
 #[test]
 fn crumb_cli_ode_bench_quick_json_and_csv() {
-    let csv = tmp("bench.csv");
-    let r = miga()
+    let csv = temp_dir("crumb-ode-bench").join("bench.csv");
+    let r = miga_command()
         .args(["ode-bench", "--quick", "--json", "--csv"])
         .arg(&csv)
         .output();

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{miga, stderr, temp_dir};
+use common::cli::{miga, stderr, temp_dir};
 
 /// A 240×240 bright face with 36 dark discs of radius 5 on a dark 20-pixel frame.
 fn face_png(path: &std::path::Path) {

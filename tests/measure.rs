@@ -4,10 +4,9 @@
 
 mod common;
 
-use common::{miga, temp_dir};
+use common::cli::{json_stdout, miga, temp_dir};
 use serde_json::Value;
 use std::path::PathBuf;
-use std::process::Output;
 
 /// A small bread slice: the built-in scene's cut, crust and light at toy sizes.
 fn tiny_scene(name: &str) -> (PathBuf, PathBuf) {
@@ -20,13 +19,6 @@ fn tiny_scene(name: &str) -> (PathBuf, PathBuf) {
     )
     .unwrap();
     (dir, scene)
-}
-
-fn json_of(out: &Output) -> Value {
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "{stderr}");
-    assert!(!stderr.contains("validation error"), "{stderr}");
-    serde_json::from_slice(&out.stdout).expect("stdout is one JSON object")
 }
 
 fn num(v: &Value, key: &str) -> f64 {
@@ -51,7 +43,7 @@ fn sweep_marks_the_pareto_frontier_and_writes_csv_and_plot() {
         png.to_str().unwrap(),
         "--json",
     ]);
-    let v = json_of(&out);
+    let v = json_stdout(&out);
     assert!(
         v["device"].as_str().is_some_and(|d| !d.is_empty()),
         "names its device"
@@ -95,7 +87,7 @@ fn bench_compare_reports_both_methods_and_their_ratio() {
         "48",
         "--json",
     ]);
-    let v = json_of(&out);
+    let v = json_stdout(&out);
     assert!(
         v["device"].as_str().is_some_and(|d| !d.is_empty()),
         "names its device"
@@ -137,7 +129,7 @@ fn profile_fits_a_cost_model_per_pass() {
         "16",
         "--json",
     ]);
-    let v = json_of(&out);
+    let v = json_stdout(&out);
     assert!(
         v["device"].as_str().is_some_and(|d| !d.is_empty()),
         "names its device"

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{miga, stderr, temp_dir};
+use common::cli::{miga, miga_command, stderr, temp_dir};
 
 /// What `svg` holds in its `<text>` elements, trimmed.
 fn texts(svg: &str) -> Vec<String> {
@@ -127,7 +127,7 @@ fn a_bad_plot_path_is_refused_before_any_work() {
 fn a_missing_font_is_a_clear_error_before_any_work() {
     let dir = temp_dir("no-font");
     let svg = dir.join("wp.svg");
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_miga"))
+    let out = miga_command()
         .args(["ode-bench", "--quick", "--plot", svg.to_str().unwrap()])
         .env("MIGA_FONT", dir.join("no-such-font.ttf"))
         .output()

@@ -4,7 +4,9 @@
 
 mod common;
 
-use common::{render_validated, rmse};
+use common::cli::miga_command;
+use common::gpu::{render_validated, rmse};
+use common::scenes::camera_ray;
 use miga::presets::{make_volume, preset, PRESETS};
 use miga::renderer::Frame;
 use miga::scene::Scene;
@@ -53,32 +55,6 @@ fn every_preset_renders_without_validation_errors_and_they_all_differ() {
             assert!(e > 0.03, "{a} and {b} look alike: RMSE {e:.4}");
         }
     }
-}
-
-/// World-space camera ray through pixel (x, y), independent of the shader's code.
-fn camera_ray(s: &Scene, x: u32, y: u32) -> ([f64; 3], [f64; 3]) {
-    let v = |a: [f32; 3]| a.map(f64::from);
-    let (pos, target, up) = (v(s.camera.position), v(s.camera.target), v(s.camera.up));
-    let norm = |a: [f64; 3]| {
-        let l = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-        a.map(|c| c / l)
-    };
-    let cross = |a: [f64; 3], b: [f64; 3]| {
-        [
-            a[1] * b[2] - a[2] * b[1],
-            a[2] * b[0] - a[0] * b[2],
-            a[0] * b[1] - a[1] * b[0],
-        ]
-    };
-    let f = norm(std::array::from_fn(|i| target[i] - pos[i]));
-    let r = norm(cross(f, up));
-    let u = cross(r, f);
-    let tan = (0.5 * f64::from(s.camera.fov_deg).to_radians()).tan();
-    let aspect = f64::from(s.image.width) / f64::from(s.image.height);
-    let nx = (f64::from(x) + 0.5) / f64::from(s.image.width) * 2.0 - 1.0;
-    let ny = (f64::from(y) + 0.5) / f64::from(s.image.height) * 2.0 - 1.0;
-    let d: [f64; 3] = std::array::from_fn(|i| f[i] + nx * tan * aspect * r[i] - ny * tan * u[i]);
-    (pos, norm(d))
 }
 
 /// Optical depth k ∫ρ along the pixel's ray through the material (CPU, fine midpoint rule).
@@ -174,11 +150,7 @@ fn the_backlit_sponge_is_brighter_where_it_is_thinner() {
 
 #[test]
 fn miga_presets_lists_one_line_each_and_unknown_names_are_refused() {
-    let bin = env!("CARGO_BIN_EXE_miga");
-    let out = std::process::Command::new(bin)
-        .arg("presets")
-        .output()
-        .unwrap();
+    let out = miga_command().arg("presets").output().unwrap();
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
     let names: Vec<&str> = text
@@ -186,7 +158,7 @@ fn miga_presets_lists_one_line_each_and_unknown_names_are_refused() {
         .filter_map(|l| l.split_whitespace().next())
         .collect();
     assert_eq!(names, miga::presets::names());
-    let out = std::process::Command::new(bin)
+    let out = miga_command()
         .args(["render", "--preset", "baguette", "-o", "/nonexistent/x.png"])
         .output()
         .unwrap();
@@ -207,7 +179,7 @@ fn every_preset_and_the_default_pass_the_invariant_checks() {
     scenes.push(("built-in slice", Scene::builtin_default()));
     for (name, s) in scenes {
         let v = make_volume(&s, 48).unwrap();
-        let checks = common::with_validated_context(|ctx| {
+        let checks = common::gpu::with_validated_context(|ctx| {
             let mut renderer = miga::renderer::Renderer::new(ctx, &v).unwrap();
             miga::check::run_all(&mut renderer, &s, 64).unwrap()
         });
@@ -270,9 +242,8 @@ fn shipped_scene_files_load_and_validate() {
 /// lines above the tables (TOML's inline form for an empty array).
 #[test]
 fn presets_toml_round_trips_and_prints_tables_only() {
-    let bin = env!("CARGO_BIN_EXE_miga");
     for p in &PRESETS {
-        let out = std::process::Command::new(bin)
+        let out = miga_command()
             .args(["presets", "--toml", p.name])
             .output()
             .unwrap();

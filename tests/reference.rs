@@ -3,21 +3,11 @@
 
 mod common;
 
-use common::{absorption_scene, render_validated, smooth_volume};
+use common::gpu::render_validated;
+use common::scenes::{axis_scene, camera_ray, smooth_volume};
 use miga::reference::{error_stats, stratified_pixels, Model};
 use miga::scene::{CrustShape, LightKind, LightMethod, Scene, ShadowMode};
 use miga::vol::Volume;
-
-/// A camera looking straight down −z at the box centre from far away, with a tiny field of
-/// view, so the centre pixel's ray is (almost) the z axis through (0.5, 0.5).
-fn axis_scene(n: u32) -> Scene {
-    let mut s = absorption_scene(n, n, 2.0);
-    s.camera.position = [0.0, 0.0, 3.0];
-    s.camera.target = [0.0, 0.0, 0.0];
-    s.camera.fov_deg = 20.0;
-    s.render.min_transmittance = 0.0;
-    s
-}
 
 fn ramp_volume(n: usize, axis: usize) -> Volume {
     let mut v = Volume::filled([n; 3], 0.0);
@@ -148,44 +138,20 @@ fn cylinder_chord_and_spherical_point_light_match_closed_forms() {
     assert!((got[0] - expected).abs() < 1e-6, "{got:?} vs {expected}");
 }
 
-/// Volume-space origin and direction (per world length) of pixel (x, y), as the GPU builds it.
+/// Volume-space origin and direction (per world length) of pixel (x, y), as the GPU builds it:
+/// the camera ray from the corner of the default unit box at the origin.
 fn ray(s: &Scene, x: u32, y: u32) -> ([f64; 3], [f64; 3]) {
-    let c = &s.camera;
-    let v = |a: [f32; 3]| a.map(f64::from);
-    let (pos, target, up) = (v(c.position), v(c.target), v(c.up));
-    let n = |a: [f64; 3]| {
-        let l = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-        a.map(|x| x / l)
-    };
-    let f = n([target[0] - pos[0], target[1] - pos[1], target[2] - pos[2]]);
-    let r = n([
-        f[1] * up[2] - f[2] * up[1],
-        f[2] * up[0] - f[0] * up[2],
-        f[0] * up[1] - f[1] * up[0],
-    ]);
-    let u = [
-        r[1] * f[2] - r[2] * f[1],
-        r[2] * f[0] - r[0] * f[2],
-        r[0] * f[1] - r[1] * f[0],
-    ];
-    let tan = (0.5 * f64::from(c.fov_deg).to_radians()).tan();
-    let (w, h) = (f64::from(s.image.width), f64::from(s.image.height));
-    let nx = (f64::from(x) + 0.5) / w * 2.0 - 1.0;
-    let ny = (f64::from(y) + 0.5) / h * 2.0 - 1.0;
-    let d = n(std::array::from_fn(|i| {
-        f[i] + nx * tan * w / h * r[i] - ny * tan * u[i]
-    }));
+    let (pos, d) = camera_ray(s, x, y);
     let vmin = [-0.5, -0.5, -0.5];
-    let o = std::array::from_fn(|i| pos[i] - vmin[i]);
-    (o, d)
+    (std::array::from_fn(|i| pos[i] - vmin[i]), d)
 }
 
 #[test]
 fn gpu_converges_to_the_reference_at_second_order() {
     let v = smooth_volume(12);
-    let s = common::smooth_scene(24, 16);
+    let s = common::scenes::smooth_scene(24, 16);
     let steps = [6u32, 12, 24, 48];
-    let errs = common::errors_by_steps(&s, &v, &steps);
+    let errs = common::gpu::errors_by_steps(&s, &v, &steps);
     for w in errs.windows(2) {
         let order = (w[0] / w[1]).log2();
         assert!(order > 1.6 && order < 2.6, "orders from {errs:?}");
@@ -200,13 +166,13 @@ fn gpu_converges_to_the_reference_at_second_order() {
 #[test]
 fn specular_matches_the_reference() {
     let v = smooth_volume(12);
-    let mut s = common::smooth_scene(24, 16);
+    let mut s = common::scenes::smooth_scene(24, 16);
     s.material.ambient = 0.0;
     s.material.diffuse = 0.0;
     s.material.specular = 1.0;
     s.light.direction = [0.3, -0.5, -0.8];
     let steps = [24u32, 96];
-    let errs = common::errors_by_steps(&s, &v, &steps);
+    let errs = common::gpu::errors_by_steps(&s, &v, &steps);
     let pixels = stratified_pixels(24, 16, 24 * 16, 1);
     let reference = Model::new(&s, &v).evaluate(&pixels);
     let rms = (reference.iter().flatten().map(|c| c * c).sum::<f64>()
@@ -357,7 +323,7 @@ fn a_stiff_crumb_stays_close_to_the_exact_reference() {
 #[test]
 fn progress_reports_rise_to_one_and_leave_the_values_unchanged() {
     let v = smooth_volume(12);
-    let s = common::smooth_scene(24, 16);
+    let s = common::scenes::smooth_scene(24, 16);
     let pixels = miga::reference::stratified_pixels(24, 16, 24 * 16, 5);
     let model = Model::new(&s, &v);
     let mut reported = Vec::new();

@@ -5,22 +5,13 @@
 
 mod common;
 
-use common::{absorption_scene, errors_by_steps, smooth_volume};
+use common::gpu::errors_by_steps;
+use common::scenes::{axis_scene, smooth_volume};
 use miga::color::GradientSpace;
 use miga::reference::Model;
 use miga::scene::{CrustShape, Cut, LightKind, Scene, ShadowMode};
 use miga::shape::{Bite, Slices};
 use miga::vol::Volume;
-
-/// k = 2 and a unit box seen straight down −z: pixel (4, 4) of the 9×9 image is the z axis
-/// through (0.5, 0.5), from z = 1 to z = 0.
-fn axis_scene() -> Scene {
-    let mut s = absorption_scene(9, 9, 2.0);
-    s.camera.position = [0.0, 0.0, 3.0];
-    s.camera.target = [0.0, 0.0, 0.0];
-    s.camera.fov_deg = 20.0;
-    s
-}
 
 const X: [f64; 3] = [1.0, 0.0, 0.0];
 const Y: [f64; 3] = [0.0, 1.0, 0.0];
@@ -34,7 +25,7 @@ fn close(got: f64, want: f64, what: &str) {
 fn a_bite_takes_its_chord_out_of_camera_and_light_rays() {
     let rho = 0.75f64;
     let v = Volume::filled([5, 5, 5], rho as f32);
-    let mut s = axis_scene();
+    let mut s = axis_scene(9);
     let r = [0.25f64, 0.375, 0.3125];
     s.bite = vec![Bite {
         center: [0.5, 0.5, 0.5],
@@ -79,7 +70,7 @@ fn slice_gaps_are_slabs_between_slices_only() {
     let v = Volume::filled([4, 4, 4], rho as f32);
     let kr = 2.0 * rho;
     let depth = |slices: Slices, o, d| {
-        let mut s = axis_scene();
+        let mut s = axis_scene(9);
         s.slices = slices;
         Model::new(&s, &v).optical_depth(o, d, 0.0, 1.0)
     };
@@ -106,7 +97,7 @@ fn slice_gaps_are_slabs_between_slices_only() {
     let want = kr * (1.0 - 0.125 * 2f64.sqrt());
     close(depth(diagonal, [0.0, 0.25, 0.5], X), want, "diagonal");
     // A light straight above: the light ray from z = 0.1 crosses the three gaps.
-    let mut s = axis_scene();
+    let mut s = axis_scene(9);
     s.slices = z4(gap as f32);
     s.light.kind = LightKind::Directional;
     s.light.direction = [0.0, 0.0, -1.0];
@@ -120,7 +111,7 @@ fn slice_gaps_are_slabs_between_slices_only() {
 
 /// A loaf of dome 0.375 (its dome's centre line at y = 0.625) in a constant density.
 fn loaf_scene(thickness: f32, crust_density: f32) -> Scene {
-    let mut s = axis_scene();
+    let mut s = axis_scene(9);
     s.crust.shape = CrustShape::Loaf;
     s.crust.dome = 0.375;
     s.crust.thickness = thickness;
@@ -220,7 +211,7 @@ fn browning_colours_a_constant_slab_as_the_smoothstep_says() {
     // crumb + b (crust − crumb) and the colour has a closed form.
     let (rho, th, br) = (0.75f64, 0.0625f64, 0.1875f64);
     let v = Volume::filled([4, 4, 4], rho as f32);
-    let mut s = axis_scene();
+    let mut s = axis_scene(9);
     s.crust.shape = CrustShape::Box;
     s.crust.thickness = th as f32;
     s.crust.browning = br as f32;

@@ -3,36 +3,11 @@
 
 mod common;
 
-use common::{absorption_scene, render_validated, rmse};
+use common::cli::temp_dir;
+use common::gpu::{render_validated, rmse};
+use common::scenes::{absorption_scene, camera_ray};
 use miga::scene::{LightKind, Scene, ShadowMode};
 use miga::vol::Volume;
-
-/// Camera ray through pixel (x, y) in f64, written independently of the shader.
-fn camera_ray(s: &Scene, x: u32, y: u32) -> ([f64; 3], [f64; 3]) {
-    let v = |a: [f32; 3]| a.map(f64::from);
-    let (pos, target, up) = (v(s.camera.position), v(s.camera.target), v(s.camera.up));
-    let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
-    let norm = |a: [f64; 3]| {
-        let l = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-        a.map(|c| c / l)
-    };
-    let cross = |a: [f64; 3], b: [f64; 3]| {
-        [
-            a[1] * b[2] - a[2] * b[1],
-            a[2] * b[0] - a[0] * b[2],
-            a[0] * b[1] - a[1] * b[0],
-        ]
-    };
-    let f = norm(sub(target, pos));
-    let r = norm(cross(f, up));
-    let u = cross(r, f);
-    let tan = (0.5 * f64::from(s.camera.fov_deg).to_radians()).tan();
-    let aspect = f64::from(s.image.width) / f64::from(s.image.height);
-    let nx = (f64::from(x) + 0.5) / f64::from(s.image.width) * 2.0 - 1.0;
-    let ny = (f64::from(y) + 0.5) / f64::from(s.image.height) * 2.0 - 1.0;
-    let d: [f64; 3] = std::array::from_fn(|i| f[i] + nx * tan * aspect * r[i] - ny * tan * u[i]);
-    (pos, norm(d))
-}
 
 /// Length of the ray's chord through the axis-aligned box (0 when it misses).
 fn chord(o: [f64; 3], d: [f64; 3], lo: [f64; 3], hi: [f64; 3]) -> f64 {
@@ -53,8 +28,7 @@ fn chord(o: [f64; 3], d: [f64; 3], lo: [f64; 3], hi: [f64; 3]) -> f64 {
 
 #[test]
 fn constant_box_from_a_vol_file_matches_beer_lambert() {
-    let dir = std::env::temp_dir().join(format!("miga-analytic-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = temp_dir("analytic");
     let path = dir.join("box.vol");
     let rho = 0.6f32;
     Volume::filled([8, 8, 8], rho).write(&path).unwrap();
@@ -174,7 +148,7 @@ fn a_point_lights_cube_grid_agrees_with_naive_shadow_rays() {
 #[test]
 fn camera_move_reuses_the_cached_light_volume() {
     let volume = small_crumb_volume();
-    common::with_validated_context(|ctx| {
+    common::gpu::with_validated_context(|ctx| {
         let mut renderer = miga::renderer::Renderer::new(ctx, &volume).unwrap();
         let mut scene = Scene::builtin_default();
         scene.image.width = 32;

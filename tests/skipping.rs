@@ -122,12 +122,12 @@ fn sample_counts_match_the_geometry_of_a_simple_march() {
     // A full box of constant density, no light, camera far away: every ray that hits the box
     // takes ceil(chord / h) samples; with min_transmittance 0 none stops early.
     let volume = Volume::filled([8, 8, 8], 0.1);
-    let mut s = common::absorption_scene(16, 16, 1.0);
+    let mut s = common::scenes::absorption_scene(16, 16, 1.0);
     s.camera.position = [0.0, 0.0, 40.0];
     s.camera.target = [0.0, 0.0, 0.0];
     s.camera.fov_deg = 0.5; // nearly parallel rays through the front face only
     s.render.steps = 20;
-    common::with_validated_context(|ctx| {
+    common::gpu::with_validated_context(|ctx| {
         let mut r = Renderer::new(ctx, &volume).unwrap();
         r.set_count_samples(true);
         let frame = r.render(&s).unwrap();
@@ -199,7 +199,7 @@ fn shear_samples_counted_on_the_gpu_match_the_cpu_replay() {
         s.light.position = position;
         scenes.push(s);
     }
-    let gpu: Vec<f64> = common::with_validated_context(|ctx| {
+    let gpu: Vec<f64> = common::gpu::with_validated_context(|ctx| {
         let mut r = Renderer::new(ctx, &volume).unwrap();
         r.set_count_samples(true);
         scenes

@@ -11,7 +11,7 @@ use proptest::prelude::*;
 
 /// Renders every scene with `volume`, asserts the frame invariants and zero validation errors.
 fn render_checked(volume: &Volume, scenes: &[Scene]) -> Vec<Frame> {
-    let frames = common::render_validated(volume, scenes);
+    let frames = common::gpu::render_validated(volume, scenes);
     for (s, f) in scenes.iter().zip(&frames) {
         for c in frame_checks(s, f) {
             assert!(c.passed, "{}: {}", c.name, c.detail);
@@ -115,7 +115,7 @@ fn the_image_converges_as_steps_grow() {
 #[test]
 fn transmittance_never_increases_along_rays() {
     let volume = noise_volume([16, 16, 16], 5);
-    common::with_validated_context(|ctx| {
+    common::gpu::with_validated_context(|ctx| {
         let mut r = Renderer::new(ctx, &volume).unwrap();
         for k in [0.5, 15.0, 1e5] {
             let mut s = small_scene();
@@ -199,7 +199,7 @@ fn axis_aligned_rays_through_faces_edges_and_corners() {
 #[test]
 fn camera_inside_the_volume_and_on_its_face() {
     let volume = Volume::filled([6, 6, 6], 0.5);
-    let mut inside = common::absorption_scene(20, 14, 2.0);
+    let mut inside = common::scenes::absorption_scene(20, 14, 2.0);
     inside.camera.position = [0.1, -0.05, 0.0];
     inside.camera.target = [0.1, -0.05, -1.0];
     let mut on_face = inside.clone();
@@ -281,7 +281,7 @@ fn the_256x64x16_volume_of_the_issue_renders() {
 
 #[test]
 fn images_and_volumes_beyond_the_device_are_refused_before_allocation() {
-    common::with_validated_context(|ctx| {
+    common::gpu::with_validated_context(|ctx| {
         let max3 = ctx.properties.limits.max_image_dimension3_d as usize;
         let too_long = Volume::filled([max3 + 1, 1, 1], 0.5);
         let err = Renderer::new(ctx, &too_long)

@@ -5,18 +5,12 @@
 
 mod common;
 
-use common::{
-    miga, span_bounds, stderr, temp_dir, trace_events, trace_spans, trace_tracks as tracks,
-};
+use common::cli::{json_stdout, miga, stderr, temp_dir};
+use common::trace::{span_bounds, trace_events, trace_spans, trace_tracks as tracks};
 use serde_json::Value;
 use std::path::Path;
 
 const SMALL: [&str; 6] = ["--size", "24", "--width", "48", "--height", "32"];
-
-fn json_stdout(o: &std::process::Output) -> Value {
-    assert!(o.status.success(), "{}", stderr(o));
-    serde_json::from_slice(&o.stdout).expect("one JSON object on stdout")
-}
 
 /// Spans that start inside `outer` (1 µs of slack for rounding).
 fn inside<'a>(spans: &[&'a Value], outer: &Value) -> Vec<&'a Value> {

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{miga, stderr, temp_dir};
+use common::cli::{miga, stderr, temp_dir};
 use miga::vdb::{read, read_with, VdbOptions};
 use miga::vol::{DensityPolicy, Volume};
 use std::path::PathBuf;

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{stderr, temp_dir};
+use common::cli::{miga_command, stderr, temp_dir, validated};
 use std::path::Path;
 use std::process::{Command, Output};
 use std::sync::Mutex;
@@ -32,18 +32,15 @@ fn under_xvfb(args: &[&str]) -> Output {
         env!("CARGO_BIN_EXE_miga"),
     ];
     all.extend_from_slice(args);
-    Command::new("timeout")
-        .args(&all)
-        .env("MIGA_VALIDATION", "1")
+    validated(Command::new("timeout").args(&all))
         .output()
         .expect("timeout (coreutils) runs xvfb-run")
 }
 
 fn render(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_miga"))
+    miga_command()
         .arg("render")
         .args(args)
-        .env("MIGA_VALIDATION", "1")
         .output()
         .expect("the miga binary runs")
 }
@@ -147,7 +144,7 @@ fn light_volume_is_computed_once_over_several_frames() {
 
 #[test]
 fn unknown_preset_is_refused_with_exit_code_2() {
-    let o = Command::new(env!("CARGO_BIN_EXE_miga"))
+    let o = miga_command()
         .args(["view", "--preset", "rye"])
         .output()
         .unwrap();
@@ -166,7 +163,7 @@ fn a_preset_in_the_viewer_matches_its_render() {
 
 #[test]
 fn no_display_is_a_clear_error() {
-    let o = Command::new(env!("CARGO_BIN_EXE_miga"))
+    let o = miga_command()
         .args(["view", "--frames", "1"])
         .args(SIZE)
         .env_remove("DISPLAY")
@@ -269,7 +266,7 @@ fn orbiting_changes_the_view_and_moving_the_light_reruns_only_the_light_pass_it_
 
 #[test]
 fn a_bad_script_is_refused_with_exit_code_2() {
-    let o = Command::new(env!("CARGO_BIN_EXE_miga"))
+    let o = miga_command()
         .args(["view", "--script", "key=KeyZ"])
         .output()
         .unwrap();
@@ -285,9 +282,9 @@ fn a_viewer_trace_holds_every_presented_frame_with_the_pass_times_it_printed() {
     args.extend(["--trace", trace.to_str().unwrap()]);
     let o = under_xvfb(&args);
     assert_clean(&o);
-    let events = common::trace_events(&trace);
-    let (gpu, cpu) = common::trace_tracks(&events);
-    let frames = common::trace_spans(&events, cpu, "frame");
+    let events = common::trace::trace_events(&trace);
+    let (gpu, cpu) = common::trace::trace_tracks(&events);
+    let frames = common::trace::trace_spans(&events, cpu, "frame");
     assert_eq!(frames.len(), 3, "one frame span per presented frame");
     for f in &frames {
         assert_eq!(
@@ -296,14 +293,14 @@ fn a_viewer_trace_holds_every_presented_frame_with_the_pass_times_it_printed() {
         );
     }
     assert_eq!(
-        common::trace_spans(&events, cpu, "cpu")
+        common::trace::trace_spans(&events, cpu, "cpu")
             .iter()
             .filter(|e| e["name"] == "present")
             .count(),
         3
     );
     // Only the first frame runs the light pass (the camera moves, the light does not).
-    let passes = common::trace_spans(&events, gpu, "pass");
+    let passes = common::trace::trace_spans(&events, gpu, "pass");
     let marches: Vec<f64> = passes
         .iter()
         .filter(|e| e["name"] == "march")
