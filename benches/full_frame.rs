@@ -1,9 +1,9 @@
-//! The foundation's performance target, in one run: GPU ms per pass at full size (1440×990,
+//! Full-size frame times, in one run: GPU ms per pass at full size (1440×990,
 //! 140 steps) with precomputed shadows by the shear (the default), the sweep and the per-voxel
 //! march (medians of 5 frames after a warm-up), naive shadow rays (median of 2) and no shadows, and the
 //! naive/precomputed ratios; first on the default bread slice, then on the slice lit by a
-//! point light (the shear's cube grid; no sweep), then on the toolchain prototype's workload
-//! (uniform random 128³ density, no crust or cut, extinction 4), where rays are long and
+//! point light (the shear's cube grid; no sweep), then on a worst case for shadow
+//! rays (uniform random 128³ density, no crust or cut, extinction 4), where rays are long and
 //! every primary step pays a long shadow ray.
 //! Run: `cargo bench --bench full_frame` (MIGA_BENCH_NAIVE_FRAMES=1 saves time).
 

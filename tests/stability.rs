@@ -1,5 +1,5 @@
-//! Extreme and degenerate inputs give finite, bounded, explainable images (issue: numerical
-//! stability of the renderer). Every render runs with validation on and zero errors.
+//! Numerical stability of the renderer: extreme and degenerate inputs give finite, bounded,
+//! explainable images. Every render runs with validation on and zero errors.
 
 mod common;
 
@@ -272,7 +272,7 @@ fn degenerate_volumes_render() {
 }
 
 #[test]
-fn the_256x64x16_volume_of_the_issue_renders() {
+fn a_long_flat_256x64x16_volume_renders() {
     let volume = noise_volume([256, 64, 16], 11);
     let mut s = small_scene();
     s.volume.extent = [2.0, 0.5, 0.125];

@@ -3,7 +3,7 @@
 
 layout(constant_id = 0) const uint SHADOW_MODE = 0u; // 0 none, 1 precomputed, 2 naive
 layout(constant_id = 1) const uint LIGHT_KIND = 0u;  // 0 none, 1 directional, 2 point
-layout(constant_id = 2) const uint CRUST_SHAPE = 0u; // 0 none, 1 cylinder, 2 box
+layout(constant_id = 2) const uint CRUST_SHAPE = 0u; // 0 none, 1 cylinder, 2 box, 3 loaf
 layout(constant_id = 3) const uint NUM_CUTS = 0u;
 layout(constant_id = 4) const bool SPECULAR = false;
 layout(constant_id = 5) const bool SKIP_EMPTY = false; // jump over bricks the occupancy marks empty

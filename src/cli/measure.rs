@@ -151,7 +151,8 @@ fn median(v: &mut [f64]) -> f64 {
     }
 }
 
-/// A short label of the shadow method a scene uses: none, naive, march or sweep.
+/// A short label of the shadow method a scene uses: none, naive, or its light method (march,
+/// sweep or shear).
 pub fn method_label(scene: &Scene) -> &'static str {
     match scene.render.shadows {
         ShadowMode::None => "none",

@@ -91,9 +91,7 @@ fn crust_cuts_and_backlight_are_compiled_out_when_absent() {
     s.cut.clear();
     s.image.background = [0.0; 3];
     let plan = Plan::of(&s, [64; 3]);
-    assert!(
-        !compiled(&plan, "crust") && !compiled(&plan, "cuts") && !compiled(&plan, "backlight")
-    );
+    assert!(!compiled(&plan, "crust") && !compiled(&plan, "cuts") && !compiled(&plan, "backlight"));
     assert_eq!(plan.left_out.len(), 5, "{:?}", plan.left_out);
     s.cut = vec![Cut::default(), Cut::default()];
     s.image.background = [0.0, 0.0, 0.1];

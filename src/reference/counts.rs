@@ -1,9 +1,10 @@
-//! How many samples each pass takes, counted on the CPU from the geometry (for the cost model
-//! of `miga profile`). The counts replay the shaders' loops (interval clipping, step count,
-//! early termination, secondary rays only where σ > 0) with the reference's f64 density, so
-//! they match the GPU's up to the odd sample where f32 and f64 disagree on a threshold. This
-//! keeps the shaders free of counters (an atomic per sample would perturb the timings it is
-//! meant to explain).
+//! How many samples each pass takes, counted on the CPU from the geometry. The counts replay
+//! the shaders' loops (interval clipping, step count, early termination, secondary rays only
+//! where σ > 0) with the reference's f64 density, so they match the GPU's up to the odd sample
+//! where f32 and f64 disagree on a threshold. The shaders count their own samples too, behind
+//! the `COUNT_SAMPLES` switch (see `Renderer::set_count_samples`), in an extra untimed frame;
+//! `miga profile`'s cost model takes the GPU's counts and uses this replay only for the sweep's
+//! light volume, whose shader does not count, and the tests check the two against each other.
 
 use super::{add, dot, scale, sub, Model};
 use crate::scene::{LightMethod, Scene};

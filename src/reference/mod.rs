@@ -1,4 +1,4 @@
-//! The reference: a CPU integrator of miga's render model (BRIEF §2) in f64, written apart from
+//! The reference: a CPU integrator of miga's render model (docs/render-model.md) in f64, written apart from
 //! the shaders and sharing no code with them, against which every GPU mode is measured.
 //!
 //! - Optical depth of the trilinear grid along a straight ray is exact: the ray is cut where it

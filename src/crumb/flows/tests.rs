@@ -35,9 +35,7 @@ fn crumb_flow_cycles_circulate_and_map_keeps_axes_apart() {
         n: 10,
     };
     let p = m.to_flow([9, 0, 5]);
-    assert!(
-        (p[0] - 0.9).abs() < 1e-12 && (p[1] + 1.8).abs() < 1e-12 && (p[2] - 5.4).abs() < 1e-12
-    );
+    assert!((p[0] - 0.9).abs() < 1e-12 && (p[1] + 1.8).abs() < 1e-12 && (p[2] - 5.4).abs() < 1e-12);
     let d = m.to_voxels(&[0.2, 0.4, 0.8]);
     assert!(d.iter().all(|x| (x - 1.0).abs() < 1e-12), "{d:?}");
 }
