@@ -88,16 +88,19 @@ fn brick_touches_crust(n: [usize; 3], b: [usize; 3], crust: &Crust) -> bool {
 
 /// Is the brick [lo, hi] entirely deeper than `t` inside the loaf (see
 /// [`crate::shape::crust_depth`])? Each term of the depth is bounded over the box: the
-/// planes at the box's extremes, the dome's scaled radius (a convex function) at its corners.
+/// planes at the box's extremes, the dome's depth (falling in |x − 0.5| and in y) at the
+/// box's corner farthest out. The GPU's f32 dome depth may differ from the f64 one by a
+/// little (see [`crate::shape::DOME_NEWTON_STEPS`]): the margin keeps the bound safe.
 fn loaf_brick_is_inner(lo: [f64; 3], hi: [f64; 3], t: f64, dome: f64) -> bool {
     let far_x = (lo[0] - 0.5).abs().max((hi[0] - 0.5).abs());
-    let planes = lo[1] >= t && 0.5 - far_x >= t && lo[2] >= t && hi[2] <= 1.0 - t;
+    let planes =
+        lo[1] >= t && hi[1] <= 1.0 - t && 0.5 - far_x >= t && lo[2] >= t && hi[2] <= 1.0 - t;
     let yc = 1.0 - dome;
     if !planes || hi[1] <= yc {
         return planes;
     }
-    let e = (far_x / 0.5).hypot((hi[1] - yc).max(0.0) / dome);
-    (1.0 - e) * dome.min(0.5) >= t
+    let margin = 5e-3;
+    crate::shape::dome_depth([0.5, dome], [far_x, (hi[1] - yc).max(0.0)]) >= t + margin
 }
 
 #[cfg(test)]

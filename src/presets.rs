@@ -225,8 +225,9 @@ fn pan1() -> Scene {
     s.material.crumb_color = [0.86, 0.72, 0.47];
     s.material.crust_color = [0.2, 0.075, 0.018];
     s.crust.shape = CrustShape::Loaf;
-    s.crust.thickness = 0.035;
-    s.crust.browning = 0.07;
+    // A thin browned crust with a short browning into the crumb, as on a cut tin loaf.
+    s.crust.thickness = 0.022;
+    s.crust.browning = 0.02;
     s.crust.dome = 0.42;
     s.cut = vec![cut([0.0, 0.0, 1.0], 0.5)];
     s
@@ -247,8 +248,8 @@ fn pan2() -> Scene {
     s.material.crumb_color = [0.8, 0.62, 0.36];
     s.material.crust_color = [0.13, 0.045, 0.012];
     s.crust.shape = CrustShape::Cylinder;
-    s.crust.thickness = 0.045;
-    s.crust.browning = 0.06;
+    s.crust.thickness = 0.03;
+    s.crust.browning = 0.022;
     s.cut = vec![cut([0.0, 0.0, 1.0], 0.6)];
     s.slices = Slices {
         count: 3,
@@ -285,8 +286,8 @@ fn budin() -> Scene {
     s.material.crust_color = [0.16, 0.05, 0.01];
     s.material.specular = 0.05;
     s.crust.shape = CrustShape::Loaf;
-    s.crust.thickness = 0.045;
-    s.crust.browning = 0.06;
+    s.crust.thickness = 0.03;
+    s.crust.browning = 0.02;
     s.crust.dome = 0.22;
     s.crust.density = 1.0;
     s.cut = vec![cut([0.0, 0.0, 1.0], 0.5)];

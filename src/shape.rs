@@ -97,12 +97,16 @@ impl Slices {
     }
 }
 
-/// Depth of `p` inside the crust shape's outline: distance to its surface (exact for box and
-/// cylinder, approximate on the loaf's elliptic dome), negative outside, infinite without a
-/// crust. The loaf lies along z: flat bottom at y = 0, straight sides at x = 0 and x = 1, a
-/// half-ellipse dome of height `dome` on top, crust on its ends too.
+/// Depth of `p` inside the crust shape's outline, negative outside, infinite without a
+/// crust. Box and cylinder: the distance to the surface. The loaf lies along z: flat bottom
+/// at y = 0, straight sides at x = 0 and x = 1, a half-ellipse dome of height `dome` on top
+/// (above y = 1 − dome), crust on its ends too. Its depth is the minimum of the box's six
+/// planes (the top one, y = 1 at the dome's apex, only counts deep in the core, where it makes
+/// the depth continuous below the dome's base) and, above the base, the dome's
+/// [`dome_depth`]: the depth is continuous everywhere, and at the dome's base it meets the
+/// sides' depth without a step or a kink.
 pub fn crust_depth(shape: CrustShape, dome: f64, p: [f64; 3]) -> f64 {
-    let [x, y, z] = p;
+    let [x, y, _] = p;
     match shape {
         CrustShape::None => f64::INFINITY,
         CrustShape::Cylinder => 0.5 - (x - 0.5).hypot(y - 0.5),
@@ -111,16 +115,66 @@ pub fn crust_depth(shape: CrustShape, dome: f64, p: [f64; 3]) -> f64 {
             .map(|&c| c.min(1.0 - c))
             .fold(f64::INFINITY, f64::min),
         CrustShape::Loaf => {
-            let base = y.min(0.5 - (x - 0.5).abs()).min(z.min(1.0 - z));
+            let base = p
+                .iter()
+                .map(|&c| c.min(1.0 - c))
+                .fold(f64::INFINITY, f64::min);
             let yc = 1.0 - dome;
             if y > yc {
-                let e = ((x - 0.5) / 0.5).hypot((y - yc) / dome);
-                base.min((1.0 - e) * dome.min(0.5))
+                base.min(dome_depth([0.5, dome], [x - 0.5, y - yc]))
             } else {
                 base
             }
         }
     }
+}
+
+/// Offset-ellipse depth of `q` (relative to the centre) inside the ellipse of semi-axes
+/// `semi` = (a, b): the d < min(a, b) with (q.x / (a − d))² + (q.y / (b − d))² = 1, whose
+/// level sets are the ellipses of semi-axes (a − d, b − d). It is the distance to the
+/// ellipse on its axes (a − |q.x| at q.y = 0, b − |q.y| at q.x = 0), a little less than
+/// it in between, and min(a, b) where the inner ellipse has shrunk to a segment.
+///
+/// Newton on g(d) = 1 − 1/E(d), E² the left-hand side, from a guess exact on both axes, kept
+/// inside the bracket between a (1 − e) and b (1 − e) (e the elliptic radius: the similar
+/// ellipses through q bound the offset one), capped by a − |q.x| and b − |q.y|, run to f64
+/// precision; shaders/common/model.glsl `dome_depth` takes [`DOME_NEWTON_STEPS`] of the
+/// same steps in f32.
+pub fn dome_depth(semi: [f64; 2], q: [f64; 2]) -> f64 {
+    dome_depth_steps(semi, q, 60)
+}
+
+/// Newton steps shaders/common/model.glsl's `dome_depth` takes after its guess.
+pub const DOME_NEWTON_STEPS: usize = 3;
+
+/// [`dome_depth`] with at most `steps` Newton steps after the guess (fewer once converged).
+pub fn dome_depth_steps(semi: [f64; 2], q: [f64; 2], steps: usize) -> f64 {
+    let [a, b] = semi;
+    let (x, y) = (q[0].abs(), q[1].abs());
+    let (ex, ey) = (x / a, y / b);
+    let e2 = ex * ex + ey * ey;
+    let e = e2.sqrt();
+    let (da, db) = (a * (1.0 - e), b * (1.0 - e));
+    let hi = da.max(db).min(a - x).min(b - y);
+    let lo = da.min(db).min(hi);
+    // The semi-axis interpolated by how much of e² comes from x: exact on both axes.
+    let w = if e2 > 0.0 { ex * ex / e2 } else { 1.0 };
+    let mut d = ((1.0 - e) * (b + w * (a - b))).clamp(lo, hi);
+    for _ in 0..steps {
+        let (u, v) = ((a - d).max(1e-300), (b - d).max(1e-300));
+        let (p, r) = (x / u, y / v);
+        let e2 = (p * p + r * r).max(1e-300);
+        let e = e2.sqrt();
+        // g = 1 − 1/E, g' = (E²)' / (2 E³) with (E²)' = 2 (p² / u + r² / v) ≥ 0.
+        let slope = ((p * p / u + r * r / v) / (e2 * e)).max(1e-300);
+        let next = (d - (1.0 - 1.0 / e) / slope).clamp(lo, hi);
+        let done = (next - d).abs() <= 1e-16;
+        d = next;
+        if done {
+            break;
+        }
+    }
+    d
 }
 
 /// Browning at depth `d` inside the outline: 1 in the crust (d < thickness), falling
@@ -266,6 +320,138 @@ mod tests {
         assert!((d([0.5, 0.5, 0.02]) - 0.02).abs() < 1e-12);
         // Outside the sides or under the bottom is air.
         assert!(d([-0.01, 0.3, 0.5]) < 0.0 && d([0.5, -0.01, 0.5]) < 0.0);
+    }
+
+    /// The offset-ellipse depth by bisection on (x / (a − d))² + (y / (b − d))² = 1, rising
+    /// in d below min(a, b).
+    fn dome_by_bisection([a, b]: [f64; 2], [x, y]: [f64; 2]) -> f64 {
+        let (mut lo, mut hi) = (-2.0, a.min(b));
+        for _ in 0..200 {
+            let d = 0.5 * (lo + hi);
+            if (x / (a - d)).powi(2) + (y / (b - d)).powi(2) > 1.0 {
+                hi = d;
+            } else {
+                lo = d;
+            }
+        }
+        0.5 * (lo + hi)
+    }
+
+    /// Points (x', y') with y' > 0 over the dome's box, and a little above it.
+    fn dome_points(dome: f64) -> impl Iterator<Item = [f64; 2]> {
+        (0..=80).flat_map(move |i| {
+            (1..=80).map(move |j| [-0.5 + i as f64 / 80.0, j as f64 / 80.0 * dome * 1.05])
+        })
+    }
+
+    #[test]
+    fn loaf_depth_has_no_step_at_the_dome_base() {
+        for dome in [0.05, 0.22, 0.42, 0.5, 0.8] {
+            let yc = 1.0 - dome;
+            for i in 0..=100 {
+                let x = i as f64 / 100.0;
+                let d = |y| crust_depth(CrustShape::Loaf, dome, [x, y, 0.5]);
+                let (below, above) = (d(yc - 1e-12), d(yc + 1e-12));
+                // Where the side is as deep as the dome is high the inner ellipse has shrunk
+                // to a segment whose end is a square-root point of the depth: continuous,
+                // but only to ~√1e-12 there (and deeper than any crust).
+                let s = x.min(1.0 - x);
+                if s > 0.9 * dome.min(0.5) {
+                    assert!((below - above).abs() < 1e-5, "{dome} {x}: {below} {above}");
+                    continue;
+                }
+                assert!((below - above).abs() < 1e-9, "{dome} {x}: {below} {above}");
+                if s > yc - 0.01 {
+                    continue; // the bottom's corner, not the dome's base
+                }
+                // The slope in y is continuous too (the dome is tangent to the sides).
+                let h = 1e-8;
+                let slope = |y0: f64, y1: f64| (d(y1) - d(y0)) / (y1 - y0);
+                let (s0, s1) = (slope(yc - 2.0 * h, yc - h), slope(yc + h, yc + 2.0 * h));
+                assert!((s0 - s1).abs() < 1e-3, "{dome} {x}: slopes {s0} {s1}");
+            }
+        }
+    }
+
+    #[test]
+    fn loaf_depth_is_the_distance_on_top_and_on_the_sides() {
+        for dome in [0.05, 0.22, 0.42, 0.5] {
+            let d = |p| crust_depth(CrustShape::Loaf, dome, p);
+            for j in 0..=20 {
+                // Over the centre, up the dome: the distance to the apex at y = 1.
+                let y = 1.0 - dome * j.min(19) as f64 / 20.0;
+                assert!((d([0.5, y, 0.5]) - (1.0 - y)).abs() < 1e-12, "{dome} {y}");
+                // Beside the base of the dome, on either side: the distance to the side.
+                let s = 0.5 * j as f64 / 20.0;
+                for x in [s, 1.0 - s] {
+                    let want = s.min(1.0 - dome).min(dome);
+                    assert!((d([x, 1.0 - dome, 0.5]) - want).abs() < 1e-12, "{dome} {x}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn dome_depth_solves_the_offset_ellipse_equation() {
+        for dome in [0.05, 0.1, 0.22, 0.42, 0.5, 0.7, 1.0] {
+            for q in dome_points(dome) {
+                let (got, want) = (
+                    dome_depth([0.5, dome], q),
+                    dome_by_bisection([0.5, dome], q),
+                );
+                assert!((got - want).abs() < 1e-12, "{dome} {q:?}: {got} vs {want}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_shaders_few_newton_steps_are_close_enough() {
+        // Worst error of the GPU's iteration (guess + DOME_NEWTON_STEPS steps) at depths up
+        // to 0.15 (the crust and browning layers): tiny for the presets' domes, a few
+        // thousandths for very low or very tall domes (where the layers reach the dome's
+        // collapsed core anyway).
+        for (dome, bound) in [
+            (0.05, 3e-3),
+            (0.1, 3e-3),
+            (0.22, 1e-5),
+            (0.42, 1e-9),
+            (0.7, 1e-6),
+            (1.0, 1e-6),
+        ] {
+            let worst = dome_points(dome)
+                .filter_map(|q| {
+                    let want = dome_by_bisection([0.5, dome], q);
+                    (-0.02..0.15)
+                        .contains(&want)
+                        .then(|| (dome_depth_steps([0.5, dome], q, DOME_NEWTON_STEPS) - want).abs())
+                })
+                .fold(0.0, f64::max);
+            assert!(worst < bound, "dome {dome}: {worst:e}");
+        }
+    }
+
+    #[test]
+    fn loaf_browning_runs_smoothly_past_the_dome_base() {
+        // Up a vertical line inside the side crust's browning layer, across y = 1 − dome: no
+        // step in browning larger than the steps elsewhere on the line.
+        let (thickness, brown, dome) = (0.02, 0.04, 0.42);
+        for x in [0.03, 0.04, 0.05] {
+            let b: Vec<f64> = (0..=400)
+                .map(|k| 0.3 + 0.4 * k as f64 / 400.0)
+                .map(|y| crust_depth(CrustShape::Loaf, dome, [x, y, 0.5]))
+                .map(|d| browning(d, thickness, brown))
+                .collect();
+            let steps: Vec<f64> = b.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
+            let base = ((1.0 - dome - 0.3) / 0.4 * 400.0) as usize;
+            let at_base = steps[base - 2..base + 2]
+                .iter()
+                .fold(0.0, |a: f64, &s| a.max(s));
+            let away = steps[base + 10..].iter().fold(0.0, |a: f64, &s| a.max(s));
+            assert!(
+                at_base <= away + 1e-9,
+                "x = {x}: {at_base} at the base, {away} above"
+            );
+        }
     }
 
     #[test]

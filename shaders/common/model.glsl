@@ -17,6 +17,32 @@ layout(std430, set = 0, binding = COUNTERS_BINDING) buffer Counters {
 
 uint g_shadow_samples = 0u;
 
+// Offset-ellipse depth of q inside the ellipse of semi-axes `semi`: the d < min(a, b) with
+// (q.x / (a - d))^2 + (q.y / (b - d))^2 = 1, from a guess exact on both axes and
+// DOME_NEWTON_STEPS safeguarded Newton steps on 1 - 1/E(d); src/shape.rs `dome_depth_steps`
+// mirrors it step for step (and bounds its error).
+const uint DOME_NEWTON_STEPS = 3u;
+float dome_depth(vec2 semi, vec2 q) {
+    vec2 aq = abs(q);
+    vec2 eq = aq / semi;
+    float e2 = dot(eq, eq);
+    float e = sqrt(e2);
+    vec2 dab = semi * (1.0 - e);
+    float hi = min(max(dab.x, dab.y), min(semi.x - aq.x, semi.y - aq.y));
+    float lo = min(min(dab.x, dab.y), hi);
+    float w = e2 > 0.0 ? eq.x * eq.x / e2 : 1.0;
+    float d = clamp((1.0 - e) * (semi.y + w * (semi.x - semi.y)), lo, hi);
+    for (uint i = 0u; i < DOME_NEWTON_STEPS; ++i) {
+        vec2 uv = max(semi - d, vec2(1.0e-30));
+        vec2 pr = aq / uv;
+        float f2 = max(dot(pr, pr), 1.0e-20);
+        float f = sqrt(f2);
+        float slope = max(dot(pr * pr, 1.0 / uv) / (f2 * f), 1.0e-30);
+        d = clamp(d - (1.0 - 1.0 / f) / slope, lo, hi);
+    }
+    return d;
+}
+
 // Depth of p inside the crust shape's outline (negative outside); src/shape.rs mirrors it.
 float crust_depth(vec3 p) {
     if (CRUST_SHAPE == CRUST_CYLINDER) {
@@ -27,11 +53,13 @@ float crust_depth(vec3 p) {
     } else if (CRUST_SHAPE == CRUST_LOAF) {
         // Flat bottom, straight sides, a half-ellipse dome of height `dome`, crust on the ends.
         float dome = P.crust_extra.y;
-        float base = min(min(p.y, 0.5 - abs(p.x - 0.5)), min(p.z, 1.0 - p.z));
+        // The box's six planes (y = 1 counts only in the core, below the dome's base), then
+        // the dome's offset-ellipse depth above its base.
+        vec3 box = min(p, vec3(1.0) - p);
+        float base = min(box.x, min(box.y, box.z));
         float yc = 1.0 - dome;
         if (p.y > yc) {
-            float e = length(vec2((p.x - 0.5) / 0.5, (p.y - yc) / dome));
-            base = min(base, (1.0 - e) * min(dome, 0.5));
+            base = min(base, dome_depth(vec2(0.5, dome), vec2(p.x - 0.5, p.y - yc)));
         }
         return base;
     }

@@ -3,13 +3,18 @@
 //! src/shape.rs and the shaders (shaders/common/model.glsl `material_density` is what it
 //! must agree with).
 //!
-//! Every surface where the density, the crust flag or the formula of the albedo changes is a
-//! plane, an ellipsoid or an elliptic cylinder, so its crossings with a ray are roots of
-//! linear or quadratic equations: [`Material::breaks`] lists them as exact break points.
 //! The crust depth is a minimum of linear pieces dot(n, p) + c and at most one curved piece
-//! m (1 − e) with e the elliptic radius about the z axis (the cylinder, the loaf's dome), so
-//! its level sets are planes and scaled elliptic cylinders, and where the minimum switches
-//! from one piece to another is a plane or a quadric too.
+//! about the z axis (the cylinder, the loaf's dome): the offset-ellipse depth, the d with
+//! (x' / (a − d))² + (y' / (b − d))² = 1, solved here by Newton's method from above (E²
+//! is convex and rising in d, so the iterates fall monotonically onto the root). Its level
+//! sets are planes and elliptic cylinders of semi-axes (a − d, b − d), so every surface where
+//! the density, the crust flag or the browning's formula changes (depth 0, the thickness, the
+//! browning's kinks; bites and slice gaps) is a plane, an ellipsoid or an elliptic cylinder,
+//! and its crossings with a ray are roots of linear or quadratic equations. Where the depth's
+//! minimum switches from one piece to another (a kink of the browning) is a plane between two
+//! linear pieces and, between a linear piece and the curved one, the roots of a quartic in
+//! the ray's t (substitute d = dot(n, p) + c into the equation above, cleared of
+//! denominators). [`Material::breaks`] lists all of these as exact break points.
 
 use super::{add, dot, scale, Grid, V3};
 use crate::color::GRADIENT_LEN;
@@ -22,13 +27,13 @@ struct Lin {
     c: f64,
 }
 
-/// The curved piece of the crust depth, m (1 − e) with e = |((x − cx) / ax, (y − cy) / ay)|,
-/// in effect where y > `above` (−∞ for the cylinder).
+/// The curved piece of the crust depth: the offset-ellipse depth about `center` with
+/// semi-axes `semi` (see the module's doc), in effect where y > `above` (−∞ for the
+/// cylinder).
 #[derive(Clone, Copy, Debug)]
 struct Round {
     center: [f64; 2],
     semi: [f64; 2],
-    m: f64,
     above: f64,
 }
 
@@ -94,7 +99,6 @@ impl Material {
                 Some(Round {
                     center: [0.5, 0.5],
                     semi: [0.5, 0.5],
-                    m: 0.5,
                     above: f64::NEG_INFINITY,
                 }),
             ),
@@ -110,6 +114,9 @@ impl Material {
                 (
                     vec![
                         lin(y, 0.0),
+                        // The box's top: only below the dome's base, in the core, is it the
+                        // nearest (it keeps the depth continuous across the base there).
+                        lin(neg(y), 1.0),
                         lin(x, 0.0),
                         lin(neg(x), 1.0),
                         lin(z, 0.0),
@@ -118,7 +125,6 @@ impl Material {
                     Some(Round {
                         center: [0.5, 1.0 - dome],
                         semi: [0.5, dome],
-                        m: dome.min(0.5),
                         above: 1.0 - dome,
                     }),
                 )
@@ -170,7 +176,7 @@ impl Material {
             .fold(f64::INFINITY, f64::min);
         if let Some(r) = &self.round {
             if p[1] > r.above {
-                d = d.min(r.m * (1.0 - r.e2(p).sqrt()));
+                d = d.min(r.depth(p));
             }
         }
         d
@@ -273,7 +279,8 @@ impl Material {
                 self.level_crossings(o, d, level, out);
             }
             if let Some(r) = self.round.filter(|r| r.above.is_finite()) {
-                // Where the dome's piece of the depth switches on (the depth jumps there).
+                // Where the dome's piece of the depth switches on: the depth is continuous
+                // there (with a continuous gradient in the crust), its second derivative jumps.
                 if d[1] != 0.0 {
                     out.push((r.above - o[1]) / d[1]);
                 }
@@ -302,11 +309,11 @@ impl Material {
             }
         }
         if let Some(r) = &self.round {
-            // m (1 − e) = level  ⇔  e² = s² with s = 1 − level / m ≥ 0.
-            let s = 1.0 - level / r.m;
-            if s >= 0.0 {
-                let [a2, a1, a0] = r.e2_along(o, d);
-                quadratic_roots(a2, a1, a0 - s * s, out);
+            // depth = level on the ellipse of semi-axes semi − level (empty past the smaller).
+            let semi = r.semi.map(|s| s - level);
+            if semi[0] > 0.0 && semi[1] > 0.0 {
+                let [a2, a1, a0] = r.e2_along(semi, o, d);
+                quadratic_roots(a2, a1, a0 - 1.0, out);
             }
         }
     }
@@ -327,10 +334,7 @@ impl Material {
                 }
             }
             if let Some(r) = &self.round {
-                // m (1 − e) = a + b t  ⇔  e² = (u + v t)² with u = 1 − a / m, v = −b / m.
-                let (u, v) = (1.0 - ai / r.m, -bi / r.m);
-                let [a2, a1, a0] = r.e2_along(o, d);
-                quadratic_roots(a2 - v * v, a1 - 2.0 * u * v, a0 - u * u, &mut found);
+                r.switches(o, d, (ai, bi), &mut found);
             }
         }
         let (lo, hi) = (self.thickness, self.thickness + self.browning);
@@ -343,25 +347,140 @@ impl Material {
 }
 
 impl Round {
-    /// e² at p.
-    fn e2(&self, p: V3) -> f64 {
-        let x = (p[0] - self.center[0]) / self.semi[0];
-        let y = (p[1] - self.center[1]) / self.semi[1];
-        x * x + y * y
+    /// The offset-ellipse depth at p: Newton on E²(d) − 1 from the upper bound
+    /// min(a − |x'|, b − |y'|), converging from above; min(a, b) where no root lies below it
+    /// (the inner ellipse has shrunk to a segment).
+    fn depth(&self, p: V3) -> f64 {
+        let [a, b] = self.semi;
+        let x = (p[0] - self.center[0]).abs();
+        let y = (p[1] - self.center[1]).abs();
+        if a == b {
+            return a - x.hypot(y);
+        }
+        let mut d = (a - x).min(b - y);
+        for _ in 0..200 {
+            let (u, v) = (a - d, b - d);
+            if u <= 0.0 || v <= 0.0 {
+                return d;
+            }
+            let f = (x / u).powi(2) + (y / v).powi(2) - 1.0;
+            let df = 2.0 * (x * x / (u * u * u) + y * y / (v * v * v));
+            if f <= 0.0 || df <= 0.0 {
+                return d;
+            }
+            let next = d - f / df;
+            if next >= d {
+                return d;
+            }
+            d = next;
+        }
+        d
     }
 
-    /// e² along o + t d as the coefficients [t², t, 1] of a quadratic.
-    fn e2_along(&self, o: V3, d: V3) -> [f64; 3] {
+    /// e² along o + t d for the ellipse of semi-axes `semi` about the centre, as the
+    /// coefficients [t², t, 1] of a quadratic.
+    fn e2_along(&self, semi: [f64; 2], o: V3, d: V3) -> [f64; 3] {
         let q0 = [
-            (o[0] - self.center[0]) / self.semi[0],
-            (o[1] - self.center[1]) / self.semi[1],
+            (o[0] - self.center[0]) / semi[0],
+            (o[1] - self.center[1]) / semi[1],
         ];
-        let qd = [d[0] / self.semi[0], d[1] / self.semi[1]];
+        let qd = [d[0] / semi[0], d[1] / semi[1]];
         [
             qd[0] * qd[0] + qd[1] * qd[1],
             2.0 * (q0[0] * qd[0] + q0[1] * qd[1]),
             q0[0] * q0[0] + q0[1] * q0[1],
         ]
+    }
+
+    /// Appends the t where this piece can equal the linear piece α + β t along o + t d: the
+    /// real roots of x'² (b − L)² + y'² (a − L)² − (a − L)² (b − L)², L = α + β t.
+    fn switches(&self, o: V3, d: V3, (alpha, beta): (f64, f64), out: &mut Vec<f64>) {
+        let [a, b] = self.semi;
+        let x = [o[0] - self.center[0], d[0]];
+        let y = [o[1] - self.center[1], d[1]];
+        let (ua, ub) = ([a - alpha, -beta], [b - alpha, -beta]);
+        let mut p = poly_sub(
+            poly_add(
+                poly_mul(&poly_mul(&x, &x), &poly_mul(&ub, &ub)),
+                poly_mul(&poly_mul(&y, &y), &poly_mul(&ua, &ua)),
+            ),
+            poly_mul(&poly_mul(&ua, &ua), &poly_mul(&ub, &ub)),
+        );
+        while p.len() > 1 && p[p.len() - 1] == 0.0 {
+            p.pop();
+        }
+        // Roots farther out than this do not lie on a ray through the unit cube.
+        polynomial_roots(&p, -1e3, 1e3, out);
+    }
+}
+
+/// Coefficients, lowest degree first.
+fn poly_mul(p: &[f64], q: &[f64]) -> Vec<f64> {
+    let mut r = vec![0.0; p.len() + q.len() - 1];
+    for (i, a) in p.iter().enumerate() {
+        for (j, b) in q.iter().enumerate() {
+            r[i + j] += a * b;
+        }
+    }
+    r
+}
+
+fn poly_add(p: Vec<f64>, q: Vec<f64>) -> Vec<f64> {
+    let n = p.len().max(q.len());
+    (0..n)
+        .map(|i| p.get(i).unwrap_or(&0.0) + q.get(i).unwrap_or(&0.0))
+        .collect()
+}
+
+fn poly_sub(p: Vec<f64>, q: Vec<f64>) -> Vec<f64> {
+    poly_add(p, q.into_iter().map(|c| -c).collect())
+}
+
+fn poly_eval(p: &[f64], t: f64) -> f64 {
+    p.iter().rev().fold(0.0, |acc, c| acc * t + c)
+}
+
+/// Appends the real roots of the polynomial `p` (lowest degree first) in [lo, hi] where it
+/// changes sign: between consecutive critical points (the derivative's roots, found the same
+/// way) it is monotone, so each sign change is one root, found by bisection to f64 precision.
+/// Roots of even multiplicity (tangencies, where the pieces touch without switching) are
+/// not reported.
+fn polynomial_roots(p: &[f64], lo: f64, hi: f64, out: &mut Vec<f64>) {
+    if p.len() < 2 {
+        return;
+    }
+    let dp: Vec<f64> = p
+        .iter()
+        .enumerate()
+        .skip(1)
+        .map(|(i, c)| i as f64 * c)
+        .collect();
+    let mut ends = vec![lo];
+    polynomial_roots(&dp, lo, hi, &mut ends);
+    ends.sort_by(f64::total_cmp);
+    ends.push(hi);
+    for w in ends.windows(2) {
+        let (mut a, mut b) = (w[0], w[1]);
+        let (fa, fb) = (poly_eval(p, a), poly_eval(p, b));
+        if fa == 0.0 {
+            out.push(a);
+            continue;
+        }
+        if fa.signum() == fb.signum() {
+            continue;
+        }
+        for _ in 0..200 {
+            let m = 0.5 * (a + b);
+            if m <= a || m >= b {
+                break;
+            }
+            if poly_eval(p, m).signum() == fa.signum() {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        out.push(0.5 * (a + b));
     }
 }
 
