@@ -160,26 +160,24 @@ fn a_loaf_crust_shell_adds_its_density_where_it_is_denser() {
     let mut s = loaf_scene(th as f32, cd as f32);
     let m = Model::new(&s, &v);
     let (yc, dome) = (0.625f64, 0.375f64);
-    // m = min(dome, 1/2): the crust under the dome is where e > 1 − th / m.
-    let inner = 1.0 - th / dome;
     let tau = |crust: f64, crumb: f64| 2.0 * (cd * crust + rho * crumb);
     // Across the sides below the dome, and along the loaf through its ends.
     let sides = tau(2.0 * th, 1.0 - 2.0 * th);
     close(m.optical_depth([0.0, 0.3, 0.5], X, 0.0, 1.0), sides, "x");
     close(m.optical_depth([0.4, 0.3, 0.0], Z, 0.0, 1.0), sides, "z");
-    // Up the middle: bottom crust, then the dome's crust from yc + dome · inner to 1.
-    let top = 1.0 - (yc + dome * inner);
+    // Up the middle: bottom crust, then the dome's crust, th deep under its apex.
+    let top = th;
     let up = tau(th + top, 1.0 - th - top);
     close(
         m.optical_depth([0.5, 0.0, 0.5], Y, 0.0, 1.0),
         up,
         "y at the middle",
     );
-    // Up near a side, where the dome's depth (1 − e) m takes over from the side's x.
+    // Up near a side, under the dome: its crust lies between the dome and the offset
+    // ellipse of semi-axes (1/2 − th, dome − th).
     let x = 0.125f64;
-    let q2 = ((x - 0.5) / 0.5).powi(2);
-    let y1 = yc + dome * (inner * inner - q2).sqrt();
-    let y2 = yc + dome * (1.0 - q2).sqrt();
+    let y1 = yc + (dome - th) * (1.0 - ((x - 0.5) / (0.5 - th)).powi(2)).sqrt();
+    let y2 = yc + dome * (1.0 - ((x - 0.5) / 0.5).powi(2)).sqrt();
     let want = tau(th + (y2 - y1), y1 - th);
     close(
         m.optical_depth([x, 0.0, 0.5], Y, 0.0, 1.0),
