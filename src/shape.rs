@@ -97,12 +97,16 @@ impl Slices {
     }
 }
 
-/// Depth of `p` inside the crust shape's outline: distance to its surface (exact for box and
-/// cylinder, approximate on the loaf's elliptic dome), negative outside, infinite without a
-/// crust. The loaf lies along z: flat bottom at y = 0, straight sides at x = 0 and x = 1, a
-/// half-ellipse dome of height `dome` on top, crust on its ends too.
+/// Depth of `p` inside the crust shape's outline, negative outside, infinite without a
+/// crust. Box and cylinder: the distance to the surface. The loaf lies along z: flat bottom
+/// at y = 0, straight sides at x = 0 and x = 1, a half-ellipse dome of height `dome` on top
+/// (above y = 1 − dome), crust on its ends too. Its depth is the minimum of the box's six
+/// planes (the top one, y = 1 at the dome's apex, only counts deep in the core, where it makes
+/// the depth continuous below the dome's base) and, above the base, the dome's
+/// [`dome_depth`]: the depth is continuous everywhere, and at the dome's base it meets the
+/// sides' depth without a step or a kink.
 pub fn crust_depth(shape: CrustShape, dome: f64, p: [f64; 3]) -> f64 {
-    let [x, y, z] = p;
+    let [x, y, _] = p;
     match shape {
         CrustShape::None => f64::INFINITY,
         CrustShape::Cylinder => 0.5 - (x - 0.5).hypot(y - 0.5),
@@ -111,16 +115,66 @@ pub fn crust_depth(shape: CrustShape, dome: f64, p: [f64; 3]) -> f64 {
             .map(|&c| c.min(1.0 - c))
             .fold(f64::INFINITY, f64::min),
         CrustShape::Loaf => {
-            let base = y.min(0.5 - (x - 0.5).abs()).min(z.min(1.0 - z));
+            let base = p
+                .iter()
+                .map(|&c| c.min(1.0 - c))
+                .fold(f64::INFINITY, f64::min);
             let yc = 1.0 - dome;
             if y > yc {
-                let e = ((x - 0.5) / 0.5).hypot((y - yc) / dome);
-                base.min((1.0 - e) * dome.min(0.5))
+                base.min(dome_depth([0.5, dome], [x - 0.5, y - yc]))
             } else {
                 base
             }
         }
     }
+}
+
+/// Offset-ellipse depth of `q` (relative to the centre) inside the ellipse of semi-axes
+/// `semi` = (a, b): the d < min(a, b) with (q.x / (a − d))² + (q.y / (b − d))² = 1, whose
+/// level sets are the ellipses of semi-axes (a − d, b − d). It is the distance to the
+/// ellipse on its axes (a − |q.x| at q.y = 0, b − |q.y| at q.x = 0), a little less than
+/// it in between, and min(a, b) where the inner ellipse has shrunk to a segment.
+///
+/// Newton on g(d) = 1 − 1/E(d), E² the left-hand side, from a guess exact on both axes, kept
+/// inside the bracket between a (1 − e) and b (1 − e) (e the elliptic radius: the similar
+/// ellipses through q bound the offset one), capped by a − |q.x| and b − |q.y|, run to f64
+/// precision; shaders/common/model.glsl `dome_depth` takes [`DOME_NEWTON_STEPS`] of the
+/// same steps in f32.
+pub fn dome_depth(semi: [f64; 2], q: [f64; 2]) -> f64 {
+    dome_depth_steps(semi, q, 60)
+}
+
+/// Newton steps shaders/common/model.glsl's `dome_depth` takes after its guess.
+pub const DOME_NEWTON_STEPS: usize = 3;
+
+/// [`dome_depth`] with at most `steps` Newton steps after the guess (fewer once converged).
+pub fn dome_depth_steps(semi: [f64; 2], q: [f64; 2], steps: usize) -> f64 {
+    let [a, b] = semi;
+    let (x, y) = (q[0].abs(), q[1].abs());
+    let (ex, ey) = (x / a, y / b);
+    let e2 = ex * ex + ey * ey;
+    let e = e2.sqrt();
+    let (da, db) = (a * (1.0 - e), b * (1.0 - e));
+    let hi = da.max(db).min(a - x).min(b - y);
+    let lo = da.min(db).min(hi);
+    // The semi-axis interpolated by how much of e² comes from x: exact on both axes.
+    let w = if e2 > 0.0 { ex * ex / e2 } else { 1.0 };
+    let mut d = ((1.0 - e) * (b + w * (a - b))).clamp(lo, hi);
+    for _ in 0..steps {
+        let (u, v) = ((a - d).max(1e-300), (b - d).max(1e-300));
+        let (p, r) = (x / u, y / v);
+        let e2 = (p * p + r * r).max(1e-300);
+        let e = e2.sqrt();
+        // g = 1 − 1/E, g' = (E²)' / (2 E³) with (E²)' = 2 (p² / u + r² / v) ≥ 0.
+        let slope = ((p * p / u + r * r / v) / (e2 * e)).max(1e-300);
+        let next = (d - (1.0 - 1.0 / e) / slope).clamp(lo, hi);
+        let done = (next - d).abs() <= 1e-16;
+        d = next;
+        if done {
+            break;
+        }
+    }
+    d
 }
 
 /// Browning at depth `d` inside the outline: 1 in the crust (d < thickness), falling

@@ -19,6 +19,138 @@ fn loaf_has_a_flat_bottom_straight_sides_and_a_domed_top() {
     assert!(d([-0.01, 0.3, 0.5]) < 0.0 && d([0.5, -0.01, 0.5]) < 0.0);
 }
 
+/// The offset-ellipse depth by bisection on (x / (a − d))² + (y / (b − d))² = 1, rising
+/// in d below min(a, b).
+fn dome_by_bisection([a, b]: [f64; 2], [x, y]: [f64; 2]) -> f64 {
+    let (mut lo, mut hi) = (-2.0, a.min(b));
+    for _ in 0..200 {
+        let d = 0.5 * (lo + hi);
+        if (x / (a - d)).powi(2) + (y / (b - d)).powi(2) > 1.0 {
+            hi = d;
+        } else {
+            lo = d;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Points (x', y') with y' > 0 over the dome's box, and a little above it.
+fn dome_points(dome: f64) -> impl Iterator<Item = [f64; 2]> {
+    (0..=80).flat_map(move |i| {
+        (1..=80).map(move |j| [-0.5 + i as f64 / 80.0, j as f64 / 80.0 * dome * 1.05])
+    })
+}
+
+#[test]
+fn loaf_depth_has_no_step_at_the_dome_base() {
+    for dome in [0.05, 0.22, 0.42, 0.5, 0.8] {
+        let yc = 1.0 - dome;
+        for i in 0..=100 {
+            let x = i as f64 / 100.0;
+            let d = |y| crust_depth(CrustShape::Loaf, dome, [x, y, 0.5]);
+            let (below, above) = (d(yc - 1e-12), d(yc + 1e-12));
+            // Where the side is as deep as the dome is high the inner ellipse has shrunk
+            // to a segment whose end is a square-root point of the depth: continuous,
+            // but only to ~√1e-12 there (and deeper than any crust).
+            let s = x.min(1.0 - x);
+            if s > 0.9 * dome.min(0.5) {
+                assert!((below - above).abs() < 1e-5, "{dome} {x}: {below} {above}");
+                continue;
+            }
+            assert!((below - above).abs() < 1e-9, "{dome} {x}: {below} {above}");
+            if s > yc - 0.01 {
+                continue; // the bottom's corner, not the dome's base
+            }
+            // The slope in y is continuous too (the dome is tangent to the sides).
+            let h = 1e-8;
+            let slope = |y0: f64, y1: f64| (d(y1) - d(y0)) / (y1 - y0);
+            let (s0, s1) = (slope(yc - 2.0 * h, yc - h), slope(yc + h, yc + 2.0 * h));
+            assert!((s0 - s1).abs() < 1e-3, "{dome} {x}: slopes {s0} {s1}");
+        }
+    }
+}
+
+#[test]
+fn loaf_depth_is_the_distance_on_top_and_on_the_sides() {
+    for dome in [0.05, 0.22, 0.42, 0.5] {
+        let d = |p| crust_depth(CrustShape::Loaf, dome, p);
+        for j in 0..=20 {
+            // Over the centre, up the dome: the distance to the apex at y = 1.
+            let y = 1.0 - dome * j.min(19) as f64 / 20.0;
+            assert!((d([0.5, y, 0.5]) - (1.0 - y)).abs() < 1e-12, "{dome} {y}");
+            // Beside the base of the dome, on either side: the distance to the side.
+            let s = 0.5 * j as f64 / 20.0;
+            for x in [s, 1.0 - s] {
+                let want = s.min(1.0 - dome).min(dome);
+                assert!((d([x, 1.0 - dome, 0.5]) - want).abs() < 1e-12, "{dome} {x}");
+            }
+        }
+    }
+}
+
+#[test]
+fn dome_depth_solves_the_offset_ellipse_equation() {
+    for dome in [0.05, 0.1, 0.22, 0.42, 0.5, 0.7, 1.0] {
+        for q in dome_points(dome) {
+            let (got, want) = (
+                dome_depth([0.5, dome], q),
+                dome_by_bisection([0.5, dome], q),
+            );
+            assert!((got - want).abs() < 1e-12, "{dome} {q:?}: {got} vs {want}");
+        }
+    }
+}
+
+#[test]
+fn the_shaders_few_newton_steps_are_close_enough() {
+    // Worst error of the GPU's iteration (guess + DOME_NEWTON_STEPS steps) at depths up
+    // to 0.15 (the crust and browning layers): tiny for the presets' domes, a few
+    // thousandths for very low or very tall domes (where the layers reach the dome's
+    // collapsed core anyway).
+    for (dome, bound) in [
+        (0.05, 3e-3),
+        (0.1, 3e-3),
+        (0.22, 1e-5),
+        (0.42, 1e-9),
+        (0.7, 1e-6),
+        (1.0, 1e-6),
+    ] {
+        let worst = dome_points(dome)
+            .filter_map(|q| {
+                let want = dome_by_bisection([0.5, dome], q);
+                (-0.02..0.15)
+                    .contains(&want)
+                    .then(|| (dome_depth_steps([0.5, dome], q, DOME_NEWTON_STEPS) - want).abs())
+            })
+            .fold(0.0, f64::max);
+        assert!(worst < bound, "dome {dome}: {worst:e}");
+    }
+}
+
+#[test]
+fn loaf_browning_runs_smoothly_past_the_dome_base() {
+    // Up a vertical line inside the side crust's browning layer, across y = 1 − dome: no
+    // step in browning larger than the steps elsewhere on the line.
+    let (thickness, brown, dome) = (0.02, 0.04, 0.42);
+    for x in [0.03, 0.04, 0.05] {
+        let b: Vec<f64> = (0..=400)
+            .map(|k| 0.3 + 0.4 * k as f64 / 400.0)
+            .map(|y| crust_depth(CrustShape::Loaf, dome, [x, y, 0.5]))
+            .map(|d| browning(d, thickness, brown))
+            .collect();
+        let steps: Vec<f64> = b.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
+        let base = ((1.0 - dome - 0.3) / 0.4 * 400.0) as usize;
+        let at_base = steps[base - 2..base + 2]
+            .iter()
+            .fold(0.0, |a: f64, &s| a.max(s));
+        let away = steps[base + 10..].iter().fold(0.0, |a: f64, &s| a.max(s));
+        assert!(
+            at_base <= away + 1e-9,
+            "x = {x}: {at_base} at the base, {away} above"
+        );
+    }
+}
+
 #[test]
 fn cylinder_and_box_depths_are_distances() {
     let c = |p| crust_depth(CrustShape::Cylinder, 0.0, p);
