@@ -93,7 +93,7 @@ fn a_sparse_grid_densifies_its_tiles_and_leaves_empty_space_and_inactive_voxels_
     // (min - 0.5) * 0.5 + t and (max + 0.5) * 0.5 + t.
     let b = [-0.75, -2.25, 2.75, 16.25, 4.25, 6.75];
     assert_eq!(v.volume.bbox, b);
-    let (center, extent) = v.center_extent();
+    let (center, extent) = v.volume.center_extent();
     assert_eq!(center, [7.75, 1.0, 4.75]);
     assert_eq!(extent, [17.0, 6.5, 4.0]);
     let heat = read(&fixture("sparse.vdb"), Some("heat"), DensityPolicy::Reject).unwrap();

@@ -109,7 +109,7 @@ fn read_volume(scene: &Scene, args: &SceneArgs) -> miga::Result<Volume> {
             let path = volume_path(path, args);
             let grid = scene.volume.grid.as_deref();
             let vdb = miga::vdb::read(&path, grid, policy)?;
-            let (center, extent) = vdb.center_extent();
+            let (center, extent) = vdb.volume.center_extent();
             eprintln!(
                 "miga: read grid `{}` of {}: {:?} voxels from index {:?}; the file places it \
                  at center {center:?}, extent {extent:?} (used with --placement file)",

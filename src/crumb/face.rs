@@ -13,7 +13,9 @@
 //! `1 / MIN_CELL_PER_FACE` of the face's area.
 
 use super::stats::SizeDist;
+use crate::shape::trilinear;
 use crate::vol::Volume;
+use glam::DVec3;
 use serde::Serialize;
 
 /// A pixel is void where it is below `(1 − margin)` × the mean of its window.
@@ -62,19 +64,22 @@ impl FaceImage {
     /// normal `normal`, both in volume space ([0, 1]³), one sample per voxel spacing over a
     /// square that covers the box's section. Samples outside the box are not support.
     pub fn from_plane(volume: &Volume, origin: [f64; 3], normal: [f64; 3]) -> Self {
-        let n = normalize(normal);
-        let u = normalize(cross(n, least_axis(n)));
-        let v = cross(n, u);
-        let dims = volume.dims;
-        let spacing = 1.0 / dims.iter().copied().max().unwrap_or(1).max(1) as f64;
+        let n = DVec3::from(normal).normalize_or_zero();
+        // The axis least aligned with n gives a basis (u, v) in the plane.
+        let a = n.abs();
+        let least = if a.x <= a.y && a.x <= a.z {
+            DVec3::X
+        } else if a.y <= a.z {
+            DVec3::Y
+        } else {
+            DVec3::Z
+        };
+        let u = n.cross(least).normalize_or_zero();
+        let v = n.cross(u);
+        let spacing = 1.0 / volume.dims.iter().copied().max().unwrap_or(1).max(1) as f64;
         // The box's section lies within √3/2 of the box centre's projection onto the plane.
-        let c = [0.5; 3];
-        let along = dot(sub(c, origin), n);
-        let centre = [
-            c[0] - along * n[0],
-            c[1] - along * n[1],
-            c[2] - along * n[2],
-        ];
+        let c = DVec3::splat(0.5);
+        let centre = c - (c - DVec3::from(origin)).dot(n) * n;
         let half = 3f64.sqrt() / 2.0;
         let side = (2.0 * half / spacing).ceil() as usize;
         let mut values = Vec::with_capacity(side * side);
@@ -83,10 +88,14 @@ impl FaceImage {
             for i in 0..side {
                 let a = (i as f64 + 0.5) * spacing - half;
                 let b = (j as f64 + 0.5) * spacing - half;
-                let p = [0, 1, 2].map(|k| centre[k] + a * u[k] + b * v[k]);
-                let inside = p.iter().all(|&x| (0.0..=1.0).contains(&x));
+                let p = centre + a * u + b * v;
+                let inside = p.cmpge(DVec3::ZERO).all() && p.cmple(DVec3::ONE).all();
                 support.push(inside);
-                values.push(if inside { trilinear(volume, p) } else { 0.0 });
+                values.push(if inside {
+                    trilinear(volume, p.to_array()) as f32
+                } else {
+                    0.0
+                });
             }
         }
         FaceImage {
@@ -240,67 +249,6 @@ fn neighbours(x: usize, y: usize, w: usize, h: usize) -> impl Iterator<Item = us
         (y + 1 < h).then(|| x + w * (y + 1)),
     ];
     candidates.into_iter().flatten()
-}
-
-/// Trilinear density at volume-space point `p` (voxel centres at (i + ½)/N, clamped).
-fn trilinear(v: &Volume, p: [f64; 3]) -> f32 {
-    let [nx, ny, nz] = v.dims;
-    let dims = [nx, ny, nz];
-    let mut i0 = [0usize; 3];
-    let mut f = [0f64; 3];
-    for k in 0..3 {
-        let c = (p[k] * dims[k] as f64 - 0.5).clamp(0.0, (dims[k] - 1) as f64);
-        i0[k] = (c.floor() as usize).min(dims[k].saturating_sub(2));
-        f[k] = if dims[k] > 1 { c - i0[k] as f64 } else { 0.0 };
-    }
-    let at = |dx: usize, dy: usize, dz: usize| {
-        let x = (i0[0] + dx).min(nx - 1);
-        let y = (i0[1] + dy).min(ny - 1);
-        let z = (i0[2] + dz).min(nz - 1);
-        f64::from(v.data[x + nx * (y + ny * z)])
-    };
-    let mut acc = 0.0;
-    for (dz, wz) in [(0, 1.0 - f[2]), (1, f[2])] {
-        for (dy, wy) in [(0, 1.0 - f[1]), (1, f[1])] {
-            for (dx, wx) in [(0, 1.0 - f[0]), (1, f[0])] {
-                acc += wx * wy * wz * at(dx, dy, dz);
-            }
-        }
-    }
-    acc as f32
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn normalize(a: [f64; 3]) -> [f64; 3] {
-    let l = dot(a, a).sqrt().max(1e-300);
-    [a[0] / l, a[1] / l, a[2] / l]
-}
-
-/// The axis least aligned with `n`, to build a basis in the plane.
-fn least_axis(n: [f64; 3]) -> [f64; 3] {
-    let a = n.map(f64::abs);
-    if a[0] <= a[1] && a[0] <= a[2] {
-        [1.0, 0.0, 0.0]
-    } else if a[1] <= a[2] {
-        [0.0, 1.0, 0.0]
-    } else {
-        [0.0, 0.0, 1.0]
-    }
 }
 
 #[cfg(test)]

@@ -10,8 +10,8 @@
 //! - Placement: OpenVDB puts voxel (i, j, k)'s centre at world `index · voxel size +
 //!   translation`, so the dense box's cells span `(min - 0.5, max + 0.5) · voxel size +
 //!   translation`: that is [`Volume::bbox`], exactly as a `.vol` header's box. As for `.vol`
-//!   files, the scene's `volume.center` and `volume.extent` place the box in miga's world (the
-//!   file's box is reported, not applied); [`VdbVolume::center_extent`] gives the values that
+//!   files, the scene's `volume.center` and `volume.extent` place the box in miga's world
+//!   unless `[volume] placement = "file"`; [`Volume::center_extent`] gives the values that
 //!   reproduce the file's placement.
 //! - Densities go through the same policy as `.vol` files ([`DensityPolicy`]): values outside
 //!   [0, 1] are rejected naming the voxel, or clamped.
@@ -46,13 +46,6 @@ pub struct VdbVolume {
     pub background: f32,
     /// The dense densities; `bbox` is the box's world placement from the transform.
     pub volume: Volume,
-}
-
-impl VdbVolume {
-    /// The `volume.center` and `volume.extent` that place the grid where its file puts it.
-    pub fn center_extent(&self) -> ([f32; 3], [f32; 3]) {
-        self.volume.center_extent()
-    }
 }
 
 /// How to read a grid.

@@ -107,7 +107,7 @@ fn the_world_box_puts_voxel_centres_at_index_times_scale_plus_translation() {
     let v = finish("g".into(), dense, head, DensityPolicy::Reject).unwrap();
     assert_eq!(v.volume.bbox, [-0.75, -2.125, 10.0, 1.25, -1.625, 12.0]);
     // miga samples dense voxel n at bbox_min + (n + 0.5) / dims * extent: OpenVDB's centre.
-    let (center, extent) = v.center_extent();
+    let (center, extent) = v.volume.center_extent();
     assert_eq!(center, [0.25, -1.875, 11.0]);
     assert_eq!(extent, [2.0, 0.5, 2.0]);
     let c0 = center[0] - 0.5 * extent[0] + 0.5 / 4.0 * extent[0];

@@ -140,7 +140,10 @@ fn a_plane_through_spherical_cells_finds_discs_of_their_radius() {
         for y in 0..n {
             for x in 0..n {
                 let p = [x, y, z].map(|i| (i as f64 + 0.5) / n as f64);
-                if centres.iter().any(|c| dot(sub(p, *c), sub(p, *c)) < r * r) {
+                if centres
+                    .iter()
+                    .any(|c| (0..3).map(|k| (p[k] - c[k]).powi(2)).sum::<f64>() < r * r)
+                {
                     v.data[x + n * (y + n * z)] = 0.0;
                 }
             }
