@@ -1,31 +1,59 @@
 #!/usr/bin/env bash
-# Renders every preset into docs/gallery/NAME.png and writes docs/gallery.md with each
-# preset's parameters and its GPU time per pass (median of RUNS renders, default 3).
-# Usage: scripts/gallery.sh            (lavapipe unless VK_ICD_FILENAMES says otherwise)
-#        RUNS=5 scripts/gallery.sh
+# Renders every preset into docs/gallery/NAME.png at real scale, plus the head-on cut face
+# (scenes/pan1-face.toml -> docs/gallery/pan1-face.png) and the README's hero image (the
+# built-in scene -> docs/bread.png), and writes docs/gallery.md with each picture's
+# parameters, its generation time and its GPU time per pass (median of RUNS renders).
+# Usage: scripts/gallery.sh                      512³ volumes, 1440×990 (the paper's size)
+#        RUNS=3 SIZE=256 WIDTH=720 HEIGHT=495 scripts/gallery.sh
+# The device is lavapipe unless VK_ICD_FILENAMES says otherwise.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 lvp=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json
 if [[ -z "${VK_ICD_FILENAMES:-}" && -f "$lvp" ]]; then
     export VK_ICD_FILENAMES="$lvp"
 fi
-runs="${RUNS:-3}"
+runs="${RUNS:-2}"
+size="${SIZE:-512}"
+width="${WIDTH:-1440}"
+height="${HEIGHT:-990}"
 cargo build --release --quiet
 bin=target/release/miga
 out=docs/gallery
 mkdir -p "$out"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+
+# `shot NAME OUT.png SCENE-ARGS...`: RUNS renders of one picture; stdout and the Chrome
+# trace (its CPU spans time the generation) of each run are kept in $tmp.
+shot() {
+    local name=$1 png=$2
+    shift 2
+    for run in $(seq "$runs"); do
+        "$bin" render "$@" --size "$size" --width "$width" --height "$height" -o "$png" \
+            --json --trace "$tmp/$name.$run.trace.json" \
+            < /dev/null > "$tmp/$name.$run.json" 2> "$tmp/$name.$run.log"
+    done
+    echo "rendered $name" >&2
+}
+
 "$bin" presets > "$tmp/presets.txt"
 for name in $(awk '{print $1}' "$tmp/presets.txt"); do
     "$bin" presets --toml "$name" > "$tmp/$name.toml"
-    for run in $(seq "$runs"); do
-        "$bin" render --preset "$name" -o "$out/$name.png" --json \
-            > "$tmp/$name.$run.json" 2> "$tmp/$name.$run.log"
-    done
-    echo "rendered $name"
+    shot "$name" "$out/$name.png" --preset "$name"
 done
+# The extra pictures: (name, picture, scene file or "" for the built-in scene, summary).
+printf '%s\n' \
+    "pan1-face|$out/pan1-face.png|scenes/pan1-face.toml|the pan1 loaf's cut face head-on, as a photographed slice (the plane \`miga stats\` measures)" \
+    "default|docs/bread.png||the built-in scene (\`miga render\` with no arguments): the README's picture" \
+    > "$tmp/extras.txt"
+while IFS='|' read -r name png scene summary; do
+    if [[ -n "$scene" ]]; then
+        shot "$name" "$png" "$scene"
+    else
+        shot "$name" "$png"
+    fi
+done < "$tmp/extras.txt"
 commit=$(git rev-parse --short HEAD)
 [[ -z "$(git status --porcelain --untracked-files=no)" ]] || commit="$commit (with uncommitted changes)"
-python3 scripts/gallery_md.py "$tmp" "$runs" "$commit" > docs/gallery.md
+python3 scripts/gallery_md.py "$tmp" "$runs" "$commit" "$size" "$width" "$height" > docs/gallery.md
 echo "wrote docs/gallery.md"
