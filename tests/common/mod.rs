@@ -5,9 +5,11 @@
 //! - [`scenes`]: scene and volume builders and the camera ray, written apart from the shaders.
 //! - [`cli`]: the `miga` binary with validation required, temporary folders, its output.
 //! - [`trace`]: reading the Chrome trace files that `--trace` writes.
+//! - [`mitsuba`]: the Mitsuba 3 goldens, rendering their miga scenes, noise-derived bounds.
 #![allow(dead_code)] // each test binary uses a different subset of these helpers
 
 pub mod cli;
 pub mod gpu;
+pub mod mitsuba;
 pub mod scenes;
 pub mod trace;

@@ -1,0 +1,357 @@
+//! Mitsuba 3 goldens (`tests/fixtures/mitsuba/`, written by
+//! `scripts/mitsuba/make_goldens.py`; docs/mitsuba.md has the mapping): loading a golden and its
+//! noise, rendering its miga scene (validated, through [`super::gpu::render_validated`]) at
+//! the golden's size, and comparing the two with bounds derived from the golden's noise.
+//!
+//! A golden is the mean of K independent Mitsuba renders; `<name>.stderr.exr` holds each
+//! pixel's standard error of that mean, σᵢ. Mitsuba integrates each pixel's area (a box
+//! filter), so miga renders the scene `supersample` times larger in each axis and averages
+//! each pixel's `supersample²` pixel centres.
+//!
+//! The figures (over every pixel and channel, n values):
+//! - relative mean bias b = (Σ mᵢ − Σ gᵢ) / Σ gᵢ, with its noise σ_b = √(Σ σᵢ²) / Σ gᵢ;
+//! - RMSE = √(Σ (mᵢ − gᵢ)² / n) and the noise RMSE = √(Σ σᵢ² / n): were miga exact, the RMSE
+//!   would equal the noise RMSE (E[(mᵢ − gᵢ)²] = σᵢ²), so RMSE / noise RMSE near 1 means the
+//!   difference is the golden's own noise;
+//! - the same per channel.
+//!
+//! The rule ([`Bounds`]): |b| ≤ `bias_sigmas`·σ_b + `bias_allowance`, and RMSE ≤
+//! `rmse_factor`·noise RMSE + `rmse_allowance`·mean(g). The allowances are miga's own
+//! discretisation (steps, light-volume resolution, the supersampling's pixel coverage), stated
+//! by each caller and measured in docs/mitsuba.md; the σ terms are the golden's noise.
+
+use super::gpu::render_validated;
+use miga::scene::Scene;
+use miga::vol::{DensityPolicy, Volume};
+use std::path::{Path, PathBuf};
+
+/// The folder of the goldens, their scenes, the crumb and the manifest.
+pub fn fixtures_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/mitsuba")
+}
+
+/// `manifest.json`, parsed.
+pub fn manifest() -> serde_json::Value {
+    let path = fixtures_dir().join("manifest.json");
+    let text = std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| panic!("reading {}: {e}", path.display()));
+    serde_json::from_str(&text).expect("manifest.json is JSON")
+}
+
+/// One golden: its manifest entry, the mean image and its per-pixel standard error.
+pub struct Golden {
+    pub name: String,
+    pub width: u32,
+    pub height: u32,
+    /// Linear RGB, `width * height * 3`, row 0 at the top.
+    pub mean: Vec<f32>,
+    /// Standard error of `mean`, the same layout.
+    pub stderr: Vec<f32>,
+    /// The miga scene file that must reproduce it.
+    pub scene_path: PathBuf,
+    /// Its entry in `manifest.json` (Mitsuba's parameters, spp, seeds, ...).
+    pub entry: serde_json::Value,
+}
+
+fn read_exr_rgb(path: &Path) -> (u32, u32, Vec<f32>) {
+    let img = image::open(path)
+        .unwrap_or_else(|e| panic!("reading {}: {e}", path.display()))
+        .into_rgb32f();
+    (img.width(), img.height(), img.into_raw())
+}
+
+/// Loads the golden `name` of the manifest.
+pub fn golden(name: &str) -> Golden {
+    let manifest = manifest();
+    let entry = manifest["goldens"]
+        .as_array()
+        .expect("a goldens array")
+        .iter()
+        .find(|g| g["name"] == name)
+        .unwrap_or_else(|| panic!("no golden {name} in manifest.json"))
+        .clone();
+    let file = |key: &str| {
+        fixtures_dir().join(
+            entry[key]
+                .as_str()
+                .unwrap_or_else(|| panic!("golden {name}: no {key}")),
+        )
+    };
+    let (width, height, mean) = read_exr_rgb(&file("image"));
+    let (sw, sh, stderr) = read_exr_rgb(&file("stderr"));
+    assert_eq!((sw, sh), (width, height), "{name}: stderr image size");
+    assert_eq!(
+        (u64::from(width), u64::from(height)),
+        (
+            entry["width"].as_u64().unwrap(),
+            entry["height"].as_u64().unwrap()
+        ),
+        "{name}: image size against the manifest"
+    );
+    assert!(
+        mean.iter()
+            .chain(&stderr)
+            .all(|v| v.is_finite() && *v >= 0.0),
+        "{name}: golden values are finite and non-negative"
+    );
+    Golden {
+        name: name.to_string(),
+        width,
+        height,
+        mean,
+        stderr,
+        scene_path: file("scene"),
+        entry,
+    }
+}
+
+/// The golden's miga scene and its volume (a relative volume path is relative to the scene
+/// file, as on the command line).
+pub fn scene_and_volume(g: &Golden) -> (Scene, Volume) {
+    let scene = Scene::load(Some(&g.scene_path))
+        .unwrap_or_else(|e| panic!("{}: {e}", g.scene_path.display()));
+    assert_eq!(
+        (scene.image.width, scene.image.height),
+        (g.width, g.height),
+        "{}: scene size against the golden",
+        g.name
+    );
+    let path = scene.volume.path.clone().expect("a volume file");
+    let path = g.scene_path.parent().unwrap().join(path);
+    let volume = Volume::read(&path, DensityPolicy::Reject)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    (scene, volume)
+}
+
+/// Renders `scene` `supersample` times larger per axis (validated) and averages each pixel's
+/// `supersample²` pixel centres: linear RGB at the scene's own size, as a box filter sees it.
+pub fn render_box_filtered(scene: &Scene, volume: &Volume, supersample: u32) -> Vec<f32> {
+    render_all_box_filtered(std::slice::from_ref(scene), volume, supersample)
+        .pop()
+        .unwrap()
+}
+
+/// [`render_box_filtered`] for several scenes of one size on one renderer.
+pub fn render_all_box_filtered(
+    scenes: &[Scene],
+    volume: &Volume,
+    supersample: u32,
+) -> Vec<Vec<f32>> {
+    assert!(supersample >= 1);
+    let big: Vec<Scene> = scenes
+        .iter()
+        .map(|s| {
+            let mut s = s.clone();
+            s.image.width *= supersample;
+            s.image.height *= supersample;
+            s
+        })
+        .collect();
+    let frames = render_validated(volume, &big);
+    frames
+        .iter()
+        .zip(scenes)
+        .map(|(f, s)| {
+            let (w, h, ss) = (
+                s.image.width as usize,
+                s.image.height as usize,
+                supersample as usize,
+            );
+            let mut out = vec![0f64; w * h * 3];
+            for y in 0..h * ss {
+                for x in 0..w * ss {
+                    let src = 4 * (y * w * ss + x);
+                    let dst = 3 * ((y / ss) * w + x / ss);
+                    for c in 0..3 {
+                        out[dst + c] += f64::from(f.rgba[src + c]);
+                    }
+                }
+            }
+            let norm = (ss * ss) as f64;
+            out.iter().map(|v| (v / norm) as f32).collect()
+        })
+        .collect()
+}
+
+/// How a miga image compares with a golden (see the module's documentation).
+#[derive(Clone, Debug)]
+pub struct Comparison {
+    pub name: String,
+    /// Mean of the golden and of miga's image over every pixel and channel.
+    pub golden_mean: f64,
+    pub miga_mean: f64,
+    /// Relative mean bias (miga − golden) / golden, and its noise σ_b.
+    pub bias: f64,
+    pub bias_sigma: f64,
+    pub rmse: f64,
+    pub noise_rmse: f64,
+    /// Per channel (R, G, B): relative bias, RMSE, noise RMSE.
+    pub bias_rgb: [f64; 3],
+    pub rmse_rgb: [f64; 3],
+    pub noise_rmse_rgb: [f64; 3],
+}
+
+impl Comparison {
+    /// RMSE over the noise RMSE (1 when the difference is the golden's noise alone).
+    pub fn rmse_ratio(&self) -> f64 {
+        self.rmse / self.noise_rmse
+    }
+
+    /// One line for a table on stderr.
+    pub fn row(&self) -> String {
+        format!(
+            "{:<20} golden {:.5}  miga {:.5}  bias {:+.3}% (σ {:.3}%)  RMSE {:.5}  noise {:.5}  \
+             ratio {:.2}  bias RGB {:+.3}/{:+.3}/{:+.3}%",
+            self.name,
+            self.golden_mean,
+            self.miga_mean,
+            100.0 * self.bias,
+            100.0 * self.bias_sigma,
+            self.rmse,
+            self.noise_rmse,
+            self.rmse_ratio(),
+            100.0 * self.bias_rgb[0],
+            100.0 * self.bias_rgb[1],
+            100.0 * self.bias_rgb[2],
+        )
+    }
+}
+
+/// Sums over the values of channel `c` (all channels when `None`): (Σ m, Σ g, Σ (m − g)²,
+/// Σ σ², count).
+fn sums(g: &Golden, miga: &[f32], c: Option<usize>) -> (f64, f64, f64, f64, f64) {
+    let mut s = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (i, ((m, gv), e)) in miga.iter().zip(&g.mean).zip(&g.stderr).enumerate() {
+        if c.is_some_and(|c| i % 3 != c) {
+            continue;
+        }
+        let (m, gv, e) = (f64::from(*m), f64::from(*gv), f64::from(*e));
+        s.0 += m;
+        s.1 += gv;
+        s.2 += (m - gv) * (m - gv);
+        s.3 += e * e;
+        s.4 += 1.0;
+    }
+    s
+}
+
+/// Compares miga's image `miga` (linear RGB at the golden's size) with golden `g`.
+pub fn compare(g: &Golden, miga: &[f32]) -> Comparison {
+    assert_eq!(miga.len(), g.mean.len(), "{}: image sizes", g.name);
+    assert!(
+        miga.iter().all(|v| v.is_finite()),
+        "{}: miga's image is finite",
+        g.name
+    );
+    let (m, gs, d2, e2, n) = sums(g, miga, None);
+    assert!(gs > 0.0, "{}: the golden is not black", g.name);
+    let per = |c: usize| sums(g, miga, Some(c));
+    let channel = |f: &dyn Fn((f64, f64, f64, f64, f64)) -> f64| [0, 1, 2].map(|c| f(per(c)));
+    Comparison {
+        name: g.name.clone(),
+        golden_mean: gs / n,
+        miga_mean: m / n,
+        bias: (m - gs) / gs,
+        bias_sigma: e2.sqrt() / gs,
+        rmse: (d2 / n).sqrt(),
+        noise_rmse: (e2 / n).sqrt(),
+        bias_rgb: channel(&|(m, g, ..)| (m - g) / g),
+        rmse_rgb: channel(&|(_, _, d2, _, n)| (d2 / n).sqrt()),
+        noise_rmse_rgb: channel(&|(_, _, _, e2, n)| (e2 / n).sqrt()),
+    }
+}
+
+/// Bounds for [`assert_within`]: the golden's noise times a factor, plus miga's own
+/// discretisation allowance (see the module's documentation).
+#[derive(Clone, Copy, Debug)]
+pub struct Bounds {
+    /// |bias| ≤ bias_sigmas · σ_b + bias_allowance (relative).
+    pub bias_sigmas: f64,
+    pub bias_allowance: f64,
+    /// RMSE ≤ rmse_factor · noise RMSE + rmse_allowance · golden mean.
+    pub rmse_factor: f64,
+    pub rmse_allowance: f64,
+}
+
+impl Bounds {
+    /// Issue #15's bounds for `scattering = "multiple"` against `max_depth` −1: 5% mean bias
+    /// and twice the Monte Carlo noise RMSE.
+    pub fn multiple() -> Bounds {
+        Bounds {
+            bias_sigmas: 0.0,
+            bias_allowance: 0.05,
+            rmse_factor: 2.0,
+            rmse_allowance: 0.0,
+        }
+    }
+
+    /// The largest |bias| these bounds allow for comparison `c`.
+    pub fn max_bias(&self, c: &Comparison) -> f64 {
+        self.bias_sigmas * c.bias_sigma + self.bias_allowance
+    }
+
+    /// The largest RMSE these bounds allow for comparison `c`.
+    pub fn max_rmse(&self, c: &Comparison) -> f64 {
+        self.rmse_factor * c.noise_rmse + self.rmse_allowance * c.golden_mean
+    }
+}
+
+/// Asserts that `c` lies within `b`, overall and in every channel (the channel's own noise).
+pub fn assert_within(c: &Comparison, b: &Bounds) {
+    let max_bias = b.max_bias(c);
+    assert!(
+        c.bias.abs() <= max_bias,
+        "{}: mean bias {:+.3}% exceeds ±{:.3}% ({})",
+        c.name,
+        100.0 * c.bias,
+        100.0 * max_bias,
+        c.row()
+    );
+    let max_rmse = b.max_rmse(c);
+    assert!(
+        c.rmse <= max_rmse,
+        "{}: RMSE {:.5} exceeds {:.5} ({})",
+        c.name,
+        c.rmse,
+        max_rmse,
+        c.row()
+    );
+    for ch in 0..3 {
+        // A channel holds a third of the values: its bias noise is √3 times the whole's.
+        let max = b.bias_sigmas * c.bias_sigma * 3f64.sqrt() + b.bias_allowance;
+        assert!(
+            c.bias_rgb[ch].abs() <= max,
+            "{}: channel {ch} bias {:+.3}% exceeds ±{:.3}% ({})",
+            c.name,
+            100.0 * c.bias_rgb[ch],
+            100.0 * max,
+            c.row()
+        );
+        let max = b.rmse_factor * c.noise_rmse_rgb[ch] + b.rmse_allowance * c.golden_mean;
+        assert!(
+            c.rmse_rgb[ch] <= max,
+            "{}: channel {ch} RMSE {:.5} exceeds {max:.5} ({})",
+            c.name,
+            c.rmse_rgb[ch],
+            c.row()
+        );
+    }
+}
+
+/// Loads golden `name`, renders its scene (validated) box-filtered at `supersample`,
+/// prints the comparison to stderr and returns it.
+pub fn measure(name: &str, supersample: u32) -> Comparison {
+    let g = golden(name);
+    let (scene, volume) = scene_and_volume(&g);
+    let img = render_box_filtered(&scene, &volume, supersample);
+    let c = compare(&g, &img);
+    eprintln!("{}", c.row());
+    c
+}
+
+/// [`measure`], then [`assert_within`].
+pub fn check_golden(name: &str, supersample: u32, bounds: &Bounds) -> Comparison {
+    let c = measure(name, supersample);
+    assert_within(&c, bounds);
+    c
+}
