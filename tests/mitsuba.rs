@@ -11,35 +11,22 @@ use common::mitsuba::{
 };
 
 /// Each golden pixel is the average over its area (Mitsuba's box filter); miga averages
-/// SUPERSAMPLE² pixel centres per pixel.
+/// SUPERSAMPLE² pixel centres per pixel (beyond 6 the figures stop changing: docs/mitsuba.md).
 const SUPERSAMPLE: u32 = 6;
 
-/// Bounds for `scattering = "single"` against `max_depth` 2: the golden's noise (3σ on the
-/// mean, twice its RMSE) plus miga's own discretisation, measured in docs/mitsuba.md: the
-/// steps, the 128³ light volume and the 6×6 pixel coverage move the mean by under 0.3% and
-/// leave a pixel RMSE under 1% of the mean image.
-fn single_bounds() -> Bounds {
-    Bounds {
-        bias_sigmas: 3.0,
-        bias_allowance: 0.005,
-        rmse_factor: 1.5,
-        rmse_allowance: 0.01,
-    }
-}
-
-fn check_single(name: &str) -> Comparison {
+fn check_single(name: &str) -> (Comparison, Vec<f32>) {
     let g = golden(name);
     let (scene, volume) = scene_and_volume(&g);
     let img = render_box_filtered(&scene, &volume, SUPERSAMPLE);
     let c = compare(&g, &img);
     eprintln!("{}", c.row());
-    assert_within(&c, &single_bounds());
+    assert_within(&c, &Bounds::single());
 
     // The same image 3% too bright, or mirrored left to right, is refused: the bounds are
     // tight enough to see a wrong light or a wrong camera.
     let brighter: Vec<f32> = img.iter().map(|v| v * 1.03).collect();
     let b = compare(&g, &brighter);
-    assert!(b.bias.abs() > single_bounds().max_bias(&b), "{}", b.row());
+    assert!(b.bias.abs() > Bounds::single().max_bias(&b), "{}", b.row());
     let w = g.width as usize;
     let mirrored: Vec<f32> = (0..img.len())
         .map(|i| {
@@ -49,13 +36,19 @@ fn check_single(name: &str) -> Comparison {
         })
         .collect();
     let m = compare(&g, &mirrored);
-    assert!(m.rmse > single_bounds().max_rmse(&m), "{}", m.row());
-    c
+    assert!(m.rmse > Bounds::single().max_rmse(&m), "{}", m.row());
+    (c, img)
 }
 
+/// Also: issue #15's bounds for multiple scattering refuse today's single scattering
+/// against all orders (max_depth −1, the same scene otherwise), which is ~2.5× brighter.
 #[test]
 fn single_scattering_matches_mitsuba_max_depth_2_at_k15() {
-    check_single("single_g0");
+    let (_, img) = check_single("single_g0");
+    let multi = golden("multi_g0");
+    let c = compare(&multi, &img);
+    eprintln!("{} (today's single scattering)", c.row());
+    assert!(c.bias < -Bounds::multiple().max_bias(&c), "{}", c.row());
 }
 
 #[test]

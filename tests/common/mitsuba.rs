@@ -185,8 +185,9 @@ pub struct Comparison {
     pub bias_sigma: f64,
     pub rmse: f64,
     pub noise_rmse: f64,
-    /// Per channel (R, G, B): relative bias, RMSE, noise RMSE.
+    /// Per channel (R, G, B): relative bias and its noise, RMSE, noise RMSE.
     pub bias_rgb: [f64; 3],
+    pub bias_sigma_rgb: [f64; 3],
     pub rmse_rgb: [f64; 3],
     pub noise_rmse_rgb: [f64; 3],
 }
@@ -256,6 +257,7 @@ pub fn compare(g: &Golden, miga: &[f32]) -> Comparison {
         rmse: (d2 / n).sqrt(),
         noise_rmse: (e2 / n).sqrt(),
         bias_rgb: channel(&|(m, g, ..)| (m - g) / g),
+        bias_sigma_rgb: channel(&|(_, g, _, e2, _)| e2.sqrt() / g),
         rmse_rgb: channel(&|(_, _, d2, _, n)| (d2 / n).sqrt()),
         noise_rmse_rgb: channel(&|(_, _, _, e2, n)| (e2 / n).sqrt()),
     }
@@ -274,6 +276,20 @@ pub struct Bounds {
 }
 
 impl Bounds {
+    /// Bounds for `scattering = "single"` against `max_depth` 2 (any g): 3σ of the golden's
+    /// mean plus 0.5% for miga's discretisation, and 1.5 times the noise RMSE. Measured on
+    /// single_g0 (docs/mitsuba.md): the 128³ light volume moves the mean by −0.12% and adds
+    /// an RMSE of 0.6% of the mean (RMSE / noise RMSE 1.21; 1.07 with a 256³ light volume),
+    /// the step count and the supersampling beyond 6×6 change neither.
+    pub fn single() -> Bounds {
+        Bounds {
+            bias_sigmas: 3.0,
+            bias_allowance: 0.005,
+            rmse_factor: 1.5,
+            rmse_allowance: 0.0,
+        }
+    }
+
     /// Issue #15's bounds for `scattering = "multiple"` against `max_depth` −1: 5% mean bias
     /// and twice the Monte Carlo noise RMSE.
     pub fn multiple() -> Bounds {
@@ -317,8 +333,7 @@ pub fn assert_within(c: &Comparison, b: &Bounds) {
         c.row()
     );
     for ch in 0..3 {
-        // A channel holds a third of the values: its bias noise is √3 times the whole's.
-        let max = b.bias_sigmas * c.bias_sigma * 3f64.sqrt() + b.bias_allowance;
+        let max = b.bias_sigmas * c.bias_sigma_rgb[ch] + b.bias_allowance;
         assert!(
             c.bias_rgb[ch].abs() <= max,
             "{}: channel {ch} bias {:+.3}% exceeds ±{:.3}% ({})",
