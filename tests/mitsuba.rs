@@ -6,26 +6,25 @@
 mod common;
 
 use common::mitsuba::{
-    assert_within, compare, fixtures_dir, golden, manifest, render_box_filtered, scene_and_volume,
-    Bounds, Comparison,
+    assert_within, box_filter, compare, fixtures_dir, golden, manifest, render_box_filtered,
+    render_supersampled, scene_and_volume, Bounds, Golden,
 };
+use common::scenes::camera_ray;
+use std::f64::consts::PI;
 
 /// Each golden pixel is the average over its area (Mitsuba's box filter); miga averages
 /// SUPERSAMPLE² pixel centres per pixel (beyond 6 the figures stop changing: docs/mitsuba.md).
 const SUPERSAMPLE: u32 = 6;
 
-fn check_single(name: &str) -> (Comparison, Vec<f32>) {
-    let g = golden(name);
-    let (scene, volume) = scene_and_volume(&g);
-    let img = render_box_filtered(&scene, &volume, SUPERSAMPLE);
-    let c = compare(&g, &img);
+/// Asserts that `img` (today's miga, box-filtered) matches golden `g` within
+/// [`Bounds::single`], and that the same image 3% too bright, or mirrored left to right, is
+/// refused: the bounds are tight enough to see a wrong light or a wrong camera.
+fn check_single(g: &Golden, img: &[f32]) {
+    let c = compare(g, img);
     eprintln!("{}", c.row());
     assert_within(&c, &Bounds::single());
-
-    // The same image 3% too bright, or mirrored left to right, is refused: the bounds are
-    // tight enough to see a wrong light or a wrong camera.
     let brighter: Vec<f32> = img.iter().map(|v| v * 1.03).collect();
-    let b = compare(&g, &brighter);
+    let b = compare(g, &brighter);
     assert!(b.bias.abs() > Bounds::single().max_bias(&b), "{}", b.row());
     let w = g.width as usize;
     let mirrored: Vec<f32> = (0..img.len())
@@ -35,25 +34,80 @@ fn check_single(name: &str) -> (Comparison, Vec<f32>) {
             img[3 * (y * w + (w - 1 - x)) + ch]
         })
         .collect();
-    let m = compare(&g, &mirrored);
+    let m = compare(g, &mirrored);
     assert!(m.rmse > Bounds::single().max_rmse(&m), "{}", m.row());
-    (c, img)
 }
 
-/// Also: issue #15's bounds for multiple scattering refuse today's single scattering
-/// against all orders (max_depth −1, the same scene otherwise), which is ~2.5× brighter.
+/// The Henyey–Greenstein phase function for the scattering angle θ (g > 0 forward).
+fn henyey_greenstein(g: f64, cos_theta: f64) -> f64 {
+    (1.0 - g * g) / (4.0 * PI * (1.0 + g * g - 2.0 * g * cos_theta).powf(1.5))
+}
+
+/// The scene file of golden `name` as plain TOML, without `material.phase_g`.
+fn scene_without_phase_g(name: &str) -> toml::Value {
+    let path = fixtures_dir().join(format!("{name}.toml"));
+    let mut t: toml::Value = toml::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    t["material"].as_table_mut().unwrap().remove("phase_g");
+    t
+}
+
+/// Today's miga against single_g0 (k = 15, isotropic). Then two checks that need no new
+/// miga code: issue #15's multiple-scattering bounds refuse this single-scattering image
+/// against all orders (multi_g0, ~2.5× brighter); and, since under a directional light every
+/// sample of one camera ray scatters through the same angle, single scattering with an HG
+/// phase function is the isotropic image times 4π·p_g(cos θ) at each pixel centre, cos θ =
+/// sun direction · (−ray direction) from the camera ray written apart from the shader: that
+/// closed form matches the g = 0.5 and g = −0.3 goldens (which checks their convention, and
+/// is the reference miga's phase_g must meet).
 #[test]
 fn single_scattering_matches_mitsuba_max_depth_2_at_k15() {
-    let (_, img) = check_single("single_g0");
-    let multi = golden("multi_g0");
-    let c = compare(&multi, &img);
+    let g0 = golden("single_g0");
+    let (scene, volume) = scene_and_volume(&g0);
+    let frame = render_supersampled(&scene, &volume, SUPERSAMPLE);
+    let img = box_filter(&frame, SUPERSAMPLE, |_, _| 1.0);
+    check_single(&g0, &img);
+
+    let c = compare(&golden("multi_g0"), &img);
     eprintln!("{} (today's single scattering)", c.row());
     assert!(c.bias < -Bounds::multiple().max_bias(&c), "{}", c.row());
+
+    let mut big = scene.clone();
+    big.image.width *= SUPERSAMPLE;
+    big.image.height *= SUPERSAMPLE;
+    let l = scene.light.direction.map(f64::from);
+    let len = (l[0] * l[0] + l[1] * l[1] + l[2] * l[2]).sqrt();
+    for name in ["single_g05", "single_gm03"] {
+        assert_eq!(
+            scene_without_phase_g(name),
+            scene_without_phase_g("single_g0")
+        );
+        let gold = golden(name);
+        let g = gold.entry["mitsuba"]["g"].as_f64().unwrap();
+        assert_ne!(g, 0.0);
+        let weighted = box_filter(&frame, SUPERSAMPLE, |x, y| {
+            let (_, d) = camera_ray(&big, x, y);
+            let cos = -(l[0] * d[0] + l[1] * d[1] + l[2] * d[2]) / len;
+            4.0 * PI * henyey_greenstein(g, cos)
+        });
+        let c = compare(&gold, &weighted);
+        eprintln!("{} (isotropic image times 4π·p_g)", c.row());
+        assert_within(&c, &Bounds::single());
+        // The isotropic image itself is refused: the phase function is visible.
+        let iso = compare(&gold, &img);
+        assert!(
+            iso.bias.abs() > Bounds::single().max_bias(&iso),
+            "{}",
+            iso.row()
+        );
+    }
 }
 
 #[test]
 fn single_scattering_matches_mitsuba_max_depth_2_at_k6() {
-    check_single("single_k6_g0");
+    let g = golden("single_k6_g0");
+    let (scene, volume) = scene_and_volume(&g);
+    let img = render_box_filtered(&scene, &volume, SUPERSAMPLE);
+    check_single(&g, &img);
 }
 
 /// A golden compared with itself has no bias and no error; with itself plus twice its own

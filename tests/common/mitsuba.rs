@@ -21,6 +21,7 @@
 //! by each caller and measured in docs/mitsuba.md; the σ terms are the golden's noise.
 
 use super::gpu::render_validated;
+use miga::renderer::Frame;
 use miga::scene::Scene;
 use miga::vol::{DensityPolicy, Volume};
 use std::path::{Path, PathBuf};
@@ -126,51 +127,42 @@ pub fn scene_and_volume(g: &Golden) -> (Scene, Volume) {
 /// Renders `scene` `supersample` times larger per axis (validated) and averages each pixel's
 /// `supersample²` pixel centres: linear RGB at the scene's own size, as a box filter sees it.
 pub fn render_box_filtered(scene: &Scene, volume: &Volume, supersample: u32) -> Vec<f32> {
-    render_all_box_filtered(std::slice::from_ref(scene), volume, supersample)
-        .pop()
-        .unwrap()
+    let frame = render_supersampled(scene, volume, supersample);
+    box_filter(&frame, supersample, |_, _| 1.0)
 }
 
-/// [`render_box_filtered`] for several scenes of one size on one renderer.
-pub fn render_all_box_filtered(
-    scenes: &[Scene],
-    volume: &Volume,
-    supersample: u32,
-) -> Vec<Vec<f32>> {
+/// `scene` rendered (validated) `supersample` times larger per axis.
+pub fn render_supersampled(scene: &Scene, volume: &Volume, supersample: u32) -> Frame {
     assert!(supersample >= 1);
-    let big: Vec<Scene> = scenes
-        .iter()
-        .map(|s| {
-            let mut s = s.clone();
-            s.image.width *= supersample;
-            s.image.height *= supersample;
-            s
-        })
-        .collect();
-    let frames = render_validated(volume, &big);
-    frames
-        .iter()
-        .zip(scenes)
-        .map(|(f, s)| {
-            let (w, h, ss) = (
-                s.image.width as usize,
-                s.image.height as usize,
-                supersample as usize,
-            );
-            let mut out = vec![0f64; w * h * 3];
-            for y in 0..h * ss {
-                for x in 0..w * ss {
-                    let src = 4 * (y * w * ss + x);
-                    let dst = 3 * ((y / ss) * w + x / ss);
-                    for c in 0..3 {
-                        out[dst + c] += f64::from(f.rgba[src + c]);
-                    }
-                }
+    let mut big = scene.clone();
+    big.image.width *= supersample;
+    big.image.height *= supersample;
+    render_validated(volume, &[big]).pop().unwrap()
+}
+
+/// Linear RGB of `frame` averaged over blocks of `supersample`² pixels, each pixel (x, y) of
+/// `frame` weighted by `weight(x, y)` first.
+pub fn box_filter(frame: &Frame, supersample: u32, weight: impl Fn(u32, u32) -> f64) -> Vec<f32> {
+    let ss = supersample as usize;
+    let (bw, bh) = (frame.width as usize, frame.height as usize);
+    assert!(
+        bw % ss == 0 && bh % ss == 0,
+        "frame size a multiple of {ss}"
+    );
+    let w = bw / ss;
+    let mut out = vec![0f64; w * (bh / ss) * 3];
+    for y in 0..bh {
+        for x in 0..bw {
+            let k = weight(x as u32, y as u32);
+            let src = 4 * (y * bw + x);
+            let dst = 3 * ((y / ss) * w + x / ss);
+            for c in 0..3 {
+                out[dst + c] += k * f64::from(frame.rgba[src + c]);
             }
-            let norm = (ss * ss) as f64;
-            out.iter().map(|v| (v / norm) as f32).collect()
-        })
-        .collect()
+        }
+    }
+    let norm = (ss * ss) as f64;
+    out.iter().map(|v| (v / norm) as f32).collect()
 }
 
 /// How a miga image compares with a golden (see the module's documentation).
