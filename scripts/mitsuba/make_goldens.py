@@ -82,11 +82,11 @@ def golden(name, k, g, max_depth, spp, sun=SUN_FRONT, sky=None, note=""):
 GOLDENS = [
     golden("single_g0", 15.0, 0.0, 2, 24576, note="today's miga must match this"),
     golden("single_k6_g0", 6.0, 0.0, 2, 16384, note="the earlier k = 6 check"),
-    golden("single_g05", 15.0, 0.5, 2, 4096),
-    golden("single_gm03", 15.0, -0.3, 2, 4096),
+    golden("single_g05", 15.0, 0.5, 2, 16384),
+    golden("single_gm03", 15.0, -0.3, 2, 16384),
     golden("multi_g0", 15.0, 0.0, -1, 4096),
     golden("multi_g05", 15.0, 0.5, -1, 4096),
-    golden("sky_single", 15.0, 0.0, 2, 4096, sun=None, sky=SKY),
+    golden("sky_single", 15.0, 0.0, 2, 16384, sun=None, sky=SKY),
     golden("sky_multi", 15.0, 0.0, -1, 2048, sun=None, sky=SKY),
     golden("multi_backlit_g05", 15.0, 0.5, -1, 2048, sun=SUN_BACK, note="the hard case"),
 ]

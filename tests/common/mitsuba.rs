@@ -89,10 +89,11 @@ pub fn golden(name: &str) -> Golden {
         ),
         "{name}: image size against the manifest"
     );
+    // Mitsuba leaves a few values of the order of −1e-28 (rounding): zero, not negative light.
     assert!(
         mean.iter()
             .chain(&stderr)
-            .all(|v| v.is_finite() && *v >= 0.0),
+            .all(|v| v.is_finite() && *v >= -1e-6),
         "{name}: golden values are finite and non-negative"
     );
     Golden {
