@@ -5,6 +5,7 @@
 
 mod common;
 
+use common::gpu::render_validated;
 use common::mitsuba::{
     assert_within, box_filter, compare, fixtures_dir, golden, manifest, render_box_filtered,
     render_supersampled, scene_and_volume, Bounds, Golden,
@@ -245,4 +246,62 @@ fn golden_scenes_match_the_mitsuba_parameters() {
             "{name}: mean {mean} vs {listed}"
         );
     }
+}
+
+/// A constant sky of radiance L is a sphere of suns: the suns from the directions of a
+/// quadrature of N equal cells (a Fibonacci sphere), each of irradiance 4π·L/N (miga: colour
+/// L, intensity 1/N), sum to its single scattering, occlusion included. Today's miga renders
+/// that sum from the sky_single scene's light-less twin, single_g0; it matches the
+/// sky_single golden (Mitsuba's constant emitter, max_depth 2), which checks the golden's
+/// mapping and gives miga's occluded sky term a reference to meet. 64 suns leave a quadrature
+/// error below the golden's noise (docs/mitsuba.md); 400 steps and 4×4 supersampling keep
+/// the 64 renders short.
+#[test]
+fn sky_single_scattering_is_a_sphere_of_suns() {
+    let gold = golden("sky_single");
+    let strip = |name: &str| {
+        let mut t = scene_without_phase_g(name);
+        let table = t.as_table_mut().unwrap();
+        table.remove("light");
+        table.remove("sky");
+        // "single" is the default; sky_single says it, single_g0 does not.
+        let render = table["render"].as_table_mut().unwrap();
+        if render.get("scattering").and_then(|v| v.as_str()) == Some("single") {
+            render.remove("scattering");
+        }
+        t
+    };
+    assert_eq!(strip("sky_single"), strip("single_g0"));
+    let sky: toml::Value =
+        toml::from_str(&std::fs::read_to_string(fixtures_dir().join("sky_single.toml")).unwrap())
+            .unwrap();
+    let radiance = toml_f64s(toml_at(&sky, "sky.radiance"));
+    let (scene, volume) = scene_and_volume(&golden("single_g0"));
+    const SUNS: u32 = 64;
+    const SS: u32 = 4;
+    let scenes: Vec<_> = (0..SUNS)
+        .map(|j| {
+            let z = 1.0 - (2.0 * f64::from(j) + 1.0) / f64::from(SUNS);
+            let r = (1.0 - z * z).sqrt();
+            let phi = f64::from(j) * PI * (3.0 - 5f64.sqrt());
+            let mut s = scene.clone();
+            s.light.direction = [-r * phi.cos(), -r * phi.sin(), -z].map(|c| c as f32);
+            s.light.color = [0, 1, 2].map(|c| radiance[c] as f32);
+            s.light.intensity = 1.0 / SUNS as f32;
+            s.render.steps = 400;
+            s.image.width *= SS;
+            s.image.height *= SS;
+            s
+        })
+        .collect();
+    let frames = render_validated(&volume, &scenes);
+    let mut sum = vec![0f32; gold.mean.len()];
+    for f in &frames {
+        for (a, b) in sum.iter_mut().zip(box_filter(f, SS, |_, _| 1.0)) {
+            *a += b;
+        }
+    }
+    let c = compare(&gold, &sum);
+    eprintln!("{} ({SUNS} suns)", c.row());
+    assert_within(&c, &Bounds::single());
 }

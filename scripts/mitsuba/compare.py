@@ -12,7 +12,11 @@ Needs the venv of make_goldens.py (it reads EXR through Mitsuba's Bitmap) and a 
 --today strips the keys of issue #15 that today's miga does not know yet (material.phase_g,
 render.scattering, [sky]) and lights the sky scenes the way today's miga can: ambient = the
 sky's mean radiance (unoccluded) and no light. --set KEY=VALUE overrides one scene key (TOML
-value syntax). The miga run has validation on (MIGA_VALIDATION=1).
+value syntax). --sky-as-suns N renders a [sky] golden with today's miga as N directional
+lights from a Fibonacci sphere of directions, each of colour = the sky radiance and intensity
+1/N (irradiance 4 pi / N each, a constant sky's share of the sphere), and sums the N images:
+single scattering of the sky, occlusion included, by quadrature over directions. The miga
+run has validation on (MIGA_VALIDATION=1).
 """
 
 import argparse
@@ -87,6 +91,25 @@ def render(miga, scene, w, h, ss, tmp):
     return img.reshape(h, ss, w, ss, 3).mean(axis=(1, 3))
 
 
+def sky_as_suns(args, entry, scene, tmp):
+    with open(os.path.join(FIX, entry["scene"]), "rb") as f:
+        radiance = tomllib.load(f)["sky"]["radiance"]
+    n = args.sky_as_suns
+    scene["material"]["ambient"] = 0.0
+    total = 0.0
+    for j in range(n):
+        z = 1.0 - (2 * j + 1) / n
+        r = math.sqrt(1.0 - z * z)
+        phi = j * math.pi * (3.0 - math.sqrt(5.0))
+        toward = [r * math.cos(phi), r * math.sin(phi), z]
+        scene["light"] = {"kind": "directional", "direction": [-c for c in toward],
+                          "color": radiance, "intensity": 1.0 / n}
+        total = total + render(args.miga, scene, entry["width"], entry["height"],
+                               args.supersample, tmp)
+        print(f"  sun {j + 1}/{n}", file=sys.stderr, end="\r", flush=True)
+    return total
+
+
 def figures(m, g, e):
     m, g, e = m.reshape(-1), g.reshape(-1), e.reshape(-1)
     n = m.size
@@ -105,6 +128,7 @@ def main():
     ap.add_argument("--today", action="store_true")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     ap.add_argument("--json", action="store_true", help="one JSON object per golden on stdout")
+    ap.add_argument("--sky-as-suns", type=int, metavar="N")
     args = ap.parse_args()
     with open(os.path.join(FIX, "manifest.json")) as f:
         entries = {g["name"]: g for g in json.load(f)["goldens"]}
@@ -113,8 +137,12 @@ def main():
         g = read_rgb(os.path.join(FIX, entry["image"]))
         e = read_rgb(os.path.join(FIX, entry["stderr"]))
         with tempfile.TemporaryDirectory() as tmp:
-            m = render(args.miga, scene_for(entry, args.today, args.set), entry["width"],
-                       entry["height"], args.supersample, tmp)
+            scene = scene_for(entry, args.today or bool(args.sky_as_suns), args.set)
+            if args.sky_as_suns:
+                m = sky_as_suns(args, entry, scene, tmp)
+            else:
+                m = render(args.miga, scene, entry["width"], entry["height"],
+                           args.supersample, tmp)
         f = figures(m, g, e)
         f["rgb_bias"] = [figures(m[..., c], g[..., c], e[..., c])["bias"] for c in range(3)]
         f["ratio"] = f["miga_mean"] / f["golden_mean"]
