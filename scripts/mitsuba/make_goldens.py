@@ -76,9 +76,10 @@ def golden(name, k, g, max_depth, spp, sun=SUN_FRONT, sky=None, note=""):
             "sky": sky, "note": note}
 
 
-# spp is the total over the SEEDS renders. The two goldens today's miga is tested against
-# reach a noise RMS of ~1% of the mean image; the others have fewer samples so that the whole
-# set renders in ~40 min on two shared cores (the manifest records the noise each reached).
+# spp is the total over the SEEDS renders. The single-scattering goldens (tested against
+# today's miga) reach a noise RMS of ~1% of the mean image; the multiple-scattering ones, 2-5x
+# slower per sample, have fewer samples (2-5% noise) so that the set renders in under an hour
+# on two shared cores (the manifest records the noise and time each reached).
 GOLDENS = [
     golden("single_g0", 15.0, 0.0, 2, 24576, note="today's miga must match this"),
     golden("single_k6_g0", 6.0, 0.0, 2, 16384, note="the earlier k = 6 check"),
