@@ -31,15 +31,38 @@ impl Occupancy {
 
 /// Builds the occupancy of `volume` with `crust` (which adds material where ρ may be 0).
 pub fn build(volume: &Volume, crust: &Crust) -> Occupancy {
-    let n = volume.dims;
-    let bricks = n.map(|d| d.div_ceil(BRICK));
+    with_crust(&density_bricks(volume), volume.dims, crust)
+}
+
+/// The density half of [`build`]: bricks whose apron holds a non-zero density. A renderer
+/// keeps these flags instead of the volume to rebuild the occupancy for another crust.
+pub fn density_bricks(volume: &Volume) -> Occupancy {
+    let bricks = volume.dims.map(|d| d.div_ceil(BRICK));
     let mut flags = vec![0u32; bricks[0] * bricks[1] * bricks[2]];
     for bz in 0..bricks[2] {
         for by in 0..bricks[1] {
             for bx in 0..bricks[0] {
                 let b = [bx, by, bz];
-                let occupied = brick_has_density(volume, b) || brick_touches_crust(n, b, crust);
-                flags[bx + bricks[0] * (by + bricks[1] * bz)] = u32::from(occupied);
+                flags[bx + bricks[0] * (by + bricks[1] * bz)] =
+                    u32::from(brick_has_density(volume, b));
+            }
+        }
+    }
+    Occupancy { bricks, flags }
+}
+
+/// `density` (from [`density_bricks`] of a volume of `dims` voxels) with the bricks that
+/// reach into `crust` marked occupied too.
+pub fn with_crust(density: &Occupancy, dims: [usize; 3], crust: &Crust) -> Occupancy {
+    let bricks = density.bricks;
+    let mut flags = density.flags.clone();
+    for bz in 0..bricks[2] {
+        for by in 0..bricks[1] {
+            for bx in 0..bricks[0] {
+                let i = bx + bricks[0] * (by + bricks[1] * bz);
+                if flags[i] == 0 && brick_touches_crust(dims, [bx, by, bz], crust) {
+                    flags[i] = 1;
+                }
             }
         }
     }

@@ -4,7 +4,7 @@
 
 use crate::occupancy::BRICK;
 use crate::passes::params::Features;
-use crate::scene::{CrustShape, LightKind, LightMethod, Scene, ShadowMode};
+use crate::scene::{CrustShape, DensityFormat, LightKind, LightMethod, Scene, ShadowMode};
 use serde::Serialize;
 
 /// One pass and whether it runs.
@@ -39,6 +39,9 @@ pub struct Plan {
     pub features: Vec<PlannedFeature>,
     pub resources: Vec<PlannedResource>,
     pub left_out: Vec<String>,
+    /// What was fitted to the volume and the device (scaled steps and light volume, the
+    /// density format chosen), set by [`scale::fit`] and the density format's resolution.
+    pub fitted: Vec<String>,
 }
 
 impl Plan {
@@ -97,6 +100,7 @@ impl Plan {
             features,
             resources,
             left_out,
+            fitted: Vec::new(),
         }
     }
 
@@ -137,6 +141,12 @@ impl Plan {
         if !self.left_out.is_empty() {
             out += "left out:\n";
             for l in &self.left_out {
+                out += &format!("  - {l}\n");
+            }
+        }
+        if !self.fitted.is_empty() {
+            out += "fitted to the volume and device:\n";
+            for l in &self.fitted {
                 out += &format!("  - {l}\n");
             }
         }
@@ -243,11 +253,12 @@ fn resources(scene: &Scene, dims: [usize; 3], f: &Features) -> Vec<PlannedResour
     let voxels = (dims[0] * dims[1] * dims[2]) as u64;
     let bricks: u64 = dims.iter().map(|&d| d.div_ceil(BRICK) as u64).product();
     let (w, h) = (u64::from(scene.image.width), u64::from(scene.image.height));
+    let density = scene.render.density_format;
     let mut out = vec![PlannedResource {
         name: "density",
         size: format!("{}x{}x{}", dims[0], dims[1], dims[2]),
-        format: "r32f",
-        bytes: 4 * voxels,
+        format: density_label(density),
+        bytes: density.texel_bytes() * voxels,
     }];
     if f.needs_light_volume() {
         // light_res³, or the shear's sheared or cube grid (wider across the light).
@@ -295,8 +306,22 @@ fn resources(scene: &Scene, dims: [usize; 3], f: &Features) -> Vec<PlannedResour
     out
 }
 
+/// The density resource's format as the resource table names formats (`auto` not yet
+/// resolved counts f32's bytes).
+fn density_label(f: DensityFormat) -> &'static str {
+    match f {
+        DensityFormat::Auto => "auto",
+        DensityFormat::R8 => "r8",
+        DensityFormat::R16 => "r16",
+        DensityFormat::R16f => "r16f",
+        DensityFormat::F32 => "r32f",
+    }
+}
+
 fn human_bytes(b: u64) -> String {
-    if b >= 1 << 20 {
+    if b >= 1 << 30 {
+        format!("{:.2} GiB", b as f64 / (1u64 << 30) as f64)
+    } else if b >= 1 << 20 {
         format!("{:.1} MiB", b as f64 / (1u64 << 20) as f64)
     } else if b >= 1 << 10 {
         format!("{:.1} KiB", b as f64 / 1024.0)
@@ -305,5 +330,7 @@ fn human_bytes(b: u64) -> String {
     }
 }
 
+pub mod limits;
+pub mod scale;
 #[cfg(test)]
 mod tests;

@@ -3,7 +3,11 @@
 use super::common::{load_volume, open_context, RenderFlags, SceneArgs};
 use super::trace::{volume_phase, TraceArgs};
 use miga::output;
-use miga::renderer::{Frame, Renderer};
+use miga::plan::limits::{self, DeviceLimits};
+use miga::plan::scale::{self, Given};
+use miga::plan::Plan;
+use miga::renderer::{density, Frame, Renderer};
+use miga::scene::{DensityFormat, Scene, VolumeSource};
 use miga::trace::Trace;
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -21,6 +25,10 @@ pub struct Args {
     pub exr: Option<PathBuf>,
     #[command(flatten)]
     pub flags: RenderFlags,
+    /// How the density volume is stored on the device (overrides [render] density_format):
+    /// auto picks the smallest format that adds no error (see docs/real-scale.md).
+    #[arg(long, value_enum)]
+    pub density_format: Option<miga::scene::DensityFormat>,
     /// Print GPU time per pass on stderr.
     #[arg(long)]
     pub timings: bool,
@@ -44,16 +52,37 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut outputs = vec![("-o", args.output.as_path())];
     outputs.extend(args.exr.as_deref().map(|p| ("--exr", p)));
     miga::vol::check_writable(&outputs)?;
+    if let Some(f) = args.density_format {
+        scene.render.density_format = f;
+    }
     let ctx = trace.time("open device", || open_context(&args.scene))?;
+    let limits = miga::renderer::device_limits(&ctx);
+    let given = given_keys(&args)?;
+    // A generated volume's size is known before it grows: refuse it now if it cannot fit
+    // (`auto` counted as r8, its smallest, so only what cannot fit at all is refused).
+    if matches!(
+        scene.volume.source,
+        VolumeSource::Crumb | VolumeSource::Noise
+    ) {
+        let dims = [scene.volume.size as usize; 3];
+        let mut s = scene.clone();
+        if s.render.density_format == DensityFormat::Auto {
+            s.render.density_format = DensityFormat::R8;
+        }
+        fitted_plan(&mut s, dims, given, &limits, None)?;
+    }
     let volume = trace.time(volume_phase(&scene), || {
         load_volume(&mut scene, &args.scene)
     })?;
-    let plan = miga::plan::Plan::of(&scene, volume.dims);
+    let chosen = density::resolve(&ctx, &volume, scene.render.density_format)?;
+    let plan = fitted_plan(&mut scene, volume.dims, given, &limits, Some(chosen))?;
     if args.explain {
         eprint!("{}", plan.to_text());
     }
     let debug = ctx.debug_state();
-    let mut renderer = trace.time("create renderer", || Renderer::new(&ctx, &volume))?;
+    let mut renderer = trace.time("create renderer", || {
+        Renderer::with_density(&ctx, &volume, scene.render.density_format)
+    })?;
     renderer.set_trace(trace);
     eprintln!(
         "miga: rendering {}x{} on {} ({} steps, shadows {})",
@@ -90,6 +119,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "steps": r.steps,
             "shadow_steps": r.shadow_steps,
             "light_res": r.light_res,
+            "density_format": r.density_format.name(),
             "passes": frame.timings,
             "total_gpu_ms": frame.total_gpu_ms(),
             "output": args.output,
@@ -99,6 +129,46 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         println!("{value}");
     }
     Ok(())
+}
+
+/// The scaled keys the user gave: in the scene file's `[render]` table or as flags.
+fn given_keys(args: &Args) -> miga::Result<Given> {
+    let flags = Given {
+        steps: args.flags.steps.is_some(),
+        light_res: args.flags.light_res.is_some(),
+    };
+    let file = match (&args.scene.scene, &args.scene.preset) {
+        (Some(path), None) => {
+            let text = std::fs::read_to_string(path).map_err(|source| miga::Error::Io {
+                path: path.clone(),
+                source,
+            })?;
+            Given::of_toml(&text)
+        }
+        _ => Given::default(),
+    };
+    Ok(flags.or(file))
+}
+
+/// Fits `scene` to a volume of `dims` voxels (steps, light volume and, once the volume is
+/// known, its `chosen` density format), plans it and checks the plan against the device.
+fn fitted_plan(
+    scene: &mut Scene,
+    dims: [usize; 3],
+    given: Given,
+    limits: &DeviceLimits,
+    chosen: Option<density::Chosen>,
+) -> miga::Result<Plan> {
+    let mut fitted = scale::fit(scene, dims, given);
+    if let Some(chosen) = chosen {
+        scene.render.density_format = chosen.format;
+        fitted.extend(chosen.notes);
+    }
+    scene.validate()?;
+    let mut plan = Plan::of(scene, dims);
+    plan.fitted = fitted;
+    limits::check(&plan, scene, dims, limits)?;
+    Ok(plan)
 }
 
 /// Encodes the PNG (and EXR) and writes them, both or neither, each step a traced phase.

@@ -14,16 +14,17 @@ use crate::vk::profiler::{PassTiming, Profiler};
 use crate::vk::Context;
 use crate::vol::Volume;
 use ash::vk;
+use density::DensityFormat;
 use gpu_allocator::MemoryLocation;
 use std::collections::HashMap;
 use std::sync::Arc;
 use std::time::Instant;
-use transfer::{
-    check_memory, clear, copy_to_buffer, counter_buffer, floats, require_format, upload, words,
-};
+use transfer::{check_memory, copy_to_buffer, counter_buffer, floats, require_format, words};
 
+pub mod density;
 mod timeline;
 mod transfer;
+pub use transfer::device_limits;
 
 /// A rendered frame: linear RGBA, row 0 at the top, and the GPU time of each pass.
 #[derive(Clone, Debug)]
@@ -66,6 +67,7 @@ pub struct Renderer {
     ctx: Arc<Context>,
     sampler: Sampler,
     density: Image,
+    density_format: DensityFormat,
     placeholder_light: Image,
     /// The cached light volume, its key and the shear's threads (one per column).
     light: Option<(LightKey, Image, [u32; 2])>,
@@ -74,7 +76,9 @@ pub struct Renderer {
     march_passes: HashMap<Features, MarchPass>,
     profiler: Profiler,
     light_passes_run: u32,
-    volume: Volume,
+    /// The volume's size, and its bricks holding density (the occupancy less the crust).
+    dims: [usize; 3],
+    density_bricks: crate::occupancy::Occupancy,
     occupancy: Option<(crate::scene::Crust, Buffer)>,
     /// The last two frames' images (linear RGBA32F, TRANSFER_SRC_OPTIMAL): the newest for
     /// presenting by blit, the one before it while a present may still be reading it.
@@ -82,13 +86,32 @@ pub struct Renderer {
     count_samples: bool,
     /// The timeline every frame is recorded into, when one is being recorded.
     trace: Option<Trace>,
-    /// The density upload: when staging began, and its submission.
-    upload: (Instant, Submission),
+    /// The density upload, chunk by chunk: when staging began, and its submission.
+    upload: Vec<density::Staged>,
 }
 
 impl Renderer {
-    /// Uploads `volume` to the device; refuses volumes beyond the device's limits first.
+    /// Uploads `volume` to the device as f32; refuses volumes beyond the device's limits first.
     pub fn new(ctx: &Arc<Context>, volume: &Volume) -> Result<Self> {
+        Renderer::with_density(ctx, volume, DensityFormat::F32)
+    }
+
+    /// Uploads `volume` stored as `format` (resolve `auto` first with [`density::resolve`]).
+    pub fn with_density(
+        ctx: &Arc<Context>,
+        volume: &Volume,
+        format: DensityFormat,
+    ) -> Result<Self> {
+        Renderer::with_density_staging(ctx, volume, format, density::STAGING_BYTES)
+    }
+
+    /// [`Renderer::with_density`] through at most `staging_bytes` of host staging at a time.
+    pub fn with_density_staging(
+        ctx: &Arc<Context>,
+        volume: &Volume,
+        format: DensityFormat,
+        staging_bytes: u64,
+    ) -> Result<Self> {
         let limits = &ctx.properties.limits;
         let max3 = limits.max_image_dimension3_d as usize;
         if volume.dims.iter().any(|&d| d > max3) {
@@ -100,13 +123,23 @@ impl Renderer {
                 ),
             });
         }
-        check_memory(ctx, "density volume", 4 * volume.len() as u64)?;
+        let format = if format == DensityFormat::Auto {
+            density::resolve(ctx, volume, format)?.format
+        } else {
+            format
+        };
+        check_memory(
+            ctx,
+            "density volume",
+            format.texel_bytes() * volume.len() as u64,
+        )?;
+        let vk_format = density::vk_format(format);
         require_format(
             ctx,
-            vk::Format::R32_SFLOAT,
+            vk_format,
             vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR
                 | vk::FormatFeatureFlags::TRANSFER_DST,
-            "the density volume (R32_SFLOAT, linear filtering)",
+            &format!("the density volume ({vk_format:?}, linear filtering)"),
         )?;
         let extent = vk::Extent3D {
             width: volume.dims[0] as u32,
@@ -114,7 +147,7 @@ impl Renderer {
             depth: volume.dims[2] as u32,
         };
         let usage = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST;
-        let density = Image::new(ctx, "density", extent, vk::Format::R32_SFLOAT, true, usage)?;
+        let density = Image::new(ctx, "density", extent, vk_format, true, usage)?;
         let one = vk::Extent3D {
             width: 1,
             height: 1,
@@ -128,32 +161,14 @@ impl Renderer {
             true,
             usage,
         )?;
-        let staged = Instant::now();
-        let bytes: Vec<u8> = volume.data.iter().flat_map(|v| v.to_le_bytes()).collect();
-        let mut staging = Buffer::new(
-            ctx,
-            "density staging",
-            bytes.len() as u64,
-            vk::BufferUsageFlags::TRANSFER_SRC,
-            MemoryLocation::CpuToGpu,
-        )?;
-        staging.write(&bytes)?;
         let mut profiler = Profiler::new(ctx, 6)?;
-        let started = Instant::now();
-        one_shot(ctx, |cmd| {
-            profiler.reset(cmd);
-            profiler.copy(cmd, "upload density", |cmd| {
-                upload(ctx, cmd, &staging, &density)
-            });
-            clear(ctx, cmd, &placeholder_light);
-            Ok(())
-        })?;
-        let signalled = Instant::now();
-        let spans = profiler.spans()?;
+        let images = (&density, &placeholder_light);
+        let upload = density::upload(ctx, volume, format, images, &mut profiler, staging_bytes)?;
         Ok(Renderer {
             ctx: Arc::clone(ctx),
             sampler: Sampler::linear_clamp(ctx, "trilinear clamp")?,
             density,
+            density_format: format,
             placeholder_light,
             light: None,
             light_passes: HashMap::new(),
@@ -161,20 +176,19 @@ impl Renderer {
             march_passes: HashMap::new(),
             profiler,
             light_passes_run: 0,
-            volume: volume.clone(),
+            dims: volume.dims,
+            density_bricks: crate::occupancy::density_bricks(volume),
             occupancy: None,
             kept_frames: std::collections::VecDeque::new(),
             count_samples: false,
             trace: None,
-            upload: (
-                staged,
-                Submission {
-                    started,
-                    signalled,
-                    spans,
-                },
-            ),
+            upload,
         })
+    }
+
+    /// The format the density volume is stored in.
+    pub fn density_format(&self) -> DensityFormat {
+        self.density_format
     }
 
     /// Count the samples every ray takes (a little extra work per pixel) into [`Frame::samples`].
@@ -320,7 +334,7 @@ impl Renderer {
         if self.occupancy.as_ref().is_some_and(|(c, _)| c == crust) {
             return Ok(());
         }
-        let grid = crate::occupancy::build(&self.volume, crust);
+        let grid = crate::occupancy::with_crust(&self.density_bricks, self.dims, crust);
         let bytes: Vec<u8> = grid.flags.iter().flat_map(|f| f.to_le_bytes()).collect();
         let mut buffer = Buffer::new(
             &self.ctx,

@@ -9,9 +9,10 @@ use serde_json::{json, Value};
 impl Renderer {
     /// Records every later frame into `trace` (after the density upload, added now).
     pub fn set_trace(&mut self, mut trace: Trace) {
-        let (staged, upload) = &self.upload;
-        trace.cpu("stage density", *staged, upload.started);
-        trace.submission("upload", upload);
+        for (staged, upload) in &self.upload {
+            trace.cpu("stage density", *staged, upload.started);
+            trace.submission("upload", upload);
+        }
         self.trace = Some(trace);
     }
 

@@ -2,6 +2,7 @@
 //! that refuse a resource before it is allocated.
 
 use crate::error::{Error, Result};
+use crate::plan::limits::DeviceLimits;
 use crate::vk::commands::{barrier, Access};
 use crate::vk::memory::{whole_copy, Buffer, Image};
 use crate::vk::Context;
@@ -35,36 +36,6 @@ pub(super) fn words(bytes: &[u8]) -> Vec<u64> {
         .chunks_exact(4)
         .map(|c| u64::from(u32::from_le_bytes([c[0], c[1], c[2], c[3]])))
         .collect()
-}
-
-pub(super) fn upload(ctx: &Context, cmd: vk::CommandBuffer, staging: &Buffer, image: &Image) {
-    // The copy overwrites the whole image: discard, then make it a transfer target.
-    barrier(
-        ctx,
-        cmd,
-        Some(image.handle),
-        Access::UNDEFINED,
-        Access::TRANSFER_WRITE,
-    );
-    let region = whole_copy(image.extent);
-    // SAFETY: `cmd` is recording; the buffer holds exactly the image's texels.
-    unsafe {
-        ctx.device.cmd_copy_buffer_to_image(
-            cmd,
-            staging.handle,
-            image.handle,
-            vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-            &[region],
-        )
-    };
-    // Compute passes sample the uploaded density.
-    barrier(
-        ctx,
-        cmd,
-        Some(image.handle),
-        Access::TRANSFER_WRITE,
-        Access::COMPUTE_SAMPLE,
-    );
 }
 
 pub(super) fn clear(ctx: &Context, cmd: vk::CommandBuffer, image: &Image) {
@@ -124,15 +95,40 @@ pub(super) fn copy_to_buffer(
     barrier(ctx, cmd, None, from, Access::HOST_READ);
 }
 
-/// Refuses an allocation larger than the largest device-local heap, before allocating.
-pub(super) fn check_memory(ctx: &Context, what: &str, bytes: u64) -> Result<()> {
+/// Bytes of the largest device-local memory heap.
+fn largest_heap(ctx: &Context) -> u64 {
     let mp = &ctx.memory_properties;
-    let heap = mp.memory_heaps[..mp.memory_heap_count as usize]
+    mp.memory_heaps[..mp.memory_heap_count as usize]
         .iter()
         .filter(|h| h.flags.contains(vk::MemoryHeapFlags::DEVICE_LOCAL))
         .map(|h| h.size)
         .max()
-        .unwrap_or(0);
+        .unwrap_or(0)
+}
+
+/// The device's limits on what a plan allocates (see [`crate::plan::limits::check`]).
+pub fn device_limits(ctx: &Context) -> DeviceLimits {
+    let mut maintenance3 = vk::PhysicalDeviceMaintenance3Properties::default();
+    let mut props = vk::PhysicalDeviceProperties2::default().push_next(&mut maintenance3);
+    // SAFETY: the physical device belongs to the instance, which is Vulkan 1.2.
+    unsafe {
+        ctx.instance
+            .get_physical_device_properties2(ctx.physical, &mut props)
+    };
+    let l = &ctx.properties.limits;
+    DeviceLimits {
+        device: ctx.device_name.clone(),
+        max_image_3d: l.max_image_dimension3_d,
+        max_image_2d: l.max_image_dimension2_d,
+        device_memory: largest_heap(ctx),
+        max_allocation: maintenance3.max_memory_allocation_size,
+        max_storage_buffer_range: u64::from(l.max_storage_buffer_range),
+    }
+}
+
+/// Refuses an allocation larger than the largest device-local heap, before allocating.
+pub(super) fn check_memory(ctx: &Context, what: &str, bytes: u64) -> Result<()> {
+    let heap = largest_heap(ctx);
     if bytes > heap {
         return Err(Error::DeviceLimit {
             what: format!("{what} of {:.1} MiB", bytes as f64 / (1 << 20) as f64),

@@ -315,6 +315,8 @@ pub struct RenderCfg {
     /// Clip rays to the box, the cuts and the crust outline before marching; false marches
     /// the whole box (a baseline for measuring what clipping and skipping save).
     pub clip_to_material: bool,
+    /// How the density volume is stored on the device (`auto` picks from the volume).
+    pub density_format: DensityFormat,
 }
 
 impl Default for ImageCfg {
@@ -412,6 +414,7 @@ impl Default for RenderCfg {
             min_transmittance: 0.003,
             empty_space_skipping: true,
             clip_to_material: true,
+            density_format: DensityFormat::Auto,
         }
     }
 }
@@ -609,5 +612,7 @@ impl Scene {
 pub const MAX_CUTS: usize = 8;
 
 mod checks;
+mod density_format;
+pub use density_format::{DensityFormat, DENSITY_FORMATS};
 #[cfg(test)]
 mod tests;

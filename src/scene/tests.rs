@@ -188,3 +188,40 @@ fn a_vdb_volume_with_a_grid_parses_and_unknown_volume_keys_are_refused() {
         .to_string();
     assert!(err.contains("vdb"), "the allowed sources are listed: {err}");
 }
+
+#[test]
+fn density_format_is_read_and_a_bad_one_names_key_value_and_choices() {
+    assert_eq!(
+        parse("").unwrap().render.density_format,
+        DensityFormat::Auto
+    );
+    for f in DENSITY_FORMATS {
+        let s = parse(&format!("[render]\ndensity_format = \"{}\"\n", f.name())).unwrap();
+        assert_eq!(s.render.density_format, f);
+        // It prints back as it was written (presets --toml round-trips).
+        let text = toml::to_string(&s).unwrap();
+        assert!(
+            text.contains(&format!("density_format = \"{}\"", f.name())),
+            "{text}"
+        );
+    }
+    let err = parse("[render]\ndensity_format = \"r12\"\n")
+        .unwrap_err()
+        .to_string();
+    assert!(err.starts_with("s.toml:2:"), "{err}");
+    for part in [
+        "render.density_format",
+        "\"r12\"",
+        "\"auto\"",
+        "\"r8\"",
+        "\"r16\"",
+        "\"r16f\"",
+        "\"f32\"",
+    ] {
+        assert!(err.contains(part), "{part} missing: {err}");
+    }
+    let err = parse("[render]\ndensity_format = 8\n")
+        .unwrap_err()
+        .to_string();
+    assert!(err.starts_with("s.toml:2:"), "{err}");
+}
