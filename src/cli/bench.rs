@@ -35,6 +35,10 @@ pub struct Args {
     /// --width/--height say otherwise.
     #[arg(long, conflicts_with_all = ["compare", "trace", "steps"])]
     pub paper: bool,
+    /// Compare the density formats (f32, r16f, r16, r8): time, error against the reference
+    /// and against the f32 frame, with and without shadows (see docs/real-scale.md).
+    #[arg(long, conflicts_with_all = ["compare", "paper", "trace"])]
+    pub formats: bool,
     #[command(flatten)]
     pub trace: TraceArgs,
 }
@@ -43,6 +47,9 @@ pub struct Args {
 pub fn run(args: Args) -> anyhow::Result<()> {
     if args.paper {
         return super::paper::run(&args);
+    }
+    if args.formats {
+        return super::formats::run(&args);
     }
     args.trace.check()?;
     let mut trace = Trace::new();

@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod check;
 pub mod common;
+pub mod formats;
 pub mod generate;
 pub mod measure;
 pub mod ode_bench;

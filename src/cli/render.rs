@@ -74,7 +74,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let volume = trace.time(volume_phase(&scene), || {
         load_volume(&mut scene, &args.scene)
     })?;
-    let chosen = density::resolve(&ctx, &volume, scene.render.density_format)?;
+    let chosen = density::resolve(&ctx, volume.dims, scene.render.density_format)?;
     let plan = fitted_plan(&mut scene, volume.dims, given, &limits, Some(chosen))?;
     if args.explain {
         eprint!("{}", plan.to_text());

@@ -146,3 +146,6 @@ fn remedy(name: &str) -> &'static str {
         _ => "use a smaller --size",
     }
 }
+
+#[cfg(test)]
+mod tests;

@@ -122,3 +122,6 @@ fn light_bytes(scene: &Scene, res: u32) -> u64 {
         .product();
     texels * s.render.light_format.texel_bytes()
 }
+
+#[cfg(test)]
+mod tests;

@@ -98,29 +98,12 @@ pub fn decode(format: DensityFormat, bytes: &[u8]) -> Vec<f32> {
     }
 }
 
-/// The format `auto` picks for `volume`, and why. The rule follows the measurements in
-/// `docs/real-scale.md`: r8 when every density is a multiple of 1/255 (a grown crumb without
-/// crust compression is exactly 0 or 1, so r8 is lossless), r16 otherwise (its error, at most
-/// 7.6e-6 in density, adds nothing measurable to the image error against the reference, while
-/// r8 on the ramps of a compressed crust or a noise sponge does).
-pub fn auto_format(volume: &Volume) -> (DensityFormat, String) {
-    let inexact = volume
-        .data
-        .iter()
-        .filter(|&&v| ((v * 255.0).round() / 255.0 - v).abs() > f32::EPSILON)
-        .count();
-    if inexact == 0 {
-        let why = "auto: r8, every density is a multiple of 1/255 (lossless in 8 bits)";
-        (DensityFormat::R8, why.into())
-    } else {
-        let share = 100.0 * inexact as f64 / volume.len().max(1) as f64;
-        let why = format!(
-            "auto: r16, {share:.2}% of the densities lie between 8-bit steps (r8 would round \
-             them by up to 2.0e-3; r16 by at most 7.6e-6)"
-        );
-        (DensityFormat::R16, why)
-    }
-}
+/// Largest RMSE of linear RGB that `auto`'s image may differ from the f32 image by. Measured
+/// (docs/real-scale.md) on every preset at 128³: r16 differs by at most 6e-7 and leaves the
+/// RMSE against the CPU reference unchanged to four digits; r8 differs by 0.9–1.3e-4 and
+/// raises it by up to 2%, binary crumb included (its texels are exact, but lavapipe filters
+/// 8-bit textures at 8-bit precision), so r8 is not within the current error.
+pub const AUTO_RMSE_BOUND: f64 = 1e-5;
 
 /// A resolved density format and the notes the plan prints about how it was reached.
 #[derive(Clone, Debug, PartialEq)]
@@ -129,21 +112,32 @@ pub struct Chosen {
     pub notes: Vec<String>,
 }
 
-/// Resolves `requested` for `volume` on a device that supports the formats `supported` says
-/// yes to: `auto` by [`auto_format`], then the [`fallback`] chain past unsupported formats.
+/// Resolves `requested` on a device that supports the formats `supported` says yes to and
+/// has room for those `fits` says yes to: `auto` is r16 (see [`AUTO_RMSE_BOUND`]), or r8
+/// where r16 does not fit but r8 does; then the [`fallback`] chain past unsupported formats.
 pub fn choose(
     requested: DensityFormat,
-    volume: &Volume,
     supported: impl Fn(DensityFormat) -> bool,
+    fits: impl Fn(DensityFormat) -> bool,
 ) -> Result<Chosen> {
     let mut notes = Vec::new();
-    let mut format = if requested == DensityFormat::Auto {
-        let (format, why) = auto_format(volume);
-        notes.push(why);
-        format
-    } else {
-        requested
-    };
+    let mut format = requested;
+    if requested == DensityFormat::Auto {
+        format = DensityFormat::R16;
+        if !fits(format) && fits(DensityFormat::R8) && supported(DensityFormat::R8) {
+            format = DensityFormat::R8;
+            notes.push(
+                "auto: r8, as r16 does not fit the device (r8 adds about 1e-4 RMSE against \
+                 f32; see docs/real-scale.md)"
+                    .into(),
+            );
+        } else {
+            notes.push(format!(
+                "auto: r16, within RMSE {AUTO_RMSE_BOUND:.0e} of f32 at half its memory (r8 \
+                 would add about 1e-4, beyond the error f32 already has)"
+            ));
+        }
+    }
     while !supported(format) {
         let Some(next) = fallback(format) else {
             return Err(Error::DeviceLimit {
@@ -181,9 +175,16 @@ pub fn supported(ctx: &Context, format: DensityFormat) -> bool {
     props.optimal_tiling_features.contains(NEEDED)
 }
 
-/// [`choose`] with the device's own format support.
-pub fn resolve(ctx: &Context, volume: &Volume, requested: DensityFormat) -> Result<Chosen> {
-    choose(requested, volume, |f| supported(ctx, f))
+/// [`choose`] for a volume of `dims` voxels with the device's own format support, its largest
+/// allocation and its device memory.
+pub fn resolve(ctx: &Context, dims: [usize; 3], requested: DensityFormat) -> Result<Chosen> {
+    let limits = super::device_limits(ctx);
+    let voxels: u64 = dims.iter().map(|&d| d as u64).product();
+    let fits = |f: DensityFormat| {
+        let bytes = f.texel_bytes() * voxels;
+        bytes <= limits.max_allocation && bytes <= limits.device_memory
+    };
+    choose(requested, |f| supported(ctx, f), fits)
 }
 
 /// One chunk of the upload: when its conversion began, and its submission.

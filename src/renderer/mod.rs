@@ -124,7 +124,7 @@ impl Renderer {
             });
         }
         let format = if format == DensityFormat::Auto {
-            density::resolve(ctx, volume, format)?.format
+            density::resolve(ctx, volume.dims, format)?.format
         } else {
             format
         };

@@ -70,47 +70,42 @@ fn values_outside_the_contract_clamp_instead_of_wrapping() {
     }
 }
 
-fn volume(data: Vec<f32>) -> Volume {
-    let n = data.len();
-    Volume {
-        dims: [n, 1, 1],
-        data,
-        bbox: [0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
-    }
-}
-
 #[test]
-fn auto_takes_r8_only_where_it_is_lossless() {
-    let binary = volume(vec![0.0, 1.0, 1.0, 0.0]);
-    assert_eq!(auto_format(&binary).0, DensityFormat::R8);
-    let steps = volume((0..=255).map(|c| c as f32 / 255.0).collect());
-    assert_eq!(auto_format(&steps).0, DensityFormat::R8);
-    let ramp = volume(vec![0.0, 0.3, 1.0, 1.0]);
-    let (f, why) = auto_format(&ramp);
-    assert_eq!(f, DensityFormat::R16);
-    assert!(why.contains("25.00%"), "{why}");
+fn auto_is_r16_unless_only_r8_fits() {
+    let auto = choose(DensityFormat::Auto, |_| true, |_| true).unwrap();
+    assert_eq!(auto.format, DensityFormat::R16);
+    assert!(auto.notes[0].starts_with("auto: r16"), "{:?}", auto.notes);
+    let tight = choose(DensityFormat::Auto, |_| true, |f| f == DensityFormat::R8).unwrap();
+    assert_eq!(tight.format, DensityFormat::R8);
+    assert!(tight.notes[0].contains("does not fit"), "{:?}", tight.notes);
+    // Nothing fits: auto stays r16 and the plan's limit check names the bytes.
+    let none = choose(DensityFormat::Auto, |_| true, |_| false).unwrap();
+    assert_eq!(none.format, DensityFormat::R16);
+    // An explicit format is taken as asked, fitting or not.
+    let asked = choose(DensityFormat::F32, |_| true, |_| false).unwrap();
+    assert_eq!((asked.format, asked.notes.len()), (DensityFormat::F32, 0));
 }
 
 #[test]
 fn unsupported_formats_fall_back_to_the_next_larger_and_say_so() {
-    let binary = volume(vec![0.0, 1.0]);
-    let all = choose(DensityFormat::Auto, &binary, |_| true).unwrap();
-    assert_eq!(all.format, DensityFormat::R8);
-    assert_eq!(all.notes.len(), 1);
-    let no_unorm = choose(DensityFormat::Auto, &binary, |f| {
-        !matches!(f, DensityFormat::R8 | DensityFormat::R16)
-    })
-    .unwrap();
-    assert_eq!(no_unorm.format, DensityFormat::R16f);
-    assert_eq!(no_unorm.notes.len(), 3, "{:?}", no_unorm.notes);
-    assert!(no_unorm.notes[1].contains("r8 is not supported"));
-    let only_f32 = choose(DensityFormat::R16, &binary, |f| f == DensityFormat::F32).unwrap();
+    let no_unorm = |f| !matches!(f, DensityFormat::R8 | DensityFormat::R16);
+    let auto = choose(DensityFormat::Auto, no_unorm, |_| true).unwrap();
+    assert_eq!(auto.format, DensityFormat::R16f);
+    assert_eq!(auto.notes.len(), 2, "{:?}", auto.notes);
+    assert!(
+        auto.notes[1].contains("r16 is not supported here"),
+        "{:?}",
+        auto.notes
+    );
+    let r8 = choose(DensityFormat::R8, no_unorm, |_| true).unwrap();
+    assert_eq!((r8.format, r8.notes.len()), (DensityFormat::R16f, 2));
+    let only_f32 = choose(DensityFormat::R16, |f| f == DensityFormat::F32, |_| true).unwrap();
     assert_eq!(only_f32.format, DensityFormat::F32);
-    let explicit = choose(DensityFormat::R16f, &binary, |_| true).unwrap();
+    let explicit = choose(DensityFormat::R16f, |_| true, |_| true).unwrap();
     assert_eq!(
         (explicit.format, explicit.notes.len()),
         (DensityFormat::R16f, 0)
     );
-    let err = choose(DensityFormat::R8, &binary, |_| false).unwrap_err();
+    let err = choose(DensityFormat::R8, |_| false, |_| true).unwrap_err();
     assert!(err.to_string().contains("r8 requested"), "{err}");
 }
