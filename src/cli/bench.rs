@@ -39,6 +39,12 @@ pub struct Args {
     /// and against the f32 frame, with and without shadows (see docs/real-scale.md).
     #[arg(long, conflicts_with_all = ["compare", "paper", "trace"])]
     pub formats: bool,
+    /// With --formats: also measure these light-volume resolutions (comma-separated).
+    #[arg(long, value_delimiter = ',', requires = "formats")]
+    pub light_res_list: Vec<u32>,
+    /// With --formats: also measure these primary step counts (comma-separated).
+    #[arg(long, value_delimiter = ',', requires = "formats")]
+    pub steps_list: Vec<u32>,
     #[command(flatten)]
     pub trace: TraceArgs,
 }

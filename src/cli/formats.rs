@@ -5,8 +5,8 @@
 
 use super::bench::Args;
 use super::common::{load_volume, open_context};
-use super::measure::{measure, Measured, Reference};
-use miga::plan::scale::{self, Given};
+use super::measure::Reference;
+use miga::plan::scale;
 use miga::renderer::{density, Frame, Renderer};
 use miga::scene::{DensityFormat, ShadowMode};
 use serde_json::json;
@@ -33,6 +33,61 @@ fn image_error(a: &Frame, b: &Frame) -> (f64, f64) {
     ((sum / n.max(1) as f64).sqrt(), max)
 }
 
+/// Renders `scene` `frames` times (at least once), the light volume recomputed each time;
+/// the median GPU time of each pass, the error against the reference, and the last frame.
+fn measured(
+    renderer: &mut Renderer,
+    scene: &miga::scene::Scene,
+    frames: u32,
+    reference: &Reference,
+) -> miga::Result<(serde_json::Value, Frame)> {
+    let mut times: Vec<Vec<(String, f64)>> = Vec::new();
+    let mut last = None;
+    for _ in 0..frames.max(1) {
+        renderer.invalidate_light();
+        let frame = renderer.render(scene)?;
+        times.push(
+            frame
+                .timings
+                .iter()
+                .map(|t| (t.name.clone(), t.gpu_ms))
+                .collect(),
+        );
+        last = Some(frame);
+    }
+    let frame = last.ok_or_else(|| miga::Error::Internal("no frame measured".into()))?;
+    let mut passes = serde_json::Map::new();
+    let mut total = 0.0;
+    for (i, (name, _)) in times[0].iter().enumerate() {
+        let mut v: Vec<f64> = times.iter().map(|t| t[i].1).collect();
+        v.sort_by(f64::total_cmp);
+        let median = v[v.len() / 2];
+        total += median;
+        passes.insert(name.clone(), json!(median));
+    }
+    let err = reference.error(&frame);
+    let value = json!({
+        "steps": scene.render.steps,
+        "light_res": scene.render.light_res,
+        "shadows": scene.render.shadows.name(),
+        "passes_ms": passes,
+        "total_gpu_ms": total,
+        "rmse": err.rmse,
+        "max_err": err.max_err,
+    });
+    Ok((value, frame))
+}
+
+fn note(what: &str, row: &serde_json::Value, vs_f32: Option<f64>) {
+    eprintln!(
+        "miga: {what:<28} {:>10.1} ms {}  RMSE vs reference {:.3e}{}",
+        row["total_gpu_ms"].as_f64().unwrap_or(0.0),
+        row["passes_ms"],
+        row["rmse"].as_f64().unwrap_or(0.0),
+        vs_f32.map_or(String::new(), |e| format!("  vs f32 {e:.3e}"))
+    );
+}
+
 /// Runs `miga bench --formats`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let mut scene = args.scene.load()?;
@@ -40,13 +95,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     scene.render.steps = args.steps.unwrap_or(scene.render.steps);
     scene.render.light_method = args.light_method.unwrap_or(scene.render.light_method);
     scene.validate()?;
-    let mut volume_scene = scene.clone();
-    let volume = load_volume(&mut volume_scene, &args.scene)?;
-    scene = volume_scene;
-    let given = Given {
-        steps: args.steps.is_some(),
-        light_res: false,
-    };
+    let volume = load_volume(&mut scene, &args.scene)?;
+    let given = super::render::given_keys(&args.scene, args.steps.is_some(), false)?;
     let fitted = scale::fit(&mut scene, volume.dims, given);
     for note in &fitted {
         eprintln!("miga: {note}");
@@ -56,10 +106,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let auto = density::resolve(&ctx, volume.dims, DensityFormat::Auto)?;
     eprintln!("miga: {}", auto.notes.join("; "));
     let reference = Reference::new(&scene, &volume, args.measure.pixels);
+    let frames = args.measure.frames;
     let mut shadowless = scene.clone();
     shadowless.render.shadows = ShadowMode::None;
     let mut rows = Vec::new();
-    let mut baseline: Option<(Frame, Frame)> = None;
+    let mut baseline: Option<Frame> = None;
     for format in FORMATS {
         if !density::supported(&ctx, format) {
             eprintln!(
@@ -70,36 +121,43 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             continue;
         }
         let mut renderer = Renderer::with_density(&ctx, &volume, format)?;
-        let lit: Measured = measure(&mut renderer, &scene, args.measure.frames, &reference)?;
-        let lit_frame = renderer.render(&scene)?;
-        let dark: Measured = measure(&mut renderer, &shadowless, args.measure.frames, &reference)?;
-        let dark_frame = renderer.render(&shadowless)?;
-        drop(renderer);
-        let (base_lit, base_dark) = baseline.get_or_insert((lit_frame.clone(), dark_frame.clone()));
-        let (vs_f32, max_vs_f32) = image_error(&lit_frame, base_lit);
-        let (dark_vs_f32, _) = image_error(&dark_frame, base_dark);
-        eprintln!(
-            "miga: {:<5} {:>10.1} ms (light {:>8.1}, march {:>8.1})  RMSE vs reference {:.3e}  \
-             vs f32 {:.3e} (max {:.3e})  shadowless {:>8.1} ms, vs f32 {:.3e}",
-            format.name(),
-            lit.total_gpu_ms,
-            lit.light_ms,
-            lit.march_ms,
-            lit.rmse,
-            vs_f32,
-            max_vs_f32,
-            dark.total_gpu_ms,
-            dark_vs_f32
-        );
-        rows.push(json!({
-            "format": format.name(),
-            "shadows": lit,
-            "rmse_vs_f32": vs_f32,
-            "max_vs_f32": max_vs_f32,
-            "shadowless": dark,
-            "shadowless_rmse_vs_f32": dark_vs_f32,
-        }));
+        let (mut row, frame) = measured(&mut renderer, &scene, frames, &reference)?;
+        let base = baseline.get_or_insert_with(|| frame.clone());
+        let (vs_f32, max_vs_f32) = image_error(&frame, base);
+        row["density_format"] = json!(format.name());
+        row["rmse_vs_f32"] = json!(vs_f32);
+        row["max_vs_f32"] = json!(max_vs_f32);
+        note(format.name(), &row, Some(vs_f32));
+        rows.push(row);
+        if format == DensityFormat::F32 || format == auto.format {
+            let (mut row, _) = measured(&mut renderer, &shadowless, frames, &reference)?;
+            row["density_format"] = json!(format.name());
+            note(&format!("{} shadowless", format.name()), &row, None);
+            rows.push(row);
+        }
     }
+    let mut renderer = Renderer::with_density(&ctx, &volume, auto.format)?;
+    for &res in &args.light_res_list {
+        let mut s = scene.clone();
+        s.render.light_res = res;
+        let (mut row, _) = measured(&mut renderer, &s, frames, &reference)?;
+        row["density_format"] = json!(auto.format.name());
+        note(
+            &format!("{} light_res {res}", auto.format.name()),
+            &row,
+            None,
+        );
+        rows.push(row);
+    }
+    for &steps in &args.steps_list {
+        let mut s = scene.clone();
+        s.render.steps = steps;
+        let (mut row, _) = measured(&mut renderer, &s, frames, &reference)?;
+        row["density_format"] = json!(auto.format.name());
+        note(&format!("{} steps {steps}", auto.format.name()), &row, None);
+        rows.push(row);
+    }
+    drop(renderer);
     let device = ctx.device_name.clone();
     drop(ctx);
     if debug.errors() > 0 {
@@ -114,13 +172,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         "steps": r.steps,
         "light_res": r.light_res,
         "light_method": scene.light_method().name(),
-        "frames": args.measure.frames,
+        "frames": frames,
         "reference_pixels": reference.pixels.len(),
         "reference_seconds": reference.seconds,
         "fitted": fitted,
         "auto": auto.format.name(),
         "auto_notes": auto.notes,
-        "formats": rows,
+        "rows": rows,
     });
     if args.json {
         println!("{value}");

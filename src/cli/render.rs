@@ -57,7 +57,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let ctx = trace.time("open device", || open_context(&args.scene))?;
     let limits = miga::renderer::device_limits(&ctx);
-    let given = given_keys(&args)?;
+    let given = given_keys(
+        &args.scene,
+        args.flags.steps.is_some(),
+        args.flags.light_res.is_some(),
+    )?;
     // A generated volume's size is known before it grows: refuse it now if it cannot fit
     // (`auto` counted as r8, its smallest, so only what cannot fit at all is refused).
     if matches!(
@@ -132,12 +136,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 }
 
 /// The scaled keys the user gave: in the scene file's `[render]` table or as flags.
-fn given_keys(args: &Args) -> miga::Result<Given> {
-    let flags = Given {
-        steps: args.flags.steps.is_some(),
-        light_res: args.flags.light_res.is_some(),
-    };
-    let file = match (&args.scene.scene, &args.scene.preset) {
+pub fn given_keys(scene: &SceneArgs, steps: bool, light_res: bool) -> miga::Result<Given> {
+    let flags = Given { steps, light_res };
+    let file = match (&scene.scene, &scene.preset) {
         (Some(path), None) => {
             let text = std::fs::read_to_string(path).map_err(|source| miga::Error::Io {
                 path: path.clone(),

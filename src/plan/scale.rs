@@ -10,8 +10,14 @@ use crate::scene::{Scene, ShadowMode};
 /// chosen for; volumes up to this size are left exactly as the scene says.
 pub const BASE_SIZE: usize = 128;
 
-/// Most bytes a scaled light volume may take (an explicit `light_res` may take more). At 512³
-/// the shear's grid for the default light at light_res 512 is about 0.4 GiB in r16f.
+/// Largest light-volume resolution the scaling goes to. Measured on the default slice with a
+/// 512³ crumb at 1440×990 (docs/real-scale.md): light_res 128 / 256 / 448 gave RMSE 1.45e-3 /
+/// 6.6e-4 / 6.2e-4 against the reference for a shear pass of 1.4 / 4.3 / 25–39 s on lavapipe:
+/// 256 has 93% of the gain for a sixth of the time.
+pub const LIGHT_RES_CAP: u32 = 256;
+
+/// Most bytes a scaled light volume may take (an explicit `light_res` may take more): the
+/// bound that holds before [`LIGHT_RES_CAP`] for a point light's larger cube grid.
 pub const LIGHT_BUDGET: u64 = 512 << 20;
 
 /// Which of the scaled keys the user gave explicitly.
@@ -84,16 +90,15 @@ pub fn fit(scene: &mut Scene, dims: [usize; 3], given: Given) -> Vec<String> {
     notes
 }
 
-/// Scales `light_res` with the volume, up to the volume's own resolution and
-/// [`LIGHT_BUDGET`] bytes of light volume; the note says which bound held.
+/// Scales `light_res` with the volume, up to the volume's own resolution, [`LIGHT_RES_CAP`]
+/// and [`LIGHT_BUDGET`] bytes of light volume; the note says which bound held.
 fn light_res(scene: &mut Scene, n: usize, factor: f64, given: bool) -> String {
     let from = scene.render.light_res;
     if given {
         return format!("light_res: {from} as given (not scaled)");
     }
-    let wanted = ((f64::from(from) * factor).round() as u32)
-        .min(n as u32)
-        .min(2048);
+    let scaled = ((f64::from(from) * factor).round() as u32).min(n as u32);
+    let wanted = scaled.min(LIGHT_RES_CAP.max(from));
     let mut res = wanted;
     while res > from && light_bytes(scene, res) > LIGHT_BUDGET {
         res = (res * 7 / 8).max(from);
@@ -104,6 +109,11 @@ fn light_res(scene: &mut Scene, n: usize, factor: f64, given: bool) -> String {
         format!(
             "capped from {wanted} by the {} MiB light budget",
             LIGHT_BUDGET >> 20
+        )
+    } else if wanted < scaled {
+        format!(
+            "capped from {scaled} at {LIGHT_RES_CAP} (beyond it the light pass costs far more \
+             than the error it saves; docs/real-scale.md)"
         )
     } else {
         "the light volume scaled with the volume".into()

@@ -31,26 +31,26 @@ fn steps_scale_so_that_the_step_stays_the_same_in_voxels() {
 }
 
 #[test]
-fn the_light_volume_grows_with_the_volume_within_its_budget() {
-    let mut s = Scene::builtin_default();
-    let notes = fit(&mut s, [256; 3], Given::default());
-    assert_eq!(s.render.light_res, 256, "{notes:?}");
-    assert!(light_bytes(&s, 256) <= LIGHT_BUDGET);
-    for n in [512usize, 1024] {
+fn the_light_volume_grows_with_the_volume_up_to_its_cap() {
+    for (n, res) in [(192usize, 192u32), (256, 256), (512, 256), (1024, 256)] {
         let mut s = Scene::builtin_default();
         let notes = fit(&mut s, [n; 3], Given::default());
-        let res = s.render.light_res;
-        assert!(res > 256 && res <= n as u32, "{n}: {res}");
-        assert!(light_bytes(&s, res) <= LIGHT_BUDGET, "{n}: {res}");
-        // The cap is tight: one step of 1/8 more would not fit (or the volume's own res).
-        assert!(res == n as u32 || light_bytes(&s, res * 8 / 7 + 1) > LIGHT_BUDGET);
+        assert_eq!(s.render.light_res, res, "{n}: {notes:?}");
+        assert!(light_bytes(&s, res) <= LIGHT_BUDGET);
         let line = notes.iter().find(|l| l.starts_with("light_res")).unwrap();
         assert!(line.contains(&format!("128 -> {res}")), "{line}");
+        assert_eq!(line.contains("capped"), n > 256, "{line}");
         assert!(
             notes.iter().any(|l| l.starts_with("light method: shear")),
             "{notes:?}"
         );
     }
+    // A point light's cube grid is larger: the byte budget holds it below the cap if needed.
+    let mut s = Scene::builtin_default();
+    s.light.kind = crate::scene::LightKind::Point;
+    fit(&mut s, [1024; 3], Given::default());
+    assert!(s.render.light_res <= LIGHT_RES_CAP);
+    assert!(light_bytes(&s, s.render.light_res) <= LIGHT_BUDGET);
     // No light volume, nothing to scale.
     let mut s = Scene::builtin_default();
     s.render.shadows = ShadowMode::Naive;
