@@ -78,7 +78,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let volume = trace.time(volume_phase(&scene), || {
         load_volume(&mut scene, &args.scene)
     })?;
-    let chosen = density::resolve(&ctx, volume.dims, scene.render.density_format)?;
+    let chosen = choose_format(&ctx, &scene, volume.dims, given, &limits)?;
     let plan = fitted_plan(&mut scene, volume.dims, given, &limits, Some(chosen))?;
     if args.explain {
         eprint!("{}", plan.to_text());
@@ -149,6 +149,24 @@ pub fn given_keys(scene: &SceneArgs, steps: bool, light_res: bool) -> miga::Resu
         _ => Given::default(),
     };
     Ok(flags.or(file))
+}
+
+/// Resolves the density format for the device: `auto` takes r8 where the whole plan with r16
+/// would not fit the device's limits.
+fn choose_format(
+    ctx: &miga::vk::Context,
+    scene: &Scene,
+    dims: [usize; 3],
+    given: Given,
+    limits: &DeviceLimits,
+) -> miga::Result<density::Chosen> {
+    let fits = |f: DensityFormat| {
+        let mut s = scene.clone();
+        s.render.density_format = f;
+        fitted_plan(&mut s, dims, given, limits, None).is_ok()
+    };
+    let requested = scene.render.density_format;
+    density::choose(requested, |f| density::supported(ctx, f), fits)
 }
 
 /// Fits `scene` to a volume of `dims` voxels (steps, light volume and, once the volume is
