@@ -187,6 +187,46 @@ pub fn resolve(ctx: &Context, dims: [usize; 3], requested: DensityFormat) -> Res
     choose(requested, |f| supported(ctx, f), fits)
 }
 
+/// Creates the density image for `volume` stored as `format` (`auto` resolved), after
+/// checking the device's 3D image size, its memory and the format's support.
+pub(super) fn create_image(
+    ctx: &Arc<Context>,
+    volume: &Volume,
+    format: DensityFormat,
+) -> Result<(Image, DensityFormat)> {
+    let max3 = ctx.properties.limits.max_image_dimension3_d as usize;
+    if volume.dims.iter().any(|&d| d > max3) {
+        return Err(Error::DeviceLimit {
+            what: format!("volume of {:?} voxels", volume.dims),
+            detail: format!(
+                "{} allows 3D images up to {max3} per axis; use a smaller --size or resample the .vol",
+                ctx.device_name
+            ),
+        });
+    }
+    let format = match format {
+        DensityFormat::Auto => resolve(ctx, volume.dims, format)?.format,
+        f => f,
+    };
+    let bytes = format.texel_bytes() * volume.len() as u64;
+    super::transfer::check_memory(ctx, "density volume", bytes)?;
+    let vk_format = vk_format(format);
+    super::transfer::require_format(
+        ctx,
+        vk_format,
+        NEEDED,
+        &format!("the density volume ({vk_format:?}, linear filtering)"),
+    )?;
+    let extent = vk::Extent3D {
+        width: volume.dims[0] as u32,
+        height: volume.dims[1] as u32,
+        depth: volume.dims[2] as u32,
+    };
+    let usage = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST;
+    let image = Image::new(ctx, "density", extent, vk_format, true, usage)?;
+    Ok((image, format))
+}
+
 /// One chunk of the upload: when its conversion began, and its submission.
 pub(super) type Staged = (Instant, Submission);
 

@@ -112,42 +112,8 @@ impl Renderer {
         format: DensityFormat,
         staging_bytes: u64,
     ) -> Result<Self> {
-        let limits = &ctx.properties.limits;
-        let max3 = limits.max_image_dimension3_d as usize;
-        if volume.dims.iter().any(|&d| d > max3) {
-            return Err(Error::DeviceLimit {
-                what: format!("volume of {:?} voxels", volume.dims),
-                detail: format!(
-                    "{} allows 3D images up to {max3} per axis; use a smaller --size or resample the .vol",
-                    ctx.device_name
-                ),
-            });
-        }
-        let format = if format == DensityFormat::Auto {
-            density::resolve(ctx, volume.dims, format)?.format
-        } else {
-            format
-        };
-        check_memory(
-            ctx,
-            "density volume",
-            format.texel_bytes() * volume.len() as u64,
-        )?;
-        let vk_format = density::vk_format(format);
-        require_format(
-            ctx,
-            vk_format,
-            vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR
-                | vk::FormatFeatureFlags::TRANSFER_DST,
-            &format!("the density volume ({vk_format:?}, linear filtering)"),
-        )?;
-        let extent = vk::Extent3D {
-            width: volume.dims[0] as u32,
-            height: volume.dims[1] as u32,
-            depth: volume.dims[2] as u32,
-        };
+        let (density, format) = density::create_image(ctx, volume, format)?;
         let usage = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST;
-        let density = Image::new(ctx, "density", extent, vk_format, true, usage)?;
         let one = vk::Extent3D {
             width: 1,
             height: 1,
