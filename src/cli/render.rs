@@ -62,19 +62,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         args.flags.steps.is_some(),
         args.flags.light_res.is_some(),
     )?;
-    // A generated volume's size is known before it grows: refuse it now if it cannot fit
-    // (`auto` counted as r8, its smallest, so only what cannot fit at all is refused).
-    if matches!(
-        scene.volume.source,
-        VolumeSource::Crumb | VolumeSource::Noise
-    ) {
-        let dims = [scene.volume.size as usize; 3];
-        let mut s = scene.clone();
-        if s.render.density_format == DensityFormat::Auto {
-            s.render.density_format = DensityFormat::R8;
-        }
-        fitted_plan(&mut s, dims, given, &limits, None)?;
-    }
+    refuse_before_growing(&scene, given, &limits)?;
     let volume = trace.time(volume_phase(&scene), || {
         load_volume(&mut scene, &args.scene)
     })?;
@@ -149,6 +137,23 @@ pub fn given_keys(scene: &SceneArgs, steps: bool, light_res: bool) -> miga::Resu
         _ => Given::default(),
     };
     Ok(flags.or(file))
+}
+
+/// A generated volume's size is known before it grows: refuses it now if it cannot fit
+/// (`auto` counted as r8, its smallest, so only what cannot fit at all is refused).
+fn refuse_before_growing(scene: &Scene, given: Given, limits: &DeviceLimits) -> miga::Result<()> {
+    if !matches!(
+        scene.volume.source,
+        VolumeSource::Crumb | VolumeSource::Noise
+    ) {
+        return Ok(());
+    }
+    let dims = [scene.volume.size as usize; 3];
+    let mut s = scene.clone();
+    if s.render.density_format == DensityFormat::Auto {
+        s.render.density_format = DensityFormat::R8;
+    }
+    fitted_plan(&mut s, dims, given, limits, None).map(|_| ())
 }
 
 /// Resolves the density format for the device: `auto` takes r8 where the whole plan with r16
