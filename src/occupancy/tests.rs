@@ -122,3 +122,30 @@ fn loaf_bricks_are_occupied_wherever_the_crust_reaches() {
     // The loaf's core is skipped.
     assert_eq!(o.flags[1 + 4 + 16], 0, "brick (1, 1, 1)");
 }
+
+#[test]
+fn the_density_bricks_and_a_crust_rebuild_the_occupancy_for_any_crust() {
+    // What the renderer keeps instead of the volume must rebuild `build` exactly.
+    let mut v = Volume::filled([40, 24, 17], 0.0);
+    for i in (0..v.data.len()).step_by(977) {
+        v.data[i] = 0.5;
+    }
+    let density = density_bricks(&v);
+    let none = Crust {
+        shape: CrustShape::None,
+        ..Crust::default()
+    };
+    assert_eq!(density, build(&v, &none));
+    for shape in [CrustShape::Cylinder, CrustShape::Box, CrustShape::Loaf] {
+        let crust = Crust {
+            shape,
+            ..Crust::default()
+        };
+        let rebuilt = with_crust(&density, v.dims, &crust);
+        assert_eq!(rebuilt, build(&v, &crust), "{shape:?}");
+        assert!(
+            rebuilt.empty_fraction() < density.empty_fraction(),
+            "{shape:?}"
+        );
+    }
+}
