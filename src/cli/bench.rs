@@ -35,6 +35,16 @@ pub struct Args {
     /// --width/--height say otherwise.
     #[arg(long, conflicts_with_all = ["compare", "trace", "steps"])]
     pub paper: bool,
+    /// Compare the density formats (f32, r16f, r16, r8): time, error against the reference
+    /// and against the f32 frame, with and without shadows (see docs/real-scale.md).
+    #[arg(long, conflicts_with_all = ["compare", "paper", "trace"])]
+    pub formats: bool,
+    /// With --formats: also measure these light-volume resolutions (comma-separated).
+    #[arg(long, value_delimiter = ',', requires = "formats")]
+    pub light_res_list: Vec<u32>,
+    /// With --formats: also measure these primary step counts (comma-separated).
+    #[arg(long, value_delimiter = ',', requires = "formats")]
+    pub steps_list: Vec<u32>,
     #[command(flatten)]
     pub trace: TraceArgs,
 }
@@ -43,6 +53,9 @@ pub struct Args {
 pub fn run(args: Args) -> anyhow::Result<()> {
     if args.paper {
         return super::paper::run(&args);
+    }
+    if args.formats {
+        return super::formats::run(&args);
     }
     args.trace.check()?;
     let mut trace = Trace::new();
