@@ -317,12 +317,11 @@ vec3 toward_light(vec3 p, out float dist) {
     return P.light_dir.xyz;
 }
 
-// Optical depth from volume point p to the light (or to the box exit), by the midpoint rule
-// with the shadow step, the last step clipped to the exit. Used by the light pass at every
-// light voxel and by naive shadows at every primary sample, so both march the same way.
-float optical_depth_to_light(vec3 p) {
-    float dist;
-    vec3 w = toward_light(p, dist);
+// Optical depth from volume point p along the unit world direction w out to world distance
+// `dist` (or the box exit), by the midpoint rule with the shadow step, the last step
+// clipped to the exit; stops at `cap`. Shared by the light pass, naive shadows and the
+// occlusion and scattering passes, so all march the same way.
+float optical_depth_along(vec3 p, vec3 w, float dist, float cap) {
     vec3 dv = w / P.vol_size.xyz;
     vec2 span = material_interval(p, dv);
     float t_start = max(span.x, 0.0);
@@ -341,9 +340,17 @@ float optical_depth_to_light(vec3 p) {
         }
         g_shadow_samples += 1u;
         tau += extinction_at(q) * seg;
-        if (tau > P.shadow.y) {
-            return P.shadow.y;
+        if (tau > cap) {
+            return cap;
         }
     }
     return tau;
+}
+
+// Optical depth from volume point p to the light (or to the box exit). Used by the light
+// pass at every light voxel and by naive shadows at every primary sample.
+float optical_depth_to_light(vec3 p) {
+    float dist;
+    vec3 w = toward_light(p, dist);
+    return optical_depth_along(p, w, dist, P.shadow.y);
 }

@@ -16,6 +16,12 @@ layout(constant_id = 10) const bool CLIP_TO_MATERIAL = true;
 // The light volume of a point light on six projective grids around it (the shear's), read
 // through P.light_faces instead of P.light_map.
 layout(constant_id = 11) const bool CUBE_GRID = false;
+// Henyey–Greenstein phase with g = P.scatter.x != 0 (false: isotropic, the paper's model).
+layout(constant_id = 12) const bool PHASE_HG = false;
+// Add the multiple-scattering volume's in-scattered radiance (shaders/scatter.comp).
+layout(constant_id = 13) const bool MULTIPLE = false;
+// A sky (constant environment radiance P.sky.rgb) seen through the occlusion volume.
+layout(constant_id = 14) const bool SKY = false;
 
 const uint SHADOWS_NONE = 0u;
 const uint SHADOWS_PRECOMPUTED = 1u;
@@ -70,4 +76,7 @@ layout(std140, set = 0, binding = 0) uniform Params {
     // the light pass: (face, first tile) of the faces kept, two pairs per vector, and
     // (faces kept, tiles) in [3].
     uvec4 light_columns[4];
+    vec4 scatter;      // x = phase g (Henyey–Greenstein)
+    vec4 sky;          // rgb = sky radiance
+    uvec4 scatter_dims; // x = resolution of the occlusion and scattering volumes, y = directions
 } P;

@@ -24,6 +24,9 @@ pub struct MarchInputs<'a> {
     pub occupancy: &'a Buffer,
     /// Per-row sample counters.
     pub counters: &'a Buffer,
+    /// The occlusion volume (sky) and the multiple-scattering volume, or placeholders.
+    pub occlusion: &'a Image,
+    pub scatter: &'a Image,
 }
 
 /// The primary march for one set of shader features.
@@ -41,6 +44,8 @@ impl MarchPass {
             vk::DescriptorType::STORAGE_IMAGE,
             vk::DescriptorType::STORAGE_BUFFER,
             vk::DescriptorType::STORAGE_BUFFER,
+            vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
+            vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
         ];
         let pipeline = ComputePipeline::new(
             ctx,
@@ -63,6 +68,8 @@ impl MarchPass {
             target,
             occupancy,
             counters,
+            occlusion,
+            scatter,
         } = *inputs;
         self.pipeline.bind_uniform(0, params);
         self.pipeline
@@ -72,6 +79,10 @@ impl MarchPass {
         self.pipeline.bind_image(3, target.view, None);
         self.pipeline.bind_storage(4, occupancy.handle);
         self.pipeline.bind_storage(5, counters.handle);
+        self.pipeline
+            .bind_image(6, occlusion.view, Some(sampler.handle));
+        self.pipeline
+            .bind_image(7, scatter.view, Some(sampler.handle));
         // Every pixel is written: discard old contents, make the image writable.
         barrier(
             ctx,

@@ -4,4 +4,6 @@ pub mod light_shear;
 pub mod light_sweep;
 pub mod light_volume;
 pub mod march;
+pub mod occlusion;
 pub mod params;
+pub mod scatter;

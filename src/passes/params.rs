@@ -3,7 +3,9 @@
 
 use super::light_shear::{Affine, CubeFrame, ShearFrame, CUBE_FACES, FACE_VECS, IDENTITY};
 use crate::color::{gradient, GRADIENT_LEN};
-use crate::scene::{CrustShape, LightFormat, LightKind, LightMethod, Scene, ShadowMode, MAX_CUTS};
+use crate::scene::{
+    CrustShape, LightFormat, LightKind, LightMethod, Scattering, Scene, ShadowMode, MAX_CUTS,
+};
 use crate::shape::MAX_BITES;
 use glam::Vec3;
 
@@ -45,6 +47,12 @@ pub struct GpuParams {
     pub light_faces: [[f32; 4]; FACE_VECS * CUBE_FACES],
     /// The cube grid's tiles of columns, face after face ([`CubeFrame::column_table`]).
     pub light_columns: [[u32; 4]; 4],
+    /// x = Henyey–Greenstein g.
+    pub scatter: [f32; 4],
+    /// rgb = sky radiance.
+    pub sky: [f32; 4],
+    /// x = resolution of the occlusion and multiple-scattering volumes, y = directions.
+    pub scatter_dims: [u32; 4],
 }
 
 impl GpuParams {
@@ -91,11 +99,18 @@ impl GpuParams {
             c.iter()
                 .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
         }
+        for c in [self.scatter, self.sky] {
+            c.iter()
+                .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
+        }
+        self.scatter_dims
+            .iter()
+            .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
         out
     }
 }
 
-/// Feature switches compiled into the shaders (specialization constants 0..=11).
+/// Feature switches compiled into the shaders (specialization constants 0..=14).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Features {
     pub shadow_mode: u32,
@@ -114,6 +129,12 @@ pub struct Features {
     pub slices: bool,
     /// The light volume is a point light's cube grid (the shear), not a box-aligned one.
     pub cube_grid: bool,
+    /// Henyey–Greenstein phase (g ≠ 0 and a light); isotropic otherwise.
+    pub phase_hg: bool,
+    /// The march adds the multiple-scattering volume.
+    pub multiple: bool,
+    /// A sky seen through the occlusion volume.
+    pub sky: bool,
 }
 
 impl Features {
@@ -147,11 +168,14 @@ impl Features {
             num_bites: scene.bite.len() as u32,
             slices: scene.slices.active(),
             cube_grid: matches!(LightGrid::of(scene), LightGrid::Cube(_)),
+            phase_hg: scene.material.phase_g != 0.0 && light_kind != 0,
+            multiple: needs_multiple(scene),
+            sky: scene.sky.active(),
         }
     }
 
-    /// The values of specialization constants 0..=11.
-    pub fn constants(&self) -> [u32; 12] {
+    /// The values of specialization constants 0..=14.
+    pub fn constants(&self) -> [u32; 15] {
         [
             self.shadow_mode,
             self.light_kind,
@@ -165,13 +189,49 @@ impl Features {
             self.slices as u32,
             self.clip as u32,
             self.cube_grid as u32,
+            self.phase_hg as u32,
+            self.multiple as u32,
+            self.sky as u32,
         ]
+    }
+
+    /// True when the occlusion pass must fill an occlusion volume.
+    pub fn needs_occlusion(&self) -> bool {
+        self.sky
     }
 
     /// True when a light pass must fill a light volume.
     pub fn needs_light_volume(&self) -> bool {
         self.shadow_mode == 1
     }
+}
+
+/// Why `scene` runs no multiple-scattering pass, or `None` when it runs one: it asks for
+/// single scattering, its albedo is (nearly) 0, or nothing lights it.
+pub fn multiple_left_out(scene: &Scene) -> Option<&'static str> {
+    let m = &scene.material;
+    let top = |c: [f32; 3]| c.iter().fold(0.0f32, |a, &b| a.max(b));
+    let crust_seen = scene.crust.shape != CrustShape::None;
+    let albedo =
+        m.diffuse * top(m.crumb_color).max(if crust_seen { top(m.crust_color) } else { 0.0 });
+    let lit = (scene.light.kind != LightKind::None
+        && scene.light.intensity > 0.0
+        && scene.light.color.iter().any(|&c| c > 0.0))
+        || scene.sky.active();
+    if scene.render.scattering == Scattering::Single {
+        Some("render.scattering = \"single\"")
+    } else if albedo < 1e-3 {
+        Some("albedo (colour · diffuse) ≈ 0: nothing scatters")
+    } else if !lit {
+        Some("no light and no sky")
+    } else {
+        None
+    }
+}
+
+/// True when the march adds the multiple-scattering volume.
+pub fn needs_multiple(scene: &Scene) -> bool {
+    multiple_left_out(scene).is_none()
 }
 
 /// Everything the light volume depends on. A render whose key equals the cached volume's
@@ -346,6 +406,9 @@ pub fn gpu_params(scene: &Scene) -> GpuParams {
         light_unmap: unmap,
         light_faces: faces,
         light_columns: columns,
+        scatter: [m.phase_g, 0.0, 0.0, 0.0],
+        sky: c3(scene.sky.radiance, 0.0),
+        scatter_dims: [r.scatter_res, r.scatter_dirs, 0, 0],
     }
 }
 

@@ -22,6 +22,7 @@ use transfer::{
     check_memory, clear, copy_to_buffer, counter_buffer, floats, require_format, upload, words,
 };
 
+mod scatter;
 mod timeline;
 mod transfer;
 
@@ -84,6 +85,8 @@ pub struct Renderer {
     trace: Option<Trace>,
     /// The density upload: when staging began, and its submission.
     upload: (Instant, Submission),
+    /// The occlusion and multiple-scattering volumes and their passes.
+    scatter: scatter::ScatterVolumes,
 }
 
 impl Renderer {
@@ -174,6 +177,7 @@ impl Renderer {
                     spans,
                 },
             ),
+            scatter: scatter::ScatterVolumes::default(),
         })
     }
 
@@ -185,6 +189,7 @@ impl Renderer {
     /// Forgets the cached light volume, so that the next frame runs its light pass (to time it).
     pub fn invalidate_light(&mut self) {
         self.light = None;
+        self.scatter.invalidate();
     }
 
     /// The image the last frame was rendered into (linear RGBA32F, in TRANSFER_SRC_OPTIMAL
@@ -267,12 +272,14 @@ impl Renderer {
         if run_light && scene.light_method() == LightMethod::Sweep {
             self.ensure_sweep(&features, scene.render.light_res)?;
         }
+        let scatter_runs = self.scatter.prepare(&ctx, scene, &features)?;
         let submitted = Instant::now();
         one_shot(&ctx, |cmd| {
             self.profiler.reset(cmd);
             if run_light {
                 self.record_light(cmd, &features, ubo.handle, &light_counters);
             }
+            self.record_scatter(cmd, &features, scatter_runs, ubo.handle);
             self.record_march(cmd, &features, ubo.handle, &out);
             Ok(())
         })?;
@@ -451,6 +458,28 @@ impl Renderer {
         });
     }
 
+    fn record_scatter(
+        &mut self,
+        cmd: vk::CommandBuffer,
+        features: &Features,
+        runs: scatter::ScatterRuns,
+        ubo: vk::Buffer,
+    ) {
+        let Some((_, occupancy)) = &self.occupancy else {
+            return;
+        };
+        let light = match (&self.light, features.needs_light_volume()) {
+            (Some((_, image, _)), true) => image,
+            _ => &self.placeholder_light,
+        };
+        let shared = (light, occupancy, &self.placeholder_light);
+        let density = (&self.density, &self.sampler);
+        let f = features;
+        let p = &mut self.profiler;
+        self.scatter
+            .record(&self.ctx, cmd, p, f, runs, ubo, density, shared);
+    }
+
     fn record_march(
         &mut self,
         cmd: vk::CommandBuffer,
@@ -475,6 +504,8 @@ impl Renderer {
             target: &out.target,
             occupancy,
             counters: &out.counters,
+            occlusion: self.scatter.occlusion(features, &self.placeholder_light),
+            scatter: self.scatter.scatter(features, &self.placeholder_light),
         };
         self.profiler
             .pass(cmd, "march", |cmd| pass.record(ctx, cmd, &inputs));

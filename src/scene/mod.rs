@@ -34,6 +34,9 @@ pub struct Scene {
     /// The material cut into slices with gaps between them.
     pub slices: Slices,
     pub light: Light,
+    /// Constant environment light (Mitsuba's `constant` emitter), seen through the
+    /// local-occlusion volume.
+    pub sky: Sky,
     pub render: RenderCfg,
 }
 
@@ -117,6 +120,49 @@ pub struct Material {
     pub specular: f32,
     /// Space the browning gradient from crumb to crust colour is interpolated in.
     pub gradient: GradientSpace,
+    /// Henyey–Greenstein asymmetry g in [−0.95, 0.95] (Mitsuba's `hg`): > 0 scatters
+    /// forward, 0 (the default) is isotropic and gives exactly the paper's shading.
+    pub phase_g: f32,
+}
+
+/// `[sky]`: a constant environment radiance around the scene, like Mitsuba's `constant`
+/// emitter. Zero (the default) is no sky. Its visibility at a point comes from the
+/// local-occlusion volume (mean transmittance over a fixed set of directions).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Sky {
+    /// Linear RGB radiance arriving from every direction.
+    pub radiance: [f32; 3],
+}
+
+impl Sky {
+    /// True when the sky sends any light.
+    pub fn active(&self) -> bool {
+        self.radiance.iter().any(|&c| c > 0.0)
+    }
+}
+
+/// Which orders of scattering the march adds (`[render] scattering`).
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum Scattering {
+    /// Light scattered once (the paper's model, with the phase function).
+    #[default]
+    Single,
+    /// All orders: single scattering plus the multiple-scattering volume (its own pass).
+    Multiple,
+}
+
+impl Scattering {
+    /// The name used in scene files, on the command line and in JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Scattering::Single => "single",
+            Scattering::Multiple => "multiple",
+        }
+    }
 }
 
 /// Shape of the crust region.
@@ -315,6 +361,12 @@ pub struct RenderCfg {
     /// Clip rays to the box, the cuts and the crust outline before marching; false marches
     /// the whole box (a baseline for measuring what clipping and skipping save).
     pub clip_to_material: bool,
+    /// Single scattering, or all orders from the multiple-scattering volume.
+    pub scattering: Scattering,
+    /// Resolution per axis of the multiple-scattering and local-occlusion volumes.
+    pub scatter_res: u32,
+    /// Directions each voxel of those volumes marches (a fixed spherical Fibonacci set).
+    pub scatter_dirs: u32,
 }
 
 impl Default for ImageCfg {
@@ -363,6 +415,7 @@ impl Default for Material {
             diffuse: 0.9,
             specular: 0.08,
             gradient: GradientSpace::Lab,
+            phase_g: 0.0,
         }
     }
 }
@@ -412,6 +465,9 @@ impl Default for RenderCfg {
             min_transmittance: 0.003,
             empty_space_skipping: true,
             clip_to_material: true,
+            scattering: Scattering::Single,
+            scatter_res: 32,
+            scatter_dirs: 32,
         }
     }
 }
@@ -556,6 +612,9 @@ impl Scene {
         range_f32("material.ambient", m.ambient, 0.0, 1e3)?;
         range_f32("material.diffuse", m.diffuse, 0.0, 1e3)?;
         range_f32("material.specular", m.specular, 0.0, 1e3)?;
+        range_f32("material.phase_g", m.phase_g, -0.95, 0.95)?;
+        color("sky.radiance", self.sky.radiance, 1e6)?;
+        self.check_albedo()?;
         range_f32("crust.thickness", self.crust.thickness, 0.0, 0.5)?;
         range_f32("crust.density", self.crust.density, 0.0, 1.0)?;
         range_f32("crust.browning", self.crust.browning, 0.0, 1.0)?;
@@ -587,6 +646,8 @@ impl Scene {
         range_u32("render.shadow_steps", r.shadow_steps, 1, 100_000)?;
         range_u32("render.light_res", r.light_res, 2, 2048)?;
         range_f32("render.min_transmittance", r.min_transmittance, 0.0, 1.0)?;
+        range_u32("render.scatter_res", r.scatter_res, 2, 256)?;
+        range_u32("render.scatter_dirs", r.scatter_dirs, 1, 1024)?;
         if r.light_method == LightMethod::Sweep
             && r.shadows == ShadowMode::Precomputed
             && l.kind == LightKind::Point
@@ -598,6 +659,42 @@ impl Scene {
             ));
         }
         self.crumb_validate()
+    }
+
+    /// True when the scene is lit physically (multiple scattering or a sky): its albedo
+    /// (colour · diffuse) is then a probability of scattering and must not exceed 1.
+    pub fn physical(&self) -> bool {
+        self.render.scattering == Scattering::Multiple || self.sky.active()
+    }
+
+    /// Albedo = colour · diffuse ≤ 1 for crumb and crust in a physically lit scene, so that
+    /// no configuration makes more light than its sources deliver.
+    fn check_albedo(&self) -> Result<()> {
+        if !self.physical() {
+            return Ok(());
+        }
+        let m = &self.material;
+        for (key, c) in [
+            ("material.crumb_color", m.crumb_color),
+            ("material.crust_color", m.crust_color),
+        ] {
+            let top = c.iter().fold(0.0f32, |a, &b| a.max(b));
+            if top * m.diffuse > 1.0 {
+                return Err(Error::invalid(
+                    "material.diffuse",
+                    m.diffuse,
+                    &format!(
+                        "a value with albedo = {key} · diffuse in [0, 1] when \
+                         render.scattering = \"multiple\" or [sky] radiance is set \
+                         (here {top} · {} = {}); lower material.diffuse to at most {}",
+                        m.diffuse,
+                        top * m.diffuse,
+                        1.0 / top
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     fn crumb_validate(&self) -> Result<()> {

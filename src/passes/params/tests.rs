@@ -3,9 +3,10 @@ use super::*;
 #[test]
 fn block_size_matches_std140() {
     // 13 vec4 + 1 uvec4 + 8 vec4 cuts + 3 vec4 + 2 per bite + the gradient + the two
-    // light maps and the cube grid's faces, 16 bytes each.
+    // light maps and the cube grid's faces, the columns, then scatter, sky and scatter_dims,
+    // 16 bytes each.
     let vec4s =
-        13 + 1 + MAX_CUTS + 3 + 2 * MAX_BITES + GRADIENT_LEN + 6 + FACE_VECS * CUBE_FACES + 4;
+        13 + 1 + MAX_CUTS + 3 + 2 * MAX_BITES + GRADIENT_LEN + 6 + FACE_VECS * CUBE_FACES + 4 + 3;
     assert_eq!(gpu_params(&Scene::default()).to_bytes().len(), vec4s * 16);
     assert_eq!(std::mem::size_of::<GpuParams>(), vec4s * 16);
 }
@@ -86,10 +87,10 @@ fn features_leave_out_what_the_scene_lacks() {
     s.image.background = [0.0; 3];
     s.render.clip_to_material = false;
     let f = Features::of(&s);
-    assert_eq!(f.constants(), [0; 12]);
+    assert_eq!(f.constants(), [0; 15]);
     assert!(!f.needs_light_volume());
     let f = Features::of(&Scene::builtin_default());
-    assert_eq!(f.constants(), [1, 1, 1, 1, 1, 1, 0, 1, 0, 0, 1, 0]);
+    assert_eq!(f.constants(), [1, 1, 1, 1, 1, 1, 0, 1, 0, 0, 1, 0, 0, 0, 0]);
     assert!(f.needs_light_volume());
     // A point light's shear reads the cube grid; its march, the voxel grid.
     let mut s = Scene::builtin_default();
@@ -111,4 +112,35 @@ fn features_leave_out_what_the_scene_lacks() {
         [[0.0; 4]; FACE_VECS * CUBE_FACES]
     );
     assert_eq!(LightGrid::of(&s).extent(), [s.render.light_res; 3]);
+}
+
+#[test]
+fn scattering_features_follow_the_scene() {
+    let mut s = Scene::builtin_default();
+    s.material.phase_g = 0.5;
+    s.render.scattering = Scattering::Multiple;
+    s.material.diffuse = 1.0;
+    s.sky.radiance = [0.2, 0.3, 0.4];
+    let f = Features::of(&s);
+    assert!(f.phase_hg && f.multiple && f.sky && f.needs_occlusion());
+    assert_eq!(multiple_left_out(&s), None);
+    let p = gpu_params(&s);
+    assert_eq!(p.scatter[0], 0.5);
+    assert_eq!(&p.sky[..3], &[0.2, 0.3, 0.4]);
+    assert_eq!(&p.scatter_dims[..2], &[32, 32]);
+    // Left out with a reason: albedo 0, nothing lighting it, single scattering.
+    let mut dark = s.clone();
+    dark.material.diffuse = 0.0;
+    assert!(multiple_left_out(&dark).unwrap().contains("albedo"));
+    let mut unlit = s.clone();
+    unlit.light.kind = LightKind::None;
+    unlit.sky.radiance = [0.0; 3];
+    assert!(multiple_left_out(&unlit).unwrap().contains("no light"));
+    assert!(
+        !Features::of(&unlit).phase_hg,
+        "no light: no phase to evaluate"
+    );
+    s.render.scattering = Scattering::Single;
+    assert!(multiple_left_out(&s).unwrap().contains("single"));
+    assert!(!Features::of(&s).multiple);
 }
