@@ -1,33 +1,48 @@
 #version 460
 // The multiple-scattering volume: at every voxel centre x of a scatter_res³ grid, the
 // radiance in-scattered at x by light that has scattered more than once, after Hillaire
-// (2020)'s multiple-scattering LUT moved from an atmosphere into a voxel grid:
-//   Ψ₂(x)   = (1/n) Σ_j ∫ T'(x, y) σ's(y) Ψ₁(y) ds,   y = x + s ω_j   (second order),
-//   f(x)    = (1/n) Σ_j ∫ T'(x, y) σ's(y) ds                        (transfer of one order),
-//   Ψms(x)  = Ψ₂(x) / (1 − f(x))                                    (all orders ≥ 2),
+// (2020)'s multiple-scattering LUT moved from an atmosphere into a voxel grid and iterated:
+//   Ψₖ₊₁(x) = (1/n) Σ_j ∫ T(x, y) σs(y) Ψₖ(y) ds,   y = x + s ω_j   (order k + 1),
+//   f(x)    = (1/n) Σ_j ∫ T(x, y) σs(y) ds                        (transfer of one order),
+//   Ψms(x)  = Ψ₂ + … + Ψ_K + Ψ_K f / (1 − f)                        (all orders ≥ 2),
+// one dispatch per order k = 1 … K − 1 (K = render.scatter_orders; stage 0 reads Ψ₁, later
+// stages the previous order's volume), ping-ponging between two pairs of volumes (order,
+// running sum); the last adds the geometric tail,
 // over the fixed Fibonacci directions ω_j, with the isotropic single-scattered source
 // Ψ₁(y) = light · T_L(y) + sky · V(y) (the sun's phase averaged out, the sky through the
-// occlusion volume), and the similarity relation for anisotropy: σ's = a (1 − g) σ,
-// σ't = σ − a g σ. The march adds albedo · Ψms(x). Orders ≥ 2 are thus assumed to repeat
-// the second order's shape with the transfer f, which holds where the neighbourhood is
-// uniformly lit (exactly in a white furnace) and fails at thin features and with a low sun.
+// occlusion volume). Orders ≥ 2 scatter isotropically with the true coefficients whatever
+// g is: measured against Mitsuba at g = 0.5 on a k = 15 crumb, this is within +2% of all
+// orders, where the similarity relation (σ's = a (1 − g) σ, σ't = σ − a g σ, in the beam
+// too) came out 17% dark: in thin walls forward-scattered light crosses the wall into the
+// next cell instead of going deeper (docs/light-methods.md). The march adds albedo · Ψms(x).
+// Orders past K are assumed to repeat the K-th order's shape with the transfer f, which
+// holds where the neighbourhood is uniformly lit (exactly in a white furnace).
 
 layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
+
+// stage: which order this dispatch computes (0: the second, from Ψ₁); last: add the tail.
+layout(push_constant) uniform Stage {
+    uint stage;
+    uint last;
+} S;
 
 #include "params.glsl"
 
 layout(set = 0, binding = 1) uniform sampler3D density_tex;
 layout(set = 0, binding = 2) uniform sampler3D light_tex;
 layout(set = 0, binding = 3) uniform sampler3D occlusion_tex;
-layout(set = 0, binding = 4) uniform writeonly image3D scatter_img;
+layout(set = 0, binding = 4) uniform sampler3D prev_order_tex;
+layout(set = 0, binding = 5) uniform sampler3D prev_sum_tex;
+layout(set = 0, binding = 6) uniform writeonly image3D order_img;
+layout(set = 0, binding = 7) uniform writeonly image3D sum_img;
 
-#define OCCUPANCY_BINDING 5
-#define COUNTERS_BINDING 6
+#define OCCUPANCY_BINDING 8
+#define COUNTERS_BINDING 9
 #include "model.glsl"
 #include "light.glsl"
 #include "phase.glsl"
 
-// Past this reduced optical depth (in every channel) a direction adds nothing visible.
+// Past this optical depth a direction adds nothing visible (T < 1e-4).
 const float TAU_OPAQUE = 9.2;
 // 1 − f never falls below this: at most 20× the second order (f → 1 only for albedo 1 in a
 // closed cavity, where the series diverges).
@@ -40,9 +55,8 @@ void march_direction(vec3 x, vec3 w, inout vec3 psi, inout vec3 f) {
     float t_start = max(span.x, 0.0);
     float t_end = span.y;
     float h = P.shadow.x;
-    float g = P.scatter.x;
     float diffuse = P.crust_color.w;
-    vec3 tau = vec3(0.0);
+    float tau = 0.0;
     uint n = t_end > t_start ? uint(ceil((t_end - t_start) / h)) : 0u;
     for (uint i = 0u; i < n; ++i) {
         float ta = t_start + float(i) * h;
@@ -60,19 +74,22 @@ void march_direction(vec3 x, vec3 w, inout vec3 psi, inout vec3 f) {
             continue;
         }
         vec3 a = albedo_at(browning_at(q)) * diffuse;
-        vec3 sigma_s = a * (1.0 - g) * sigma;
-        vec3 sigma_t = sigma - a * g * sigma;
-        vec3 x_seg = sigma_t * seg;
-        // ∫ over the segment of T' σ's ds = T'(start) · (σ's / σ't) · (1 − e^(−σ't seg)).
-        vec3 weight = exp(-tau) * (sigma_s / max(sigma_t, vec3(1e-30))) * (1.0 - exp(-x_seg));
-        vec3 src = light_transmittance(q) * P.light_color.rgb;
-        if (SKY) {
-            src += texture(occlusion_tex, q).r * P.sky.rgb;
+        float x_seg = sigma * seg;
+        // ∫ over the segment of T σs ds = T(start) · a · (1 − e^(−σ seg)).
+        vec3 weight = exp(-tau) * a * (1.0 - exp(-x_seg));
+        vec3 src;
+        if (S.stage == 0u) {
+            src = light_transmittance(q) * P.light_color.rgb;
+            if (SKY) {
+                src += texture(occlusion_tex, q).r * P.sky.rgb;
+            }
+        } else {
+            src = texture(prev_order_tex, q).rgb;
         }
         psi += weight * src;
         f += weight;
         tau += x_seg;
-        if (min(tau.r, min(tau.g, tau.b)) > TAU_OPAQUE) {
+        if (tau > TAU_OPAQUE) {
             break;
         }
     }
@@ -93,8 +110,15 @@ void main() {
     }
     psi /= float(dirs);
     f /= float(dirs);
-    vec3 ms = psi / max(1.0 - f, vec3(MIN_ESCAPE));
-    imageStore(scatter_img, ivec3(id), vec4(ms, 1.0));
+    vec3 sum = psi;
+    if (S.stage > 0u) {
+        sum += texelFetch(prev_sum_tex, ivec3(id), 0).rgb;
+    }
+    if (S.last != 0u) {
+        sum += psi * f / max(1.0 - f, vec3(MIN_ESCAPE));
+    }
+    imageStore(order_img, ivec3(id), vec4(psi, 1.0));
+    imageStore(sum_img, ivec3(id), vec4(sum, 1.0));
     if (COUNT_SAMPLES) {
         atomicAdd(counters.rows[id.z], g_shadow_samples);
     }

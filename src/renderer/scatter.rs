@@ -56,6 +56,7 @@ impl ScatterKey {
         shading.extend(m.crumb_color);
         shading.extend(m.crust_color);
         shading.extend([m.diffuse, m.phase_g, scene.crust.browning, l.intensity]);
+        shading.push(scene.render.scatter_orders as f32);
         shading.extend(l.color);
         shading.extend(scene.sky.radiance);
         ScatterKey {
@@ -72,7 +73,8 @@ impl ScatterKey {
 #[derive(Default)]
 pub(super) struct ScatterVolumes {
     occlusion: Option<(OcclusionKey, Image)>,
-    scatter: Option<(ScatterKey, Image)>,
+    /// Two pairs of (order, running sum) volumes and the stages that filled them.
+    scatter: Option<(ScatterKey, [Image; 4], u32)>,
     occlusion_passes: HashMap<Features, OcclusionPass>,
     scatter_passes: HashMap<Features, ScatterPass>,
     /// Sample counters the passes write when counting (one word per slice), not reported.
@@ -141,15 +143,31 @@ impl ScatterVolumes {
         }
         if f.multiple {
             let key = ScatterKey::of(scene);
-            if runs.occlusion || !self.scatter.as_ref().is_some_and(|(k, _)| *k == key) {
+            let stages = scene.render.scatter_orders - 1;
+            if runs.occlusion || !self.scatter.as_ref().is_some_and(|(k, _, _)| *k == key) {
                 self.scatter = None;
                 let format = vk::Format::R16G16B16A16_SFLOAT;
-                let image = volume(ctx, "multiple-scattering volume", res, format, 8)?;
-                self.scatter = Some((key, image));
+                let names = [
+                    "scattering order 0",
+                    "scattering sum 0",
+                    "scattering order 1",
+                    "scattering sum 1",
+                ];
+                let mut images = Vec::with_capacity(4);
+                for name in names {
+                    images.push(volume(ctx, name, res, format, 8)?);
+                }
+                let images: [Image; 4] = images
+                    .try_into()
+                    .map_err(|_| crate::error::Error::Internal("four scattering volumes".into()))?;
+                self.scatter = Some((key, images, stages));
                 runs.scatter = true;
             }
             if !self.scatter_passes.contains_key(f) {
                 self.scatter_passes.insert(*f, ScatterPass::new(ctx, f)?);
+            }
+            if let Some(pass) = self.scatter_passes.get_mut(f) {
+                pass.ensure(ctx, stages)?;
             }
         }
         if runs.occlusion || runs.scatter {
@@ -173,7 +191,9 @@ impl ScatterVolumes {
     /// The multiple-scattering volume for the march (or `placeholder`).
     pub fn scatter<'a>(&'a self, f: &Features, placeholder: &'a Image) -> &'a Image {
         match (&self.scatter, f.multiple) {
-            (Some((_, image)), true) => image,
+            (Some((_, images, stages)), true) => {
+                &images[2 * ScatterPass::result_index(*stages) + 1]
+            }
             _ => placeholder,
         }
     }
@@ -210,14 +230,16 @@ impl ScatterVolumes {
             }
         }
         if runs.scatter {
-            if let (Some(pass), Some((_, target))) = (self.scatter_passes.get(f), &self.scatter) {
+            if let (Some(pass), Some((_, v, stages))) = (self.scatter_passes.get(f), &self.scatter)
+            {
                 let inputs = ScatterInputs {
                     params,
                     sampler,
                     density,
                     light,
                     occlusion: self.occlusion(f, placeholder),
-                    target,
+                    volumes: [(&v[0], &v[1]), (&v[2], &v[3])],
+                    stages: *stages,
                     occupancy,
                     counters,
                 };

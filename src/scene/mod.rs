@@ -367,6 +367,9 @@ pub struct RenderCfg {
     pub scatter_res: u32,
     /// Directions each voxel of those volumes marches (a fixed spherical Fibonacci set).
     pub scatter_dirs: u32,
+    /// Scattering orders the multiple-scattering pass propagates explicitly (one dispatch
+    /// per order from the second); the orders beyond continue as a geometric series.
+    pub scatter_orders: u32,
 }
 
 impl Default for ImageCfg {
@@ -466,8 +469,9 @@ impl Default for RenderCfg {
             empty_space_skipping: true,
             clip_to_material: true,
             scattering: Scattering::Single,
-            scatter_res: 32,
-            scatter_dirs: 32,
+            scatter_res: 16,
+            scatter_dirs: 16,
+            scatter_orders: 6,
         }
     }
 }
@@ -648,6 +652,7 @@ impl Scene {
         range_f32("render.min_transmittance", r.min_transmittance, 0.0, 1.0)?;
         range_u32("render.scatter_res", r.scatter_res, 2, 256)?;
         range_u32("render.scatter_dirs", r.scatter_dirs, 1, 1024)?;
+        range_u32("render.scatter_orders", r.scatter_orders, 2, 16)?;
         if r.light_method == LightMethod::Sweep
             && r.shadows == ShadowMode::Precomputed
             && l.kind == LightKind::Point

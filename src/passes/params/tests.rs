@@ -127,7 +127,7 @@ fn scattering_features_follow_the_scene() {
     let p = gpu_params(&s);
     assert_eq!(p.scatter[0], 0.5);
     assert_eq!(&p.sky[..3], &[0.2, 0.3, 0.4]);
-    assert_eq!(&p.scatter_dims[..2], &[32, 32]);
+    assert_eq!(&p.scatter_dims[..2], &[16, 16]);
     // Left out with a reason: albedo 0, nothing lighting it, single scattering.
     let mut dark = s.clone();
     dark.material.diffuse = 0.0;
