@@ -1,5 +1,5 @@
 #version 460
-// The local-occlusion volume: at every voxel centre of a scatter_res³ grid, the mean
+// The local-occlusion volume: at every voxel centre of an occlusion_res³ grid, the mean
 // transmittance to the outside of the material over the fixed Fibonacci set of directions,
 // V(x) = (1/n) Σ_j exp(−τ(x, ω_j)): the fraction of a constant sky that reaches x. A cell's
 // interior sees the sky only through the openings of its walls, so it comes out darker than
@@ -23,7 +23,7 @@ const float TAU_OPAQUE = 9.2;
 
 void main() {
     uvec3 id = gl_GlobalInvocationID;
-    uint n = P.scatter_dims.x;
+    uint n = P.scatter_dims.z;
     if (any(greaterThanEqual(id, uvec3(n)))) {
         return;
     }

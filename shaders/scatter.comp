@@ -95,6 +95,26 @@ void march_direction(vec3 x, vec3 w, inout vec3 psi, inout vec3 f) {
     }
 }
 
+// The octave approximation (Wrenninge et al. 2013, Hillaire 2016), isotropic: orders ≥ 2 as
+// Σₙ aⁿ · light · T_L^(bⁿ) + aⁿ · sky · V^(bⁿ) for n = 1 … OCTAVE_COUNT − 1, the light
+// volume and occlusion read at x alone.
+const uint OCTAVE_COUNT = 4u;
+const float OCTAVE_A = 0.5;
+const float OCTAVE_B = 0.5;
+vec3 octaves(vec3 x) {
+    float tl = light_transmittance(x);
+    float v = SKY ? texture(occlusion_tex, x).r : 0.0;
+    vec3 ms = vec3(0.0);
+    float a = 1.0;
+    float b = 1.0;
+    for (uint i = 1u; i < OCTAVE_COUNT; ++i) {
+        a *= OCTAVE_A;
+        b *= OCTAVE_B;
+        ms += a * (pow(tl, b) * P.light_color.rgb + pow(v, b) * P.sky.rgb);
+    }
+    return ms;
+}
+
 void main() {
     uvec3 id = gl_GlobalInvocationID;
     uint n = P.scatter_dims.x;
@@ -102,6 +122,12 @@ void main() {
         return;
     }
     vec3 x = (vec3(id) + 0.5) / float(n);
+    if (OCTAVES) {
+        vec3 ms = octaves(x);
+        imageStore(order_img, ivec3(id), vec4(ms, 1.0));
+        imageStore(sum_img, ivec3(id), vec4(ms, 1.0));
+        return;
+    }
     uint dirs = P.scatter_dims.y;
     vec3 psi = vec3(0.0);
     vec3 f = vec3(0.0);

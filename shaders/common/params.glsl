@@ -22,6 +22,8 @@ layout(constant_id = 12) const bool PHASE_HG = false;
 layout(constant_id = 13) const bool MULTIPLE = false;
 // A sky (constant environment radiance P.sky.rgb) seen through the occlusion volume.
 layout(constant_id = 14) const bool SKY = false;
+// The multiple-scattering pass uses Wrenninge's octaves instead of the transfer.
+layout(constant_id = 15) const bool OCTAVES = false;
 
 const uint SHADOWS_NONE = 0u;
 const uint SHADOWS_PRECOMPUTED = 1u;
@@ -78,5 +80,5 @@ layout(std140, set = 0, binding = 0) uniform Params {
     uvec4 light_columns[4];
     vec4 scatter;      // x = phase g (Henyey–Greenstein)
     vec4 sky;          // rgb = sky radiance
-    uvec4 scatter_dims; // x = resolution of the occlusion and scattering volumes, y = directions
+    uvec4 scatter_dims; // x = scattering volume's resolution, y = directions, z = occlusion's
 } P;

@@ -1,6 +1,6 @@
 //! The occlusion pass (`shaders/occlusion.comp`): the local-occlusion volume, the mean
-//! transmittance to the outside over a fixed set of directions at every voxel of a
-//! `scatter_res`³ grid, through which the march and the multiple-scattering pass see the sky.
+//! transmittance to the outside over a fixed set of directions at every voxel of an
+//! `occlusion_res`³ grid, through which the march and the multiple-scattering pass see the sky.
 
 use super::params::Features;
 use crate::error::Result;

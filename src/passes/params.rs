@@ -4,7 +4,8 @@
 use super::light_shear::{Affine, CubeFrame, ShearFrame, CUBE_FACES, FACE_VECS, IDENTITY};
 use crate::color::{gradient, GRADIENT_LEN};
 use crate::scene::{
-    CrustShape, LightFormat, LightKind, LightMethod, Scattering, Scene, ShadowMode, MAX_CUTS,
+    CrustShape, LightFormat, LightKind, LightMethod, ScatterMethod, Scattering, Scene, ShadowMode,
+    MAX_CUTS,
 };
 use crate::shape::MAX_BITES;
 use glam::Vec3;
@@ -51,7 +52,8 @@ pub struct GpuParams {
     pub scatter: [f32; 4],
     /// rgb = sky radiance.
     pub sky: [f32; 4],
-    /// x = resolution of the occlusion and multiple-scattering volumes, y = directions.
+    /// x = resolution of the multiple-scattering volume, y = directions, z = resolution of
+    /// the occlusion volume.
     pub scatter_dims: [u32; 4],
 }
 
@@ -110,7 +112,7 @@ impl GpuParams {
     }
 }
 
-/// Feature switches compiled into the shaders (specialization constants 0..=14).
+/// Feature switches compiled into the shaders (specialization constants 0..=15).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Features {
     pub shadow_mode: u32,
@@ -135,6 +137,8 @@ pub struct Features {
     pub multiple: bool,
     /// A sky seen through the occlusion volume.
     pub sky: bool,
+    /// The multiple-scattering pass uses the octaves instead of the transfer.
+    pub octaves: bool,
 }
 
 impl Features {
@@ -171,11 +175,12 @@ impl Features {
             phase_hg: scene.material.phase_g != 0.0 && light_kind != 0,
             multiple: needs_multiple(scene),
             sky: scene.sky.active(),
+            octaves: needs_multiple(scene) && scene.render.scatter_method == ScatterMethod::Octaves,
         }
     }
 
-    /// The values of specialization constants 0..=14.
-    pub fn constants(&self) -> [u32; 15] {
+    /// The values of specialization constants 0..=15.
+    pub fn constants(&self) -> [u32; 16] {
         [
             self.shadow_mode,
             self.light_kind,
@@ -192,6 +197,7 @@ impl Features {
             self.phase_hg as u32,
             self.multiple as u32,
             self.sky as u32,
+            self.octaves as u32,
         ]
     }
 
@@ -408,7 +414,7 @@ pub fn gpu_params(scene: &Scene) -> GpuParams {
         light_columns: columns,
         scatter: [m.phase_g, 0.0, 0.0, 0.0],
         sky: c3(scene.sky.radiance, 0.0),
-        scatter_dims: [r.scatter_res, r.scatter_dirs, 0, 0],
+        scatter_dims: [r.scatter_res, r.scatter_dirs, r.occlusion_res, 0],
     }
 }
 

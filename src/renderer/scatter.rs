@@ -31,7 +31,7 @@ impl OcclusionKey {
         unlit.render.shadows = ShadowMode::None;
         OcclusionKey {
             geometry: LightKey::of(&unlit),
-            res: scene.render.scatter_res,
+            res: scene.render.occlusion_res,
             dirs: scene.render.scatter_dirs,
         }
     }
@@ -41,6 +41,7 @@ impl OcclusionKey {
 #[derive(Clone, Debug, PartialEq)]
 struct ScatterKey {
     occlusion: OcclusionKey,
+    res: u32,
     light: LightKey,
     shadows: ShadowMode,
     /// Colours, diffuse, phase g, light colour · intensity, sky radiance.
@@ -57,10 +58,12 @@ impl ScatterKey {
         shading.extend(m.crust_color);
         shading.extend([m.diffuse, m.phase_g, scene.crust.browning, l.intensity]);
         shading.push(scene.render.scatter_orders as f32);
+        shading.push(scene.render.scatter_method as u32 as f32);
         shading.extend(l.color);
         shading.extend(scene.sky.radiance);
         ScatterKey {
             occlusion: OcclusionKey::of(scene),
+            res: scene.render.scatter_res,
             light: LightKey::of(scene),
             shadows: scene.render.shadows,
             shading,
@@ -132,7 +135,8 @@ impl ScatterVolumes {
             let key = OcclusionKey::of(scene);
             if !self.occlusion.as_ref().is_some_and(|(k, _)| *k == key) {
                 self.occlusion = None;
-                let image = volume(ctx, "occlusion volume", res, vk::Format::R16_SFLOAT, 2)?;
+                let n = scene.render.occlusion_res;
+                let image = volume(ctx, "occlusion volume", n, vk::Format::R16_SFLOAT, 2)?;
                 self.occlusion = Some((key, image));
                 runs.occlusion = true;
             }
@@ -143,7 +147,11 @@ impl ScatterVolumes {
         }
         if f.multiple {
             let key = ScatterKey::of(scene);
-            let stages = scene.render.scatter_orders - 1;
+            let stages = if f.octaves {
+                1
+            } else {
+                scene.render.scatter_orders - 1
+            };
             if runs.occlusion || !self.scatter.as_ref().is_some_and(|(k, _, _)| *k == key) {
                 self.scatter = None;
                 let format = vk::Format::R16G16B16A16_SFLOAT;
@@ -174,7 +182,7 @@ impl ScatterVolumes {
             self.counters = Some(super::transfer::counter_buffer(
                 ctx,
                 "scatter sample counters",
-                res as usize,
+                res.max(scene.render.occlusion_res) as usize,
             )?);
         }
         Ok(runs)

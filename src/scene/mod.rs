@@ -142,6 +142,31 @@ impl Sky {
     }
 }
 
+/// How the multiple-scattering pass finds the light of orders ≥ 2 (`[render] scatter_method`).
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum ScatterMethod {
+    /// Per voxel, the second order over a fixed set of directions, propagated order by
+    /// order (`scatter_orders`), then a geometric tail (Hillaire 2020's transfer factor).
+    #[default]
+    Transfer,
+    /// Wrenninge et al. (2013)'s octaves from the light volume alone: Σₙ aⁿ T_L^(bⁿ),
+    /// n = 1 … 3, with a = 0.5 and b = 0.5 (no directions marched).
+    Octaves,
+}
+
+impl ScatterMethod {
+    /// The name used in scene files, on the command line and in JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            ScatterMethod::Transfer => "transfer",
+            ScatterMethod::Octaves => "octaves",
+        }
+    }
+}
+
 /// Which orders of scattering the march adds (`[render] scattering`).
 #[derive(
     Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum,
@@ -363,13 +388,17 @@ pub struct RenderCfg {
     pub clip_to_material: bool,
     /// Single scattering, or all orders from the multiple-scattering volume.
     pub scattering: Scattering,
-    /// Resolution per axis of the multiple-scattering and local-occlusion volumes.
+    /// Resolution per axis of the multiple-scattering volume.
     pub scatter_res: u32,
+    /// Resolution per axis of the local-occlusion volume (the sky's visibility).
+    pub occlusion_res: u32,
     /// Directions each voxel of those volumes marches (a fixed spherical Fibonacci set).
     pub scatter_dirs: u32,
     /// Scattering orders the multiple-scattering pass propagates explicitly (one dispatch
     /// per order from the second); the orders beyond continue as a geometric series.
     pub scatter_orders: u32,
+    /// How the multiple-scattering volume is computed.
+    pub scatter_method: ScatterMethod,
 }
 
 impl Default for ImageCfg {
@@ -470,8 +499,10 @@ impl Default for RenderCfg {
             clip_to_material: true,
             scattering: Scattering::Single,
             scatter_res: 16,
+            occlusion_res: 32,
             scatter_dirs: 16,
             scatter_orders: 6,
+            scatter_method: ScatterMethod::Transfer,
         }
     }
 }
@@ -651,6 +682,7 @@ impl Scene {
         range_u32("render.light_res", r.light_res, 2, 2048)?;
         range_f32("render.min_transmittance", r.min_transmittance, 0.0, 1.0)?;
         range_u32("render.scatter_res", r.scatter_res, 2, 256)?;
+        range_u32("render.occlusion_res", r.occlusion_res, 2, 256)?;
         range_u32("render.scatter_dirs", r.scatter_dirs, 1, 1024)?;
         range_u32("render.scatter_orders", r.scatter_orders, 2, 16)?;
         if r.light_method == LightMethod::Sweep

@@ -87,10 +87,13 @@ fn features_leave_out_what_the_scene_lacks() {
     s.image.background = [0.0; 3];
     s.render.clip_to_material = false;
     let f = Features::of(&s);
-    assert_eq!(f.constants(), [0; 15]);
+    assert_eq!(f.constants(), [0; 16]);
     assert!(!f.needs_light_volume());
     let f = Features::of(&Scene::builtin_default());
-    assert_eq!(f.constants(), [1, 1, 1, 1, 1, 1, 0, 1, 0, 0, 1, 0, 0, 0, 0]);
+    assert_eq!(
+        f.constants(),
+        [1, 1, 1, 1, 1, 1, 0, 1, 0, 0, 1, 0, 0, 0, 0, 0]
+    );
     assert!(f.needs_light_volume());
     // A point light's shear reads the cube grid; its march, the voxel grid.
     let mut s = Scene::builtin_default();
@@ -127,7 +130,7 @@ fn scattering_features_follow_the_scene() {
     let p = gpu_params(&s);
     assert_eq!(p.scatter[0], 0.5);
     assert_eq!(&p.sky[..3], &[0.2, 0.3, 0.4]);
-    assert_eq!(&p.scatter_dims[..2], &[16, 16]);
+    assert_eq!(&p.scatter_dims[..3], &[16, 16, 32]);
     // Left out with a reason: albedo 0, nothing lighting it, single scattering.
     let mut dark = s.clone();
     dark.material.diffuse = 0.0;
