@@ -29,12 +29,14 @@ mod counts;
 mod grid;
 mod material;
 mod measure;
+mod scatter;
 
 pub use counts::SampleCounts;
 pub use measure::{error_stats, stratified_pixels, ErrorStats};
 
 pub use grid::{cubic_roots, gauss2, Grid};
 pub use material::Sample;
+pub use scatter::{fibonacci, phase_hg};
 
 use crate::scene::{CrustShape, LightKind, Scene};
 use crate::vol::Volume;
@@ -105,6 +107,11 @@ pub struct Model<'a> {
     size: (u32, u32),
     /// Absolute tolerance of the emission integral per pixel and channel.
     pub tolerance: f64,
+    /// Henyey–Greenstein g of the single-scattering term.
+    phase_g: f64,
+    /// Sky radiance, and the occlusion and multiple-scattering grids (see [`scatter`]).
+    sky: V3,
+    scatter: scatter::Scatter,
 }
 
 impl<'a> Model<'a> {
@@ -123,7 +130,7 @@ impl<'a> Model<'a> {
             LightKind::Point => RefLight::Point(f3(l.position)),
         };
         let m = &scene.material;
-        Model {
+        let mut model = Model {
             grid: Grid {
                 n: volume.dims,
                 data: &volume.data,
@@ -150,7 +157,26 @@ impl<'a> Model<'a> {
             tan_half: (0.5 * f64::from(c.fov_deg).to_radians()).tan(),
             size: (scene.image.width, scene.image.height),
             tolerance: 1e-6,
+            phase_g: f64::from(m.phase_g),
+            sky: f3(scene.sky.radiance),
+            scatter: scatter::Scatter {
+                occlusion: None,
+                multiple: None,
+            },
+        };
+        let r = &scene.render;
+        let cfg = scatter::ScatterCfg {
+            sky: model.sky,
+            multiple: crate::scene::Scattering::Multiple == r.scattering,
+            occlusion_res: r.occlusion_res as usize,
+            res: r.scatter_res as usize,
+            dirs: r.scatter_dirs,
+            orders: r.scatter_orders,
+        };
+        if cfg.multiple || scene.sky.active() {
+            model.scatter = model.build_scatter(&cfg);
         }
+        model
     }
 
     /// The material (density with crust, cuts, bites and slices; crust flag; browning) at
@@ -288,13 +314,24 @@ impl<'a> Model<'a> {
     /// with exact shadows.
     fn emitted(&self, p: V3, browning: f64, view: V3) -> V3 {
         let albedo = self.material.albedo(browning);
+        let mut inscatter = [0.0; 3];
+        if let Some(v) = &self.scatter.occlusion {
+            inscatter = std::array::from_fn(|i| v.at(p)[i] * self.sky[i]);
+        }
+        if let Some(ms) = &self.scatter.multiple {
+            inscatter = add(inscatter, ms.at(p));
+        }
+        let physical: V3 = std::array::from_fn(|i| albedo[i] * self.diffuse * inscatter[i]);
         if matches!(self.light, RefLight::None) {
-            return scale(albedo, self.ambient);
+            return add(scale(albedo, self.ambient), physical);
         }
         let tl = (-self.tau_to_light(p)).exp();
+        let (l, _) = self.toward_light(p);
+        let phase = 4.0 * std::f64::consts::PI * phase_hg(dot(view, l), self.phase_g);
         let mut c: V3 = std::array::from_fn(|i| {
-            albedo[i] * (self.ambient + self.diffuse * tl * self.light_rgb[i])
+            albedo[i] * (self.ambient + self.diffuse * tl * phase * self.light_rgb[i])
         });
+        c = add(c, physical);
         if self.specular > 0.0 {
             let e: V3 = std::array::from_fn(|a| 0.5 / self.grid.n[a] as f64);
             // The tetrahedral difference: ½ Σ v ρ(p + e·v) over the cube's alternate corners.

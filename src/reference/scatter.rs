@@ -1,0 +1,208 @@
+//! Light inside the crumb as the reference computes it, written apart from the shaders: the
+//! Henyey–Greenstein phase function, the spherical Fibonacci directions, and the occlusion
+//! and multiple-scattering grids of docs/light-methods.md in f64, with exact optical depths
+//! (the GPU marches with the shadow step) and the exact transmittance to the light at every
+//! quadrature node (the GPU reads its light volume). The grids are the method's own
+//! discretisation (`render.occlusion_res`, `scatter_res`, `scatter_dirs`, `scatter_orders`),
+//! so the reference of a physically lit scene depends on those keys; between grid nodes
+//! both sides interpolate trilinearly with clamp to edge.
+
+use super::grid::Grid;
+use super::{add, scale, Model, V3};
+
+/// Henyey–Greenstein phase function per steradian, for μ the cosine between the directions
+/// light travels before and after scattering (g > 0 forward, Mitsuba's `hg`).
+pub fn phase_hg(mu: f64, g: f64) -> f64 {
+    let d = 1.0 + g * g - 2.0 * g * mu;
+    (1.0 - g * g) / (4.0 * std::f64::consts::PI * d * d.sqrt())
+}
+
+/// Direction j of n on the spherical Fibonacci lattice (equal solid angle each).
+pub fn fibonacci(j: u32, n: u32) -> V3 {
+    let z = 1.0 - (2.0 * f64::from(j) + 1.0) / f64::from(n);
+    let r = (1.0 - z * z).max(0.0).sqrt();
+    let phi = f64::from(j) * std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    [r * phi.cos(), r * phi.sin(), z]
+}
+
+/// Geometric tail's floor on 1 − f: at most 20× the last explicit order.
+const MIN_ESCAPE: f64 = 0.05;
+
+/// 3-point Gauss–Legendre nodes and weights on [-1, 1].
+const GL3: [(f64, f64); 3] = [
+    (-0.774_596_669_241_483_4, 0.555_555_555_555_555_6),
+    (0.0, 0.888_888_888_888_888_9),
+    (0.774_596_669_241_483_4, 0.555_555_555_555_555_6),
+];
+
+/// A scalar or RGB field on the centres of an n³ grid over the unit cube.
+pub(super) struct Field {
+    n: usize,
+    channels: Vec<Vec<f32>>,
+}
+
+impl Field {
+    /// Trilinear value at volume point p, clamped to the edge texels.
+    pub(super) fn at(&self, p: V3) -> V3 {
+        let mut out = [0.0; 3];
+        for (c, data) in self.channels.iter().enumerate() {
+            out[c] = Grid {
+                n: [self.n; 3],
+                data,
+            }
+            .density(p);
+        }
+        if self.channels.len() == 1 {
+            out = [out[0]; 3];
+        }
+        out
+    }
+
+    /// The field of `f` at every node, on all cores.
+    fn fill(n: usize, channels: usize, f: &(impl Fn(V3) -> V3 + Sync)) -> Field {
+        let mut values = vec![[0.0f64; 3]; n * n * n];
+        let threads = std::thread::available_parallelism().map_or(1, |t| t.get());
+        let rows = n * n;
+        let chunk = rows.div_ceil(threads).max(1) * n;
+        std::thread::scope(|s| {
+            for (c, part) in values.chunks_mut(chunk).enumerate() {
+                s.spawn(move || {
+                    for (i, v) in part.iter_mut().enumerate() {
+                        let idx = c * chunk + i;
+                        let (x, y, z) = (idx % n, (idx / n) % n, idx / (n * n));
+                        let p = [x, y, z].map(|k| (k as f64 + 0.5) / n as f64);
+                        *v = f(p);
+                    }
+                });
+            }
+        });
+        let channels = (0..channels)
+            .map(|c| values.iter().map(|v| v[c] as f32).collect())
+            .collect();
+        Field { n, channels }
+    }
+}
+
+/// The occlusion field (with a sky) and the multiple-scattering field (with
+/// `scattering = "multiple"`) of one model.
+pub(super) struct Scatter {
+    pub occlusion: Option<Field>,
+    pub multiple: Option<Field>,
+}
+
+/// What the grids need from the scene.
+pub(super) struct ScatterCfg {
+    pub sky: V3,
+    pub multiple: bool,
+    pub occlusion_res: usize,
+    pub res: usize,
+    pub dirs: u32,
+    pub orders: u32,
+}
+
+impl Model<'_> {
+    /// Unit world direction → (volume-space direction per world length, the ray's end).
+    fn ray_span(&self, p: V3, w: V3) -> Option<(V3, f64, f64)> {
+        let d = super::div(w, self.vol_size);
+        let (a, b) = self.interval(p, d)?;
+        let a = a.max(0.0);
+        (b > a).then_some((d, a, b))
+    }
+
+    /// Mean transmittance from p to the outside over the Fibonacci directions.
+    fn visibility(&self, p: V3, dirs: u32) -> f64 {
+        let sum: f64 = (0..dirs)
+            .map(|j| match self.ray_span(p, fibonacci(j, dirs)) {
+                Some((d, a, b)) => (-self.optical_depth(p, d, a, b)).exp(),
+                None => 1.0,
+            })
+            .sum();
+        sum / f64::from(dirs)
+    }
+
+    /// One order of propagation at x: (1/n) Σ_j ∫ T σ a · source ds, and the transfer
+    /// (1/n) Σ_j ∫ T σ a ds, per channel.
+    fn propagate(&self, x: V3, dirs: u32, source: &dyn Fn(V3) -> V3) -> (V3, V3) {
+        let (mut psi, mut f) = ([0.0; 3], [0.0; 3]);
+        for j in 0..dirs {
+            let Some((d, a, b)) = self.ray_span(x, fibonacci(j, dirs)) else {
+                continue;
+            };
+            let ts = self.pieces(x, d, a, b, false, true);
+            let mut tau = 0.0;
+            for w in ts.windows(2) {
+                let (pa, pb) = (w[0], w[1]);
+                let sig = |t: f64| self.sigma(add(x, scale(d, t))).0;
+                let (m, r) = (0.5 * (pa + pb), 0.5 * (pb - pa));
+                for (node, weight) in GL3 {
+                    let t = m + node * r;
+                    let p = add(x, scale(d, t));
+                    let (s, sample) = self.sigma(p);
+                    if s <= 0.0 {
+                        continue;
+                    }
+                    let tr = (-(tau + super::gauss2(pa, t, sig))).exp();
+                    let alb = scale(self.material.albedo(sample.browning), self.diffuse);
+                    let src = source(p);
+                    for c in 0..3 {
+                        let k = weight * r * tr * s * alb[c];
+                        psi[c] += k * src[c];
+                        f[c] += k;
+                    }
+                }
+                tau += super::gauss2(pa, pb, sig);
+                if tau > 40.0 {
+                    break;
+                }
+            }
+        }
+        let n = f64::from(dirs);
+        (psi.map(|v| v / n), f.map(|v| v / n))
+    }
+
+    /// Builds the grids `cfg` asks for.
+    pub(super) fn build_scatter(&self, cfg: &ScatterCfg) -> Scatter {
+        let sky_on = cfg.sky.iter().any(|&c| c > 0.0);
+        let occlusion = sky_on
+            .then(|| Field::fill(cfg.occlusion_res, 1, &|p| [self.visibility(p, cfg.dirs); 3]));
+        let multiple = cfg.multiple.then(|| {
+            let first = |p: V3| {
+                let sun = match self.light {
+                    super::RefLight::None => [0.0; 3],
+                    _ => scale(self.light_rgb, (-self.tau_to_light(p)).exp()),
+                };
+                let sky = match &occlusion {
+                    Some(v) => std::array::from_fn(|c| v.at(p)[c] * cfg.sky[c]),
+                    None => [0.0; 3],
+                };
+                add(sun, sky)
+            };
+            // The transfer f does not depend on the source: one field serves every order.
+            let transfer = Field::fill(cfg.res, 3, &|p| {
+                self.propagate(p, cfg.dirs, &|_| [0.0; 3]).1
+            });
+            let mut order = Field::fill(cfg.res, 3, &|p| self.propagate(p, cfg.dirs, &first).0);
+            let mut sum = Field::fill(cfg.res, 3, &|p| order.at(p));
+            for _ in 3..=cfg.orders {
+                let prev = &order;
+                let next = Field::fill(cfg.res, 3, &|p| {
+                    self.propagate(p, cfg.dirs, &|y| prev.at(y)).0
+                });
+                sum = Field::fill(cfg.res, 3, &|p| add(sum.at(p), next.at(p)));
+                order = next;
+            }
+            // The geometric tail after the last explicit order: Ψ_K f / (1 − f).
+            Field::fill(cfg.res, 3, &|p| {
+                let (psi, f, s) = (order.at(p), transfer.at(p), sum.at(p));
+                std::array::from_fn(|c| s[c] + psi[c] * f[c] / (1.0 - f[c]).max(MIN_ESCAPE))
+            })
+        });
+        Scatter {
+            occlusion,
+            multiple,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

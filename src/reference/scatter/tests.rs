@@ -1,0 +1,59 @@
+use super::*;
+use std::f64::consts::PI;
+
+/// 2π ∫ f(μ) dμ over [−1, 1] by the midpoint rule in the variable u = ln(1 + g² − 2gμ)
+/// spacing would be kinder to strong peaks; a fine uniform grid suffices for |g| ≤ 0.95.
+fn sphere_integral(f: impl Fn(f64) -> f64) -> f64 {
+    let n = 400_000;
+    let h = 2.0 / n as f64;
+    (0..n)
+        .map(|i| 2.0 * PI * f(-1.0 + (i as f64 + 0.5) * h) * h)
+        .sum()
+}
+
+#[test]
+fn hg_integrates_to_one_and_its_mean_cosine_is_g() {
+    for g in [-0.95, -0.3, 0.0, 0.5, 0.8, 0.95] {
+        let total = sphere_integral(|mu| phase_hg(mu, g));
+        assert!((total - 1.0).abs() < 1e-6, "g = {g}: ∫ p dω = {total}");
+        // The first moment of Henyey–Greenstein is g itself (its defining property).
+        let mean = sphere_integral(|mu| mu * phase_hg(mu, g));
+        assert!((mean - g).abs() < 1e-6, "g = {g}: ∫ μ p dω = {mean}");
+    }
+}
+
+#[test]
+fn hg_matches_its_closed_form_at_the_poles_and_is_isotropic_at_zero() {
+    for g in [-0.7, 0.25, 0.9] {
+        let forward = (1.0 + g) / (4.0 * PI * (1.0 - g) * (1.0 - g));
+        let backward = (1.0 - g) / (4.0 * PI * (1.0 + g) * (1.0 + g));
+        assert!((phase_hg(1.0, g) - forward).abs() < 1e-12 * forward);
+        assert!((phase_hg(-1.0, g) - backward).abs() < 1e-12 * forward);
+        // g > 0 scatters forward (μ = 1 is the direction light already travelled).
+        assert_eq!(phase_hg(1.0, g) > phase_hg(-1.0, g), g > 0.0);
+    }
+    for mu in [-1.0, -0.2, 0.6, 1.0] {
+        assert_eq!(phase_hg(mu, 0.0), 1.0 / (4.0 * PI));
+    }
+}
+
+#[test]
+fn fibonacci_directions_are_unit_and_cover_the_sphere_evenly() {
+    for n in [8u32, 16, 64] {
+        let dirs: Vec<V3> = (0..n).map(|j| fibonacci(j, n)).collect();
+        let mut centroid = [0.0; 3];
+        let mut zz = 0.0;
+        for d in &dirs {
+            assert!((super::super::dot(*d, *d) - 1.0).abs() < 1e-12);
+            centroid = add(centroid, scale(*d, 1.0 / f64::from(n)));
+            zz += d[2] * d[2] / f64::from(n);
+        }
+        // An even cover has its centroid near 0 and ⟨z²⟩ near 1/3, within O(1/n).
+        let c = super::super::dot(centroid, centroid).sqrt();
+        assert!(c < 2.0 / f64::from(n), "n = {n}: centroid {c}");
+        assert!(
+            (zz - 1.0 / 3.0).abs() < 1.0 / f64::from(n),
+            "n = {n}: ⟨z²⟩ = {zz}"
+        );
+    }
+}

@@ -1,0 +1,166 @@
+//! Light inside the crumb on the GPU: the Henyey–Greenstein single-scattering term and the
+//! multiple-scattering and occlusion passes against the CPU reference's independent
+//! implementation, a white furnace and energy bounds (validation on, zero errors asserted).
+
+mod common;
+
+use common::gpu::{errors_by_steps, render_validated};
+use common::scenes::{smooth_scene, smooth_volume};
+use miga::reference::{error_stats, stratified_pixels, Model};
+use miga::scene::{CrustShape, LightFormat, LightKind, Scattering, Scene, ShadowMode};
+
+/// RMS of the difference between two reference images.
+fn rms_diff(a: &[[f64; 3]], b: &[[f64; 3]]) -> f64 {
+    let sum: f64 = a
+        .iter()
+        .zip(b)
+        .flat_map(|(x, y)| (0..3).map(move |c| (x[c] - y[c]).powi(2)))
+        .sum();
+    (sum / (3 * a.len()) as f64).sqrt()
+}
+
+#[test]
+fn single_scattering_with_hg_converges_to_the_reference() {
+    let v = smooth_volume(12);
+    let pixels = stratified_pixels(24, 16, 24 * 16, 1);
+    let mut iso = smooth_scene(24, 16);
+    iso.material.ambient = 0.0;
+    iso.light.direction = [0.5, -0.3, -0.8];
+    let isotropic = Model::new(&iso, &v).evaluate(&pixels);
+    for g in [0.6f32, -0.4] {
+        let mut s = iso.clone();
+        s.material.phase_g = g;
+        let errs = errors_by_steps(&s, &v, &[12, 48]);
+        let reference = Model::new(&s, &v).evaluate(&pixels);
+        // The phase function changes the image far more than the march's error.
+        let effect = rms_diff(&reference, &isotropic);
+        eprintln!("g = {g}: RMSE vs reference at 12, 48 steps {errs:?}, effect of g {effect}");
+        assert!(effect > 0.02, "g = {g} must change the image: {effect}");
+        assert!(errs[1] < errs[0] / 8.0, "second order: {errs:?}");
+        assert!(
+            errs[1] < 0.02 * effect,
+            "g = {g}: {errs:?} against {effect}"
+        );
+    }
+}
+
+/// A small physically lit scene: sun and sky, multiple scattering on small grids, the light
+/// volume in r32f.
+fn physical_scene() -> Scene {
+    let mut s = smooth_scene(24, 16);
+    s.material.extinction = 8.0;
+    s.material.ambient = 0.0;
+    s.material.diffuse = 1.0;
+    s.material.crumb_color = [0.9, 0.8, 0.6];
+    s.material.phase_g = 0.3;
+    s.render.shadows = ShadowMode::Precomputed;
+    s.render.light_res = 24;
+    s.render.light_format = LightFormat::R32f;
+    s.render.steps = 96;
+    s.render.shadow_steps = 96;
+    s.render.scattering = Scattering::Multiple;
+    s.render.scatter_res = 8;
+    s.render.occlusion_res = 8;
+    s.render.scatter_dirs = 12;
+    s.render.scatter_orders = 3;
+    s.sky.radiance = [0.2, 0.25, 0.3];
+    s
+}
+
+#[test]
+fn multiple_scattering_and_sky_match_the_reference_method() {
+    let v = smooth_volume(12);
+    let s = physical_scene();
+    let mut single = s.clone();
+    single.render.scattering = Scattering::Single;
+    single.sky.radiance = [0.0; 3];
+    let frames = render_validated(&v, &[s.clone(), single.clone()]);
+    let pixels = stratified_pixels(24, 16, 24 * 16, 1);
+    let reference = Model::new(&s, &v).evaluate(&pixels);
+    let reference_single = Model::new(&single, &v).evaluate(&pixels);
+    let added = rms_diff(&reference, &reference_single);
+    let e = error_stats(&frames[0], &pixels, &reference);
+    let e_single = error_stats(&frames[1], &pixels, &reference_single);
+    eprintln!("multiple + sky: RMSE {e:?}; single {e_single:?}; light they add {added}");
+    assert!(
+        added > 0.05,
+        "multiple scattering and sky must add light: {added}"
+    );
+    // The GPU marches with the shadow step where the reference integrates exactly, and
+    // stores r16f volumes: within 5% of the light the passes add.
+    assert!(e.rmse < 0.05 * added, "{e:?} against {added}");
+}
+
+/// A white furnace: an albedo-1 medium under a uniform sky, nothing else, and the sky
+/// behind it: every pixel is the sky, whatever the medium. Lost energy (orders cut off, a
+/// coarse occlusion) shows as pixels darker than the sky; made-up energy as brighter.
+/// Measured (16³ grids, 16 directions, 6 orders): k = 2 within 0.1% everywhere; k = 8 mean
+/// within 1% but single pixels from −5.4% to +13%, where the geometric tail's local transfer
+/// f (x) meets a last order that came from elsewhere. The bounds below are those measured
+/// failures with a little room (docs/light-methods.md), not a claim of exactness.
+#[test]
+fn white_furnace_is_uniformly_the_sky() {
+    let v = smooth_volume(12);
+    let mut scenes = Vec::new();
+    for (k, lo_bound, hi_bound, mean_bound) in
+        [(2.0f32, 0.995, 1.005, 0.005), (8.0, 0.93, 1.15, 0.02)]
+    {
+        let mut s = physical_scene();
+        s.material.extinction = k;
+        s.material.crumb_color = [1.0; 3];
+        s.material.phase_g = 0.0;
+        s.light.kind = LightKind::None;
+        s.sky.radiance = [0.5; 3];
+        s.image.background = [0.5; 3];
+        s.render.scatter_res = 16;
+        s.render.occlusion_res = 16;
+        s.render.scatter_dirs = 16;
+        s.render.scatter_orders = 6;
+        scenes.push((s, lo_bound, hi_bound, mean_bound));
+    }
+    let list: Vec<Scene> = scenes.iter().map(|(s, ..)| s.clone()).collect();
+    let frames = render_validated(&v, &list);
+    for ((s, lo_bound, hi_bound, mean_bound), f) in scenes.iter().zip(&frames) {
+        let rgb: Vec<f32> = f.rgba.chunks(4).flat_map(|p| p[..3].to_vec()).collect();
+        let lo = rgb.iter().copied().fold(f32::MAX, f32::min) / 0.5;
+        let hi = rgb.iter().copied().fold(f32::MIN, f32::max) / 0.5;
+        let mean = rgb.iter().map(|&c| f64::from(c)).sum::<f64>() / rgb.len() as f64 / 0.5;
+        let k = s.material.extinction;
+        eprintln!("furnace k = {k}: pixels / sky in [{lo}, {hi}], mean {mean}");
+        assert!(lo > *lo_bound && hi < *hi_bound, "k = {k}: [{lo}, {hi}]");
+        assert!((mean - 1.0).abs() < *mean_bound, "k = {k}: mean {mean}");
+    }
+}
+
+/// Energy: with albedo ≤ 1 under a uniform sky no pixel is brighter than the sky, for
+/// forward and backward phase functions and a crust darker than the crumb.
+#[test]
+fn albedo_at_most_one_never_outshines_the_sky() {
+    let v = smooth_volume(12);
+    let mut scenes = Vec::new();
+    for (albedo, g) in [(1.0f32, 0.6f32), (0.9, -0.5), (0.5, 0.0)] {
+        let mut s = physical_scene();
+        s.material.crumb_color = [albedo; 3];
+        s.material.crust_color = [0.3; 3];
+        s.crust.shape = CrustShape::Box;
+        s.crust.thickness = 0.1;
+        s.material.phase_g = g;
+        s.light.kind = LightKind::None;
+        s.sky.radiance = [1.0; 3];
+        s.image.background = [1.0; 3];
+        scenes.push(s);
+    }
+    let frames = render_validated(&v, &scenes);
+    for (s, f) in scenes.iter().zip(&frames) {
+        let hi = f
+            .rgba
+            .chunks(4)
+            .flat_map(|p| p[..3].to_vec())
+            .fold(f32::MIN, f32::max);
+        eprintln!(
+            "albedo {:?}: brightest pixel {hi} (sky 1)",
+            s.material.crumb_color
+        );
+        assert!(hi <= 1.0 + 5e-3, "{:?}: {hi}", s.material.crumb_color);
+    }
+}
