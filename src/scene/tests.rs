@@ -188,3 +188,46 @@ fn a_vdb_volume_with_a_grid_parses_and_unknown_volume_keys_are_refused() {
         .to_string();
     assert!(err.contains("vdb"), "the allowed sources are listed: {err}");
 }
+
+#[test]
+fn scattering_keys_are_read_with_documented_defaults() {
+    let s = parse("").unwrap();
+    assert_eq!(s.material.phase_g, 0.0);
+    assert_eq!(s.render.scattering, Scattering::Single);
+    assert!(!s.sky.active());
+    let s = parse(
+        "[material]\nphase_g = -0.3\ndiffuse = 1.0\n[render]\nscattering = \"multiple\"\n\
+         scatter_orders = 4\n[sky]\nradiance = [0.1, 0.2, 0.3]\n",
+    )
+    .unwrap();
+    assert_eq!(s.material.phase_g, -0.3);
+    assert_eq!(s.render.scattering, Scattering::Multiple);
+    assert_eq!(s.render.scatter_orders, 4);
+    assert_eq!(s.sky.radiance, [0.1, 0.2, 0.3]);
+}
+
+#[test]
+fn scattering_values_out_of_range_name_key_value_and_range() {
+    for (text, key, value, range) in [
+        ("[material]\nphase_g = 0.97\n", "material.phase_g", "0.97", "[-0.95, 0.95]"),
+        ("[material]\nphase_g = -1.5\n", "material.phase_g", "-1.5", "[-0.95, 0.95]"),
+        ("[sky]\nradiance = [0.1, -0.2, 0.3]\n", "sky.radiance", "-0.2", "[0, 1000000]"),
+        ("[render]\nscatter_orders = 1\n", "render.scatter_orders", "1", "[2, 16]"),
+        (
+            "[material]\ndiffuse = 1.2\n[render]\nscattering = \"multiple\"\n",
+            "material.diffuse",
+            "1.2",
+            "[0, 1]",
+        ),
+    ] {
+        let err = parse(text).unwrap_err().to_string();
+        assert!(
+            err.contains(key) && err.contains(value) && err.contains(range),
+            "{text}: {err}"
+        );
+    }
+    // The paper's look keeps diffuse > 1 legal: only physical light bounds the albedo.
+    parse("[material]\ndiffuse = 1.2\n").unwrap();
+    let err = parse("[render]\nscattering = \"double\"\n").unwrap_err().to_string();
+    assert!(err.contains("double") && err.contains("multiple"), "{err}");
+}
