@@ -78,20 +78,19 @@ impl Plan {
         };
         // The profiler's name for the pass that fills the light volume.
         let light_pass = scene.light_method().pass_name();
-        let passes = vec![
-            PlannedPass {
-                name: light_pass,
-                runs: f.needs_light_volume(),
-                why: light_why,
-            },
-            PlannedPass {
-                name: "march",
-                runs: true,
-                why: "primary rays into the frame".into(),
-            },
-        ];
+        let mut passes = vec![PlannedPass {
+            name: light_pass,
+            runs: f.needs_light_volume(),
+            why: light_why,
+        }];
+        let mut resources = resources(scene, dims, &f);
+        scatter::plan(scene, &f, &mut passes, &mut resources, &mut left_out);
+        passes.push(PlannedPass {
+            name: "march",
+            runs: true,
+            why: "primary rays into the frame".into(),
+        });
         let features = features(scene, &f, &mut left_out);
-        let resources = resources(scene, dims, &f);
         Plan {
             passes,
             features,
@@ -305,5 +304,6 @@ fn human_bytes(b: u64) -> String {
     }
 }
 
+mod scatter;
 #[cfg(test)]
 mod tests;

@@ -52,12 +52,13 @@ fn the_default_slice_runs_everything() {
     assert!(light.bytes >= 2 * (n + 1) * n * n && light.bytes <= 2 * (n + 1) * 4 * n * n);
     let e = crate::passes::params::LightGrid::of(&s).extent();
     assert_eq!(light.size, format!("{}x{}x{}", e[0], e[1], e[2]));
-    // Only the carving the default slice has no use for is left out.
-    assert_eq!(plan.left_out.len(), 2, "{:?}", plan.left_out);
-    assert!(plan
-        .left_out
-        .iter()
-        .all(|l| l.contains("bite") || l.contains("slice")));
+    // Only the carving the default slice has no use for is left out, and the physical
+    // light it does not ask for (no sky, single scattering).
+    assert_eq!(plan.left_out.len(), 4, "{:?}", plan.left_out);
+    assert!(plan.left_out.iter().all(|l| l.contains("bite")
+        || l.contains("slice")
+        || l.contains("no sky")
+        || l.contains("scattering = \"single\"")));
 }
 
 #[test]
@@ -92,7 +93,7 @@ fn crust_cuts_and_backlight_are_compiled_out_when_absent() {
     s.image.background = [0.0; 3];
     let plan = Plan::of(&s, [64; 3]);
     assert!(!compiled(&plan, "crust") && !compiled(&plan, "cuts") && !compiled(&plan, "backlight"));
-    assert_eq!(plan.left_out.len(), 5, "{:?}", plan.left_out);
+    assert_eq!(plan.left_out.len(), 7, "{:?}", plan.left_out);
     s.cut = vec![Cut::default(), Cut::default()];
     s.image.background = [0.0, 0.0, 0.1];
     let plan = Plan::of(&s, [64; 3]);
@@ -175,4 +176,31 @@ fn bites_slices_and_the_loaf_are_listed() {
         .left_out
         .iter()
         .any(|l| l.contains("bite") || l.contains("slice")));
+}
+
+#[test]
+fn occlusion_and_scattering_passes_run_only_when_the_scene_needs_them() {
+    let mut s = Scene::builtin_default();
+    let plan = Plan::of(&s, [64; 3]);
+    assert!(!runs(&plan, "occlusion") && !runs(&plan, "scatter"));
+    assert!(!has_resource(&plan, "occlusion volume"));
+    s.material.diffuse = 1.0;
+    s.render.scattering = crate::scene::Scattering::Multiple;
+    s.sky.radiance = [0.3; 3];
+    let plan = Plan::of(&s, [64; 3]);
+    assert!(runs(&plan, "occlusion") && runs(&plan, "scatter"));
+    let order: Vec<&str> = plan.passes.iter().map(|p| p.name).collect();
+    assert_eq!(order, ["light_shear", "occlusion", "scatter", "march"]);
+    let r = &s.render;
+    let ms = plan
+        .resources
+        .iter()
+        .find(|r| r.name == "multiple-scattering volumes")
+        .unwrap();
+    assert_eq!(ms.bytes, 4 * 8 * u64::from(r.scatter_res).pow(3));
+    // Albedo 0: nothing scatters, so the pass is left out with that reason.
+    s.material.diffuse = 0.0;
+    let plan = Plan::of(&s, [64; 3]);
+    assert!(!runs(&plan, "scatter"));
+    assert!(plan.left_out.iter().any(|l| l.contains("albedo")));
 }

@@ -209,10 +209,30 @@ fn scattering_keys_are_read_with_documented_defaults() {
 #[test]
 fn scattering_values_out_of_range_name_key_value_and_range() {
     for (text, key, value, range) in [
-        ("[material]\nphase_g = 0.97\n", "material.phase_g", "0.97", "[-0.95, 0.95]"),
-        ("[material]\nphase_g = -1.5\n", "material.phase_g", "-1.5", "[-0.95, 0.95]"),
-        ("[sky]\nradiance = [0.1, -0.2, 0.3]\n", "sky.radiance", "-0.2", "[0, 1000000]"),
-        ("[render]\nscatter_orders = 1\n", "render.scatter_orders", "1", "[2, 16]"),
+        (
+            "[material]\nphase_g = 0.97\n",
+            "material.phase_g",
+            "0.97",
+            "[-0.95, 0.95]",
+        ),
+        (
+            "[material]\nphase_g = -1.5\n",
+            "material.phase_g",
+            "-1.5",
+            "[-0.95, 0.95]",
+        ),
+        (
+            "[sky]\nradiance = [0.1, -0.2, 0.3]\n",
+            "sky.radiance",
+            "-0.2",
+            "[0, 1000000]",
+        ),
+        (
+            "[render]\nscatter_orders = 1\n",
+            "render.scatter_orders",
+            "1",
+            "[2, 16]",
+        ),
         (
             "[material]\ndiffuse = 1.2\n[render]\nscattering = \"multiple\"\n",
             "material.diffuse",
@@ -228,6 +248,8 @@ fn scattering_values_out_of_range_name_key_value_and_range() {
     }
     // The paper's look keeps diffuse > 1 legal: only physical light bounds the albedo.
     parse("[material]\ndiffuse = 1.2\n").unwrap();
-    let err = parse("[render]\nscattering = \"double\"\n").unwrap_err().to_string();
+    let err = parse("[render]\nscattering = \"double\"\n")
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("double") && err.contains("multiple"), "{err}");
 }
