@@ -13,7 +13,7 @@ use crate::color::GradientSpace;
 use crate::crumb::CrumbParams;
 use crate::error::{Error, Result};
 use crate::noise::{NoiseKind, NoiseParams};
-use crate::scene::{CrustShape, Cut, LightKind, Scene, VolumeSource};
+use crate::scene::{CrustShape, Cut, LightKind, Scattering, Scene, VolumeSource};
 use crate::shape::{Bite, Slices};
 use crate::vol::Volume;
 use std::path::Path;
@@ -186,7 +186,9 @@ fn blank_preset_line(text: &str) -> String {
 }
 
 /// What every preset shares: the paper's 140 steps and k = 15, a warm key light from the
-/// upper left front, Lab browning, a small image that the gallery uses.
+/// upper left front, Lab browning, a small image that the gallery uses, and physical light:
+/// the colours are albedos (diffuse 1, no `ambient`), a sun and a dim sky seen through the
+/// occlusion volume, and all orders of scattering (docs/light-methods.md).
 fn base() -> Scene {
     let mut s = Scene::default();
     s.image.width = 360;
@@ -195,7 +197,18 @@ fn base() -> Scene {
     s.material.extinction = 15.0;
     s.material.gradient = GradientSpace::Lab;
     s.light.direction = [0.55, -0.6, -0.6];
+    physical(&mut s);
     s
+}
+
+/// Lights `s` physically: albedo = colour (diffuse 1), no ambient stand-in, multiple
+/// scattering, a sun of intensity 0.8 and a sky of about a fifth of it.
+fn physical(s: &mut Scene) {
+    s.material.diffuse = 1.0;
+    s.material.ambient = 0.0;
+    s.light.intensity = 0.8;
+    s.sky.radiance = [0.15, 0.16, 0.18];
+    s.render.scattering = Scattering::Multiple;
 }
 
 fn crumb(particles: u32, lifetimes: &[u32], weights: &[f64], flow: &str) -> CrumbParams {
@@ -339,7 +352,6 @@ fn esponja() -> Scene {
     s.render.steps = 256;
     s.material.extinction = 2.25;
     s.material.crumb_color = [0.92, 0.72, 0.08];
-    s.material.ambient = 0.35;
     s.material.specular = 0.04;
     s.crust.shape = CrustShape::None;
     s.cut.clear();
@@ -361,7 +373,8 @@ fn esponja_backlit() -> Scene {
     // Travelling toward the camera from behind the sponge.
     s.light.direction = [-0.25, -0.2, 1.0];
     s.light.intensity = 1.0;
-    s.material.ambient = 0.03;
+    // Backlit with multiple scattering: no sky in front, the light comes through.
+    s.sky.radiance = [0.0; 3];
     s.material.specular = 0.0;
     s.camera.position = [0.0, 0.05, 1.6];
     s.camera.target = [0.0, 0.0, 0.0];
