@@ -164,3 +164,64 @@ fn albedo_at_most_one_never_outshines_the_sky() {
         assert!(hi <= 1.0 + 5e-3, "{:?}: {hi}", s.material.crumb_color);
     }
 }
+
+/// The paper's look is kept: a scene with the old settings (single scattering, isotropic,
+/// ambient, no sky) renders the very bytes main's binary rendered before this work.
+#[test]
+fn old_settings_render_byte_identical_to_before() {
+    let fixtures = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/scatter");
+    let dir = common::cli::temp_dir("old-look");
+    let out = dir.join("old_look.png");
+    let o = common::cli::miga(&[
+        "render",
+        fixtures.join("old_look.toml").to_str().unwrap(),
+        "--volume",
+        fixtures.join("old_look.vol").to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let err = common::cli::stderr(&o);
+    assert!(
+        o.status.success() && !err.contains("validation error"),
+        "{err}"
+    );
+    let got = std::fs::read(&out).unwrap();
+    let expected = std::fs::read(fixtures.join("old_look.png")).unwrap();
+    assert!(
+        got == expected,
+        "the old look changed ({} vs {} bytes)",
+        got.len(),
+        expected.len()
+    );
+}
+
+/// Bad physical-light input exits 2 with the key, the value and the range, writing nothing.
+#[test]
+fn bad_scattering_input_exits_2_naming_the_key() {
+    let dir = common::cli::temp_dir("bad-scatter");
+    let scene = dir.join("bad.toml");
+    let out = dir.join("bad.png");
+    for (text, key) in [
+        ("[material]\nphase_g = 0.99\n", "material.phase_g"),
+        ("[sky]\nradiance = [-1.0, 0.0, 0.0]\n", "sky.radiance"),
+        (
+            "[render]\nscattering = \"multiple\"\n[material]\ndiffuse = 2.0\n",
+            "material.diffuse",
+        ),
+    ] {
+        std::fs::write(&scene, text).unwrap();
+        let o = common::cli::miga(&[
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        let err = common::cli::stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{text}: {err}");
+        assert!(
+            err.contains(key) && err.contains("allowed"),
+            "{text}: {err}"
+        );
+        assert!(!out.exists(), "nothing written for {text}");
+    }
+}
