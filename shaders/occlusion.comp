@@ -31,7 +31,7 @@ void main() {
     uint dirs = P.scatter_dims.y;
     float v = 0.0;
     for (uint j = 0u; j < dirs; ++j) {
-        float tau = optical_depth_along(p, fibonacci_dir(j, dirs), 3.0e38, TAU_OPAQUE);
+        float tau = optical_depth_along(p, fibonacci_dir(j, dirs), 3.0e38, TAU_OPAQUE, P.scatter.y);
         v += exp(-tau);
     }
     imageStore(occlusion_img, ivec3(id), vec4(v / float(dirs)));

@@ -54,7 +54,7 @@ void march_direction(vec3 x, vec3 w, inout vec3 psi, inout vec3 f) {
     vec2 span = material_interval(x, dv);
     float t_start = max(span.x, 0.0);
     float t_end = span.y;
-    float h = P.shadow.x;
+    float h = P.scatter.y;
     float diffuse = P.crust_color.w;
     float tau = 0.0;
     uint n = t_end > t_start ? uint(ceil((t_end - t_start) / h)) : 0u;

@@ -318,15 +318,14 @@ vec3 toward_light(vec3 p, out float dist) {
 }
 
 // Optical depth from volume point p along the unit world direction w out to world distance
-// `dist` (or the box exit), by the midpoint rule with the shadow step, the last step
-// clipped to the exit; stops at `cap`. Shared by the light pass, naive shadows and the
-// occlusion and scattering passes, so all march the same way.
-float optical_depth_along(vec3 p, vec3 w, float dist, float cap) {
+// `dist` (or the box exit), by the midpoint rule with step h, the last step clipped to the
+// exit; stops at `cap`. Shared by the light pass and naive shadows (the shadow step) and the
+// occlusion pass (its own step), so all march the same way.
+float optical_depth_along(vec3 p, vec3 w, float dist, float cap, float h) {
     vec3 dv = w / P.vol_size.xyz;
     vec2 span = material_interval(p, dv);
     float t_start = max(span.x, 0.0);
     float t_end = min(span.y, dist);
-    float h = P.shadow.x;
     float tau = 0.0;
     uint n = t_end > t_start ? uint(ceil((t_end - t_start) / h)) : 0u;
     for (uint i = 0u; i < n; ++i) {
@@ -352,5 +351,5 @@ float optical_depth_along(vec3 p, vec3 w, float dist, float cap) {
 float optical_depth_to_light(vec3 p) {
     float dist;
     vec3 w = toward_light(p, dist);
-    return optical_depth_along(p, w, dist, P.shadow.y);
+    return optical_depth_along(p, w, dist, P.shadow.y, P.shadow.x);
 }

@@ -78,7 +78,7 @@ layout(std140, set = 0, binding = 0) uniform Params {
     // the light pass: (face, first tile) of the faces kept, two pairs per vector, and
     // (faces kept, tiles) in [3].
     uvec4 light_columns[4];
-    vec4 scatter;      // x = phase g (Henyey–Greenstein)
+    vec4 scatter;      // x = phase g (Henyey–Greenstein), y = step of the occlusion and scatter passes
     vec4 sky;          // rgb = sky radiance
     uvec4 scatter_dims; // x = scattering volume's resolution, y = directions, z = occlusion's
 } P;

@@ -48,7 +48,7 @@ pub struct GpuParams {
     pub light_faces: [[f32; 4]; FACE_VECS * CUBE_FACES],
     /// The cube grid's tiles of columns, face after face ([`CubeFrame::column_table`]).
     pub light_columns: [[u32; 4]; 4],
-    /// x = Henyey–Greenstein g.
+    /// x = Henyey–Greenstein g, y = the occlusion and scatter passes' step (world units).
     pub scatter: [f32; 4],
     /// rgb = sky radiance.
     pub sky: [f32; 4],
@@ -412,7 +412,7 @@ pub fn gpu_params(scene: &Scene) -> GpuParams {
         light_unmap: unmap,
         light_faces: faces,
         light_columns: columns,
-        scatter: [m.phase_g, 0.0, 0.0, 0.0],
+        scatter: [m.phase_g, diag / r.scatter_steps as f32, 0.0, 0.0],
         sky: c3(scene.sky.radiance, 0.0),
         scatter_dims: [r.scatter_res, r.scatter_dirs, r.occlusion_res, 0],
     }

@@ -22,6 +22,7 @@ struct OcclusionKey {
     geometry: LightKey,
     res: u32,
     dirs: u32,
+    steps: u32,
 }
 
 impl OcclusionKey {
@@ -33,6 +34,7 @@ impl OcclusionKey {
             geometry: LightKey::of(&unlit),
             res: scene.render.occlusion_res,
             dirs: scene.render.scatter_dirs,
+            steps: scene.render.scatter_steps,
         }
     }
 }

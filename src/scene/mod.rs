@@ -399,6 +399,8 @@ pub struct RenderCfg {
     pub scatter_orders: u32,
     /// How the multiple-scattering volume is computed.
     pub scatter_method: ScatterMethod,
+    /// Steps across the box's diagonal of the occlusion and scatter passes' marches.
+    pub scatter_steps: u32,
 }
 
 impl Default for ImageCfg {
@@ -503,6 +505,7 @@ impl Default for RenderCfg {
             scatter_dirs: 16,
             scatter_orders: 6,
             scatter_method: ScatterMethod::Transfer,
+            scatter_steps: 64,
         }
     }
 }
@@ -685,6 +688,7 @@ impl Scene {
         range_u32("render.occlusion_res", r.occlusion_res, 2, 256)?;
         range_u32("render.scatter_dirs", r.scatter_dirs, 1, 1024)?;
         range_u32("render.scatter_orders", r.scatter_orders, 2, 16)?;
+        range_u32("render.scatter_steps", r.scatter_steps, 1, 100_000)?;
         if r.light_method == LightMethod::Sweep
             && r.shadows == ShadowMode::Precomputed
             && l.kind == LightKind::Point
