@@ -71,10 +71,11 @@ fn multiple_scattering_backlit_g05_is_the_measured_failure() {
 }
 
 /// The sky through the occlusion volume: with all orders bias +1.1%, RMSE 2.4× the noise
-/// (asserted at 2.75×); its single scattering alone −3.8%, 4.3× (asserted at 5%, 4.75×):
-/// the 32³ occlusion volume blurs the cells' openings (64³ measured −1.1%, 2.0×).
+/// (asserted at 2.75×); its single scattering alone −3.6%, RMSE 8.6× the (16384 spp)
+/// noise, 11% of the mean (asserted at 5%, 9.5×): the 32³ occlusion volume blurs the
+/// cells' openings, and its mean over directions ignores where in a cell the sky comes from.
 #[test]
 fn sky_matches_the_constant_emitter() {
     assert_within(&compare_golden("sky_multi"), &measured(0.05, 2.75));
-    assert_within(&compare_golden("sky_single"), &measured(0.05, 4.75));
+    assert_within(&compare_golden("sky_single"), &measured(0.05, 9.5));
 }
