@@ -17,8 +17,9 @@ pub struct Check {
 }
 
 /// Largest value any colour channel can take: every sample emits at most
-/// max albedo × (ambient + diffuse × light) + specular × light, the segment weights T·α sum
-/// to 1 − T_final, and the background adds T_final × background.
+/// max albedo × (ambient + diffuse × light × peak phase + diffuse × sky) + specular × light
+/// (plus the multiple-scattering bound below), the segment weights T·α sum to 1 − T_final,
+/// and the background adds T_final × background.
 pub fn color_bound(scene: &Scene) -> f32 {
     let m = &scene.material;
     let albedo = m
@@ -31,7 +32,24 @@ pub fn color_bound(scene: &Scene) -> f32 {
     } else {
         scene.light.color.iter().fold(0.0f32, |a, &b| a.max(b)) * scene.light.intensity
     };
-    let emission = albedo * (m.ambient + m.diffuse * light) + m.specular * light;
+    // Henyey–Greenstein's largest value, 4π·p at the lobe's peak, scales the single term.
+    let g = m.phase_g.abs();
+    let phase = (1.0 + g) / ((1.0 - g) * (1.0 - g));
+    let mut emission = albedo * (m.ambient + m.diffuse * light * phase) + m.specular * light;
+    let sky = scene.sky.radiance.iter().fold(0.0f32, |a, &b| a.max(b));
+    emission += albedo * m.diffuse * sky;
+    if crate::passes::params::needs_multiple(scene) {
+        // Each order in-scatters at most the physical albedo a times the one before (the
+        // transfer f ≤ a), from at most light + sky; the tail is clamped at 1 − f ≥ 0.05.
+        let a = (albedo * m.diffuse).min(1.0);
+        let k = scene.render.scatter_orders as i32;
+        let orders = if a <= 0.95 {
+            a / (1.0 - a)
+        } else {
+            (1..k).map(|i| a.powi(i)).sum::<f32>() + a.powi(k) / 0.05
+        };
+        emission += albedo * m.diffuse * (light + sky) * orders;
+    }
     let background = scene.image.background.iter().fold(0.0f32, |a, &b| a.max(b));
     // (1 − T_f)·emission + T_f·background is a convex combination of the two.
     emission.max(background)
