@@ -225,3 +225,24 @@ fn bad_scattering_input_exits_2_naming_the_key() {
         assert!(!out.exists(), "nothing written for {text}");
     }
 }
+
+/// `sweep --golden` refuses an EXR of another size than the scene's image, naming it.
+#[test]
+fn sweep_golden_of_the_wrong_size_exits_2() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures");
+    let o = common::cli::miga(&[
+        "sweep",
+        root.join("scatter/old_look.toml").to_str().unwrap(),
+        "--volume",
+        root.join("scatter/old_look.vol").to_str().unwrap(),
+        "--scattering",
+        "--golden",
+        root.join("mitsuba/multi_g0.exr").to_str().unwrap(),
+    ]);
+    let err = common::cli::stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--golden") && err.contains("96x72") && err.contains("48x36"),
+        "{err}"
+    );
+}

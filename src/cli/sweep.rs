@@ -36,6 +36,80 @@ pub struct Args {
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Sweep the multiple-scattering pass instead of the shadow methods: the transfer over
+    /// scatter_res, scatter_dirs and scatter_orders, and the octaves (the scene's light
+    /// method; `scattering = "multiple"` is set).
+    #[arg(long)]
+    pub scattering: bool,
+    /// Measure the error against this golden EXR (linear RGB at the scene's image size, e.g.
+    /// a Mitsuba golden of tests/fixtures/mitsuba) on every pixel, instead of the CPU
+    /// reference. miga renders pixel centres: a box-filtered golden adds its aliasing.
+    #[arg(long, value_name = "EXR")]
+    pub golden: Option<PathBuf>,
+}
+
+/// The multiple-scattering configurations of `--scattering`: the transfer around the
+/// defaults one key at a time, and the octaves.
+fn scatter_configurations(base: &Scene) -> Vec<Scene> {
+    let mut out = Vec::new();
+    let mut s = base.clone();
+    s.render.scattering = miga::scene::Scattering::Multiple;
+    for (res, dirs, orders) in [
+        (16, 16, 2),
+        (16, 16, 4),
+        (16, 8, 6),
+        (16, 16, 6),
+        (16, 32, 6),
+        (16, 16, 10),
+        (24, 16, 6),
+        (32, 16, 6),
+    ] {
+        let mut c = s.clone();
+        c.render.scatter_method = miga::scene::ScatterMethod::Transfer;
+        (c.render.scatter_res, c.render.scatter_dirs) = (res, dirs);
+        c.render.scatter_orders = orders;
+        out.push(c);
+    }
+    let mut c = s;
+    c.render.scatter_method = miga::scene::ScatterMethod::Octaves;
+    c.render.scatter_res = 64;
+    out.push(c);
+    out.into_iter().filter(|c| c.validate().is_ok()).collect()
+}
+
+/// A row's series: the shadow method, or the scattering method under `--scattering`.
+fn label(s: &Scene, scattering: bool) -> &'static str {
+    if scattering {
+        s.render.scatter_method.name()
+    } else {
+        method_label(s)
+    }
+}
+
+/// The golden EXR as a reference on every pixel; refused unless it has the scene's size.
+fn golden_reference(path: &Path, scene: &Scene) -> anyhow::Result<Reference> {
+    let img = image::open(path)
+        .map_err(|e| anyhow::anyhow!("--golden {}: {e}", path.display()))?
+        .into_rgb32f();
+    let (w, h) = (scene.image.width, scene.image.height);
+    if (img.width(), img.height()) != (w, h) {
+        return Err(miga::Error::invalid(
+            "--golden",
+            format!("{} ({}x{})", path.display(), img.width(), img.height()),
+            &format!("an EXR of the scene's image size {w}x{h}"),
+        )
+        .into());
+    }
+    let pixels: Vec<(u32, u32)> = (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).collect();
+    let values = pixels
+        .iter()
+        .map(|&(x, y)| img.get_pixel(x, y).0.map(f64::from))
+        .collect();
+    Ok(Reference {
+        pixels,
+        values,
+        seconds: 0.0,
+    })
 }
 
 /// One row of the table.
@@ -217,7 +291,10 @@ type PlotPoint<'a> = (&'a str, f64, f64, bool);
 /// Error against GPU time, one series per method (in a fixed order, so each keeps its
 /// colour), with the frontier ringed and joined; `size` is the image's, when known.
 fn figure(points: &[PlotPoint], size: Option<(u32, u32)>) -> plot::Figure {
-    let mut series: Vec<plot::Series> = ["none", "naive", "march", "sweep", "shear"]
+    let names = [
+        "none", "naive", "march", "sweep", "shear", "transfer", "octaves",
+    ];
+    let mut series: Vec<plot::Series> = names
         .iter()
         .map(|&method| plot::Series {
             name: method.to_string(),
@@ -336,10 +413,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     measure_args.apply(&mut scene)?;
     let volume = load_volume(&mut scene, &args.scene)?;
     let n = volume.dims.iter().copied().max().unwrap_or(2) as u32;
-    let configs = configurations(&scene, args.quick, n);
+    let configs = if args.scattering {
+        scatter_configurations(&scene)
+    } else {
+        configurations(&scene, args.quick, n)
+    };
     let ctx = open_context(&args.scene)?;
     let debug = ctx.debug_state();
-    let reference = Reference::new(&scene, &volume, measure_args.pixels);
+    let reference = match &args.golden {
+        Some(path) => golden_reference(path, &scene)?,
+        None => Reference::new(&scene, &volume, measure_args.pixels),
+    };
     let mut rows = Vec::new();
     {
         let mut renderer = Renderer::new(&ctx, &volume)?;
@@ -352,15 +436,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 "miga: [{}/{}] {:<6} steps {:>4} shadow {:>3} res {:>4} {:>9.2} ms RMSE {:.5}",
                 i + 1,
                 configs.len(),
-                method_label(s),
+                label(s, args.scattering),
                 r.steps,
                 r.shadow_steps,
                 r.light_res,
                 m.total_gpu_ms,
                 m.rmse
             ));
+            if args.scattering {
+                bar.note(&format!(
+                    "miga:   scatter_res {} dirs {} orders {}",
+                    r.scatter_res, r.scatter_dirs, r.scatter_orders
+                ));
+            }
             rows.push(Row {
-                method: method_label(s),
+                method: label(s, args.scattering),
                 steps: r.steps,
                 shadow_steps: r.shadow_steps,
                 light_res: r.light_res,
