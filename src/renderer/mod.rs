@@ -22,6 +22,7 @@ use std::time::Instant;
 use transfer::{check_memory, copy_to_buffer, counter_buffer, floats, require_format, words};
 
 pub mod density;
+mod scatter;
 mod timeline;
 mod transfer;
 pub use transfer::device_limits;
@@ -88,6 +89,8 @@ pub struct Renderer {
     trace: Option<Trace>,
     /// The density upload, chunk by chunk: when staging began, and its submission.
     upload: Vec<density::Staged>,
+    /// The occlusion and multiple-scattering volumes and their passes.
+    scatter: scatter::ScatterVolumes,
 }
 
 impl Renderer {
@@ -149,6 +152,7 @@ impl Renderer {
             count_samples: false,
             trace: None,
             upload,
+            scatter: scatter::ScatterVolumes::default(),
         })
     }
 
@@ -165,6 +169,7 @@ impl Renderer {
     /// Forgets the cached light volume, so that the next frame runs its light pass (to time it).
     pub fn invalidate_light(&mut self) {
         self.light = None;
+        self.scatter.invalidate();
     }
 
     /// The image the last frame was rendered into (linear RGBA32F, in TRANSFER_SRC_OPTIMAL
@@ -247,12 +252,14 @@ impl Renderer {
         if run_light && scene.light_method() == LightMethod::Sweep {
             self.ensure_sweep(&features, scene.render.light_res)?;
         }
+        let scatter_runs = self.scatter.prepare(&ctx, scene, &features)?;
         let submitted = Instant::now();
         one_shot(&ctx, |cmd| {
             self.profiler.reset(cmd);
             if run_light {
                 self.record_light(cmd, &features, ubo.handle, &light_counters);
             }
+            self.record_scatter(cmd, &features, scatter_runs, ubo.handle);
             self.record_march(cmd, &features, ubo.handle, &out);
             Ok(())
         })?;
@@ -431,6 +438,28 @@ impl Renderer {
         });
     }
 
+    fn record_scatter(
+        &mut self,
+        cmd: vk::CommandBuffer,
+        features: &Features,
+        runs: scatter::ScatterRuns,
+        ubo: vk::Buffer,
+    ) {
+        let Some((_, occupancy)) = &self.occupancy else {
+            return;
+        };
+        let light = match (&self.light, features.needs_light_volume()) {
+            (Some((_, image, _)), true) => image,
+            _ => &self.placeholder_light,
+        };
+        let shared = (light, occupancy, &self.placeholder_light);
+        let density = (&self.density, &self.sampler);
+        let f = features;
+        let p = &mut self.profiler;
+        self.scatter
+            .record(&self.ctx, cmd, p, f, runs, ubo, density, shared);
+    }
+
     fn record_march(
         &mut self,
         cmd: vk::CommandBuffer,
@@ -455,6 +484,8 @@ impl Renderer {
             target: &out.target,
             occupancy,
             counters: &out.counters,
+            occlusion: self.scatter.occlusion(features, &self.placeholder_light),
+            scatter: self.scatter.scatter(features, &self.placeholder_light),
         };
         self.profiler
             .pass(cmd, "march", |cmd| pass.record(ctx, cmd, &inputs));
