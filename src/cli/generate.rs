@@ -21,9 +21,16 @@ pub struct Args {
     /// Output Mitsuba .vol file.
     #[arg(short, long)]
     pub output: PathBuf,
-    /// Print one JSON object describing the run on stdout.
+    /// Print one JSON object describing the run on stdout (with `peak_rss_bytes`).
     #[arg(long)]
     pub json: bool,
+    /// Worker threads (default: every available core); the volume is the same for any count.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub threads: Option<u32>,
+    /// Grow in the paper's strictly sequential order of turns on one thread, instead of in
+    /// parallel rounds (for comparing the two; a different volume from the same seed).
+    #[arg(long)]
+    pub sequential: bool,
 }
 
 /// Runs `miga generate`.
@@ -41,8 +48,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let start = Instant::now();
     let bar = super::progress::Bar::new("growing");
     let outline = miga::crumb::Outline::of(&scene.crust);
+    let opts = miga::crumb::GenerateOptions {
+        threads: args.threads.unwrap_or(0) as usize,
+        sequential: args.sequential,
+    };
+    let threads = if opts.sequential {
+        1
+    } else {
+        opts.thread_count()
+    };
+    let crumb = &scene.crumb;
     let result =
-        miga::crumb::generate_against(&scene.crumb, outline, size, seed, &mut |f| bar.set(f));
+        miga::crumb::generate_with(crumb, outline, size, seed, opts, &mut |f| bar.set(f));
     bar.finish();
     let (volume, report) = result?;
     let grow_s = start.elapsed().as_secs_f64();
@@ -53,7 +70,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     eprintln!(
         "grew {size}³ crumb (flow {}, solver {}): {} particles, {} iterations, porosity {:.3} \
-         ({:.3} after crust compression {} against the {} crust), {grow_s:.2} s; wrote {}",
+         ({:.3} after crust compression {} against the {} crust), {grow_s:.2} s on {threads} \
+         thread(s); wrote {}",
         report.flow,
         report.solver,
         report.growth.particles_placed,
@@ -70,6 +88,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "report": report,
             "grow_seconds": grow_s,
             "total_seconds": total_s,
+            "threads": threads,
+            "order": if args.sequential { "sequential" } else { "rounds" },
+            "peak_rss_bytes": peak_rss_bytes(),
         });
         println!(
             "{}",
@@ -99,4 +120,12 @@ fn write_noise(scene: &miga::scene::Scene, args: &Args) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// The process's peak resident set (VmHWM in /proc/self/status), where the system reports it.
+fn peak_rss_bytes() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = text.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
 }

@@ -34,6 +34,7 @@
 
 use crate::scene::{Crust, CrustShape};
 use crate::vol::Volume;
+use rayon::prelude::*;
 
 /// The crust the interior is pressed against, in volume space: the scene's `[crust]`
 /// shape, dome and thickness.
@@ -183,10 +184,41 @@ fn footprint(outline: &Outline, prof: &Profile, p: [f64; 3]) -> Footprint {
     f
 }
 
+/// A grown field to press: a float volume, or the grower's dough mask.
+pub trait Field: Sync {
+    fn dims(&self) -> [usize; 3];
+    /// Density of voxel `i` (x fastest).
+    fn at(&self, i: usize) -> f64;
+}
+
+impl Field for Volume {
+    fn dims(&self) -> [usize; 3] {
+        self.dims
+    }
+    fn at(&self, i: usize) -> f64 {
+        f64::from(self.data[i])
+    }
+}
+
+/// A size³ grid of dough (1) and air (0), one byte a voxel, as grown.
+pub struct Dough {
+    pub n: usize,
+    pub cells: Vec<u8>,
+}
+
+impl Field for Dough {
+    fn dims(&self) -> [usize; 3] {
+        [self.n; 3]
+    }
+    fn at(&self, i: usize) -> f64 {
+        f64::from(self.cells[i])
+    }
+}
+
 /// Trilinear density of the grown field at `q` in voxel units (centres at integers),
 /// clamped to the edge.
-fn trilinear(v: &Volume, q: [f64; 3]) -> f64 {
-    let n = v.dims;
+fn trilinear<F: Field>(v: &F, q: [f64; 3]) -> f64 {
+    let n = v.dims();
     let mut i0 = [0usize; 3];
     let mut i1 = [0usize; 3];
     let mut w = [0.0; 3];
@@ -197,7 +229,7 @@ fn trilinear(v: &Volume, q: [f64; 3]) -> f64 {
         i1[a] = (i0[a] + 1).min(n[a] - 1);
         w[a] = c - f;
     }
-    let at = |x: usize, y: usize, z: usize| f64::from(v.data[x + n[0] * (y + n[1] * z)]);
+    let at = |x: usize, y: usize, z: usize| v.at(x + n[0] * (y + n[1] * z));
     let lerp = |a: f64, b: f64, t: f64| a + (b - a) * t;
     let y0 = lerp(
         lerp(at(i0[0], i0[1], i0[2]), at(i1[0], i0[1], i0[2]), w[0]),
@@ -214,9 +246,9 @@ fn trilinear(v: &Volume, q: [f64; 3]) -> f64 {
 
 /// The output density at volume-space point `p`: the grown field averaged over the
 /// footprint, times the compression, in [0, 1].
-fn density(v: &Volume, outline: &Outline, prof: &Profile, p: [f64; 3]) -> f32 {
+fn density<F: Field>(v: &F, outline: &Outline, prof: &Profile, p: [f64; 3]) -> f32 {
     let f = footprint(outline, prof, p);
-    let n = v.dims[0] as f64;
+    let n = v.dims()[0] as f64;
     let centre = f.src.map(|c| c * n - 0.5);
     // Samples per compressed direction, at most one source voxel apart over the footprint's
     // length j (source voxels): each sample's trilinear tent is two voxels wide, so no
@@ -249,35 +281,46 @@ fn density(v: &Volume, outline: &Outline, prof: &Profile, p: [f64; 3]) -> f32 {
 
 /// Presses the grown crumb `v` (a cube of N³ voxels over the unit cube) against `outline`
 /// with compression `g` at the crust over a band `b`; `g = 1` or no outline returns `v`
-/// unchanged. Deterministic: each voxel is a pure function of `v`, whatever the threads.
+/// unchanged. Deterministic: each voxel is a pure function of `v`, whatever the threads
+/// (those of the current rayon pool).
 pub fn compress(v: Volume, outline: &Outline, g: f64, b: f64) -> Volume {
     if !outline.presses(g, b) || v.data.is_empty() {
         return v;
     }
+    let data = press(&v, outline, g, b);
+    Volume { data, ..v }
+}
+
+/// [`compress`] of the grower's dough mask: the float volume, pressed or as grown.
+pub fn compress_dough(v: &Dough, outline: &Outline, g: f64, b: f64) -> Volume {
+    let data = if outline.presses(g, b) && v.n > 0 {
+        press(v, outline, g, b)
+    } else {
+        v.cells.par_iter().map(|&c| f32::from(c)).collect()
+    };
+    Volume {
+        dims: [v.n; 3],
+        data,
+        bbox: [0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
+    }
+}
+
+fn press<F: Field>(v: &F, outline: &Outline, g: f64, b: f64) -> Vec<f32> {
     let prof = Profile {
         g,
         b,
         t: outline.thickness,
     };
-    let n = v.dims[0];
-    let slab = n * n;
-    let mut out = vec![0.0f32; v.data.len()];
-    let threads = std::thread::available_parallelism().map_or(1, |t| t.get());
-    let per = n.div_ceil(threads).max(1);
-    std::thread::scope(|s| {
-        for (chunk, data) in out.chunks_mut(per * slab).enumerate() {
-            let (v, prof, outline) = (&v, &prof, outline);
-            s.spawn(move || {
-                for (i, o) in data.iter_mut().enumerate() {
-                    let idx = chunk * per * slab + i;
-                    let ijk = [idx % n, (idx / n) % n, idx / slab];
-                    let p = ijk.map(|c| (c as f64 + 0.5) / n as f64);
-                    *o = density(v, outline, prof, p);
-                }
-            });
+    let n = v.dims()[0];
+    let mut out = vec![0.0f32; n * n * n];
+    out.par_chunks_mut(n).enumerate().for_each(|(row, data)| {
+        for (x, o) in data.iter_mut().enumerate() {
+            let ijk = [x, row % n, row / n];
+            let p = ijk.map(|c| (c as f64 + 0.5) / n as f64);
+            *o = density(v, outline, &prof, p);
         }
     });
-    Volume { data: out, ..v }
+    out
 }
 
 #[cfg(test)]

@@ -25,7 +25,7 @@ pub const CROWDED: u32 = OCCUPIED - 1;
 pub const MAX_PARTICLES: u32 = 10_000_000;
 
 /// The 26 neighbour offsets of a cell, the 6 face neighbours first.
-const OFFSETS: [[i32; 3]; 26] = {
+pub(crate) const OFFSETS: [[i32; 3]; 26] = {
     let mut o = [[0; 3]; 26];
     let mut k = 0;
     // Pass 1 lists the faces (one non-zero component), pass 2 edges and corners.
@@ -107,13 +107,13 @@ struct Grower<'a> {
     occupied: u64,
 }
 
-fn tag_of(id: u32) -> u16 {
+pub(crate) fn tag_of(id: u32) -> u16 {
     (id % 65535) as u16 + 1
 }
 
 /// Of the first `m` neighbour offsets, the one nearest to the unit vector along `d`, if `d`
 /// has a direction.
-fn best_offset(d: &[f64; 3], m: usize) -> Option<usize> {
+pub(crate) fn best_offset(d: &[f64; 3], m: usize) -> Option<usize> {
     let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
     if !(len.is_finite() && len > 1e-12) {
         return None;
@@ -245,15 +245,7 @@ impl Grower<'_> {
     }
 
     fn draw_lifetime(&mut self) -> u64 {
-        let total: f64 = self.cfg.lifetimes.iter().map(|c| c.1).sum();
-        let mut r = self.rng.random::<f64>() * total;
-        for &(cells, w) in &self.cfg.lifetimes {
-            if r < w {
-                return cells;
-            }
-            r -= w;
-        }
-        self.cfg.lifetimes.last().map_or(1, |c| c.0)
+        draw_lifetime(&self.cfg.lifetimes, &mut self.rng)
     }
 
     /// Places the particles at random free cells (a few tries each) and occupies their seeds.
@@ -278,6 +270,19 @@ impl Grower<'_> {
         }
         Ok(parts)
     }
+}
+
+/// Draws a lifetime class by weight.
+pub(crate) fn draw_lifetime(lifetimes: &[(u64, f64)], rng: &mut ChaCha8Rng) -> u64 {
+    let total: f64 = lifetimes.iter().map(|c| c.1).sum();
+    let mut r = rng.random::<f64>() * total;
+    for &(cells, w) in lifetimes {
+        if r < w {
+            return cells;
+        }
+        r -= w;
+    }
+    lifetimes.last().map_or(1, |c| c.0)
 }
 
 /// Grows the crumb. `progress` receives the fraction of the lifetime budget used so far.

@@ -17,6 +17,7 @@ pub mod flows;
 pub mod grow;
 pub mod ode;
 mod params;
+pub mod rounds;
 pub mod stats;
 
 pub use compress::Outline;
@@ -26,14 +27,33 @@ use crate::error::{Error, Result};
 use crate::vol::Volume;
 use flows::{Flow, FlowMap};
 use grow::{GrowConfig, GrowReport};
+use rayon::prelude::*;
 use ode::{Failure, Method, System};
 use serde::Serialize;
 
 /// Largest grid edge `generate` accepts.
 pub const MAX_SIZE: usize = 1024;
-/// Bytes per cell at the peak: the grown density (reusing the zone's u32 memory) and the
-/// pressed density; while growing, zone u32 + tag u16 is less.
-const BYTES_PER_CELL: u64 = 8;
+
+/// How growth runs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct GenerateOptions {
+    /// Worker threads; 0: every available core. The bytes do not depend on it.
+    pub threads: usize,
+    /// The paper's strictly sequential order of turns ([`grow::grow`], one thread) instead
+    /// of rounds ([`rounds::grow_rounds`]); for comparing the two.
+    pub sequential: bool,
+}
+
+impl GenerateOptions {
+    /// The worker threads these options ask for.
+    pub fn thread_count(&self) -> usize {
+        if self.threads > 0 {
+            self.threads
+        } else {
+            std::thread::available_parallelism().map_or(1, |t| t.get())
+        }
+    }
+}
 
 /// What `generate_with_report` did, for `miga generate --json`.
 #[derive(Clone, Debug, Serialize)]
@@ -82,12 +102,25 @@ pub fn generate_with_report(
 }
 
 /// [`generate_with_report`] pressing the crumb against the crust `outline` (a scene's is
-/// `Outline::of(&scene.crust)`).
+/// `Outline::of(&scene.crust)`), on every core.
 pub fn generate_against(
     params: &CrumbParams,
     outline: Outline,
     size: usize,
     seed: u64,
+    progress: &mut dyn FnMut(f32),
+) -> Result<(Volume, GenerateReport)> {
+    let opts = GenerateOptions::default();
+    generate_with(params, outline, size, seed, opts, progress)
+}
+
+/// [`generate_against`] with the thread count and growth order given.
+pub fn generate_with(
+    params: &CrumbParams,
+    outline: Outline,
+    size: usize,
+    seed: u64,
+    opts: GenerateOptions,
     progress: &mut dyn FnMut(f32),
 ) -> Result<(Volume, GenerateReport)> {
     params.validate()?;
@@ -104,27 +137,37 @@ pub fn generate_against(
     let cfg = scaled_config(params, size, seed, flow);
     let solver_name = method.name();
     let dt = params.dt;
-    let mut dir = |v: [usize; 3]| -> Result<Option<[f64; 3]>> {
+    let dir = |v: [usize; 3]| -> Result<Option<[f64; 3]>> {
         let p = map.to_flow(v);
         let (q, _) = ode::integrate(&flow, method, p, dt, Some(dt), 100_000)
             .map_err(|f| ode_error(flow, solver_name, dt, v, &f))?;
         let d = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
         Ok(Some(map.to_voxels(&d)))
     };
-    let grown = grow::grow(&cfg, &mut dir, progress)?;
-    // Same size and alignment: this collect reuses the zone grid's allocation.
-    let data: Vec<f32> = grown
-        .zone
-        .into_iter()
-        .map(|z| if z & grow::OCCUPIED != 0 { 0.0 } else { 1.0 })
-        .collect();
-    let grown_volume = Volume {
-        dims: [size; 3],
-        data,
-        bbox: [0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
+    check_memory(size, memory_need(size, cfg.separation, opts.sequential), available_memory())?;
+    let threads = opts.thread_count();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Error::Internal(format!("starting {threads} generator threads: {e}")))?;
+    let grown = if opts.sequential {
+        grow::grow(&cfg, &mut |v| dir(v), progress)?
+    } else {
+        let par = (threads > 1).then_some(&pool);
+        rounds::grow_rounds(&cfg, &dir, par, progress)?
     };
+    let growth = grown.report;
+    let dough = pool.install(|| compress::Dough {
+        n: size,
+        cells: grown
+            .zone
+            .into_par_iter()
+            .map(|z| u8::from(z & grow::OCCUPIED == 0))
+            .collect(),
+    });
     let g = params.crust_compression;
-    let volume = compress::compress(grown_volume, &outline, g, params.crust_band);
+    let volume = pool.install(|| compress::compress_dough(&dough, &outline, g, params.crust_band));
+    drop(dough);
     let pressed = outline.presses(g, params.crust_band);
     let report = GenerateReport {
         size,
@@ -136,7 +179,7 @@ pub fn generate_against(
         separation: cfg.separation,
         lifetimes: cfg.lifetimes.iter().map(|c| c.0).collect(),
         max_iterations: cfg.max_iterations,
-        growth: grown.report,
+        growth,
         porosity: stats::porosity(&volume),
         crust_outline: if pressed {
             outline.shape.name()
@@ -149,7 +192,7 @@ pub fn generate_against(
     Ok((volume, report))
 }
 
-/// Rejects grid sizes of 0, above [`MAX_SIZE`], or beyond the memory available.
+/// Rejects grid sizes of 0 or above [`MAX_SIZE`].
 pub fn check_size(size: usize) -> Result<()> {
     if !(1..=MAX_SIZE).contains(&size) {
         return Err(Error::invalid(
@@ -158,21 +201,43 @@ pub fn check_size(size: usize) -> Result<()> {
             &format!("an integer in [1, {MAX_SIZE}]"),
         ));
     }
-    let need = (size as u64).pow(3) * BYTES_PER_CELL;
-    if let Some(avail) = available_memory() {
-        if need > avail {
-            return Err(Error::invalid(
-                "volume.size",
-                size,
-                &format!(
-                    "a size whose grids fit in the available memory ({:.2} GiB needed, {:.2} GiB available)",
-                    need as f64 / (1u64 << 30) as f64,
-                    avail as f64 / (1u64 << 30) as f64
-                ),
-            ));
-        }
-    }
     Ok(())
+}
+
+/// Peak bytes growing a size³ crumb takes: while growing the zone grid (4 bytes a cell),
+/// the proposal buckets (4 bytes per (s+1)³ cells) and, at separation 0 or sequentially,
+/// the tag grid (2), contours and particles (bounded by 1 byte a cell); then the zone and
+/// the dough mask (1) together, the mask with the float volume (4), and writing it (4 + a
+/// bounded buffer): at least 6 bytes a cell.
+pub fn memory_need(size: usize, separation: u32, sequential: bool) -> u64 {
+    let cells = (size as u64).pow(3);
+    let buckets = if separation > 0 && !sequential {
+        4 * cells / u64::from(separation + 1).pow(3)
+    } else {
+        0
+    };
+    let tag = if separation == 0 || sequential { 2 } else { 0 };
+    let growing = (4 + tag + 1) * cells + buckets;
+    growing.max(6 * cells)
+}
+
+/// Refuses a size³ run whose `need` exceeds the `available` memory (when known), naming the
+/// size, both amounts and what to do.
+pub fn check_memory(size: usize, need: u64, available: Option<u64>) -> Result<()> {
+    let gib = |b: u64| b as f64 / (1u64 << 30) as f64;
+    match available {
+        Some(avail) if need > avail => Err(Error::invalid(
+            "volume.size",
+            size,
+            &format!(
+                "a size whose grids fit in the available memory ({:.2} GiB needed for {size}³, \
+                 {:.2} GiB available): a smaller --size, or free memory",
+                gib(need),
+                gib(avail)
+            ),
+        )),
+        _ => Ok(()),
+    }
 }
 
 /// MemAvailable from /proc/meminfo, in bytes, where the system reports it.

@@ -1,0 +1,426 @@
+//! Parallel growth in rounds: the paper's Algorithms 1 and 2 with each iteration run as one
+//! round of propose, resolve, stamp, queue; the same bytes for every thread count.
+//!
+//! The sequential algorithm ([`super::grow`]) lets particle i see, within an iteration, the
+//! cells particles 1..i−1 occupied in that same iteration. A round keeps that order where it
+//! matters and gives up the rest:
+//!
+//! 1. **Propose** (parallel over particles): each live particle pops candidates from its
+//!    contour, oldest first, until one is free against the field as it stood at the start of
+//!    the round. A particle that finds none, or whose lifetime is spent, dies.
+//! 2. **Resolve** (one thread, particle order): a proposal is kept unless a proposal kept
+//!    earlier in the round lies within the separation (Chebyshev distance ≤ s) of it, which
+//!    is exactly when the sequential algorithm would have found it no longer free. The loser
+//!    loses its turn this round (the sequential algorithm would have popped on to its next
+//!    free candidate in the same iteration); the candidate is dropped, as it is no longer free
+//!    for it anyway. A proposal lookup grid of (s+1)³-voxel buckets holds the kept proposals,
+//!    at most one per bucket, so each test reads 27 buckets.
+//! 3. **Stamp** (parallel): kept proposals are ≥ s+1 apart, so no stamp covers another's
+//!    cell; the zone of a cell only ever moves 0 → i → CROWDED, which compare-and-swap reaches
+//!    in any order, so the field after the stamps does not depend on their order.
+//! 4. **Queue** (parallel, fused with the next round's propose): each winner takes its flow
+//!    step and adds neighbours to its contour. With s ≥ 1, a neighbour that is free for i
+//!    after the stamps is reached by i alone, so marking it queued (bit [`QUEUED`] of its
+//!    zone, in place of the sequential run's tag grid) touches a cell no other particle reads
+//!    as free. With s = 0 two particles may queue the same cell, and rounds run on one thread.
+//!
+//! Random numbers come from one ChaCha8 stream per particle (seeded from the run's seed and
+//! the particle's id) instead of one shared stream, so a particle's draws do not depend on
+//! who else drew first. Seeding (positions and lifetime classes) uses the run's own stream in
+//! particle order, as the sequential run does.
+
+use super::grow::{
+    best_offset, draw_lifetime, EndedBy, GrowConfig, GrowReport, Grown, CROWDED, OCCUPIED,
+    OFFSETS,
+};
+use crate::error::{Error, Result};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use rayon::ThreadPool;
+use std::collections::VecDeque;
+use std::sync::atomic::{AtomicU16, AtomicU32, Ordering::Relaxed};
+
+/// Zone bit of a free cell already in its (only) particle's contour.
+pub const QUEUED: u32 = 1 << 30;
+
+/// Fewest live particles for which a phase is split across threads.
+const PAR_MIN: usize = 64;
+
+/// The growth direction at a voxel, callable from every thread.
+pub type SyncDirector<'a> = dyn Fn([usize; 3]) -> Result<Option<[f64; 3]>> + Sync + 'a;
+
+struct Particle {
+    id: u32,
+    contour: VecDeque<u32>,
+    left: u64,
+    rng: ChaCha8Rng,
+    /// The free candidate proposed this round.
+    pick: Option<u32>,
+    /// The cell won last round, whose neighbours are still to queue.
+    won: Option<u32>,
+    err: Option<Error>,
+}
+
+/// The shared field: zone grid (see [`super::grow`]) and, for separation 0 only, the tags.
+struct Field<'a> {
+    cfg: &'a GrowConfig,
+    zone: Vec<AtomicU32>,
+    tag: Vec<AtomicU16>,
+}
+
+/// A stream of its own for particle `id`: SplitMix64 of the seed and the id.
+fn particle_rng(seed: u64, id: u32) -> ChaCha8Rng {
+    let mut z = seed ^ (u64::from(id)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    ChaCha8Rng::seed_from_u64(z ^ (z >> 31))
+}
+
+impl Field<'_> {
+    fn coords(&self, c: u32) -> [usize; 3] {
+        let n = self.cfg.n;
+        let c = c as usize;
+        [c % n, (c / n) % n, c / (n * n)]
+    }
+
+    fn free(&self, c: u32, id: u32) -> bool {
+        let z = self.zone[c as usize].load(Relaxed) & !QUEUED;
+        z == 0 || z == id
+    }
+
+    /// Phase 1: the oldest free candidate of `p`, or death.
+    fn propose(&self, p: &mut Particle) {
+        p.pick = None;
+        if p.left > 0 {
+            while let Some(c) = p.contour.pop_front() {
+                if self.free(c, p.id) {
+                    p.pick = Some(c);
+                    return;
+                }
+            }
+        }
+        p.contour = VecDeque::new();
+    }
+
+    /// Phase 3: marks the cube of radius s around `h` as reached by `id` and occupies h;
+    /// as in the sequential run, only the far slab when a face neighbour is already id's.
+    fn stamp(&self, h: u32, id: u32) {
+        let n = self.cfg.n as i64;
+        let s = i64::from(self.cfg.separation);
+        let c = self.coords(h).map(|v| v as i64);
+        let mut lo = c.map(|v| (v - s).max(0));
+        let mut hi = c.map(|v| (v + s).min(n - 1));
+        if s > 0 {
+            if let Some((axis, sign)) = self.own_face_neighbour(c, id) {
+                let face = c[axis] + sign * s;
+                if (0..n).contains(&face) {
+                    (lo[axis], hi[axis]) = (face, face);
+                } else {
+                    (lo[axis], hi[axis]) = (1, 0);
+                }
+            }
+        }
+        for cz in lo[2]..=hi[2] {
+            for cy in lo[1]..=hi[1] {
+                let row = ((cz * n + cy) * n) as usize;
+                for cx in lo[0]..=hi[0] {
+                    reach(&self.zone[row + cx as usize], id);
+                }
+            }
+        }
+        self.zone[h as usize].store(OCCUPIED | id, Relaxed);
+    }
+
+    fn own_face_neighbour(&self, c: [i64; 3], id: u32) -> Option<(usize, i64)> {
+        let n = self.cfg.n as i64;
+        for axis in 0..3 {
+            for sign in [1i64, -1] {
+                let mut q = c;
+                q[axis] -= sign;
+                if (0..n).contains(&q[axis]) {
+                    let i = ((q[2] * n + q[1]) * n + q[0]) as usize;
+                    if self.zone[i].load(Relaxed) == OCCUPIED | id {
+                        return Some((axis, sign));
+                    }
+                }
+            }
+        }
+        None
+    }
+
+    /// Phase 4: `p` occupied `h`; one flow step picks the neighbour that always joins the
+    /// contour, the others join with probability `randomness` (Algorithm 2).
+    fn queue(&self, p: &mut Particle, h: u32, dir: &SyncDirector) -> Result<()> {
+        p.left = p.left.saturating_sub(1);
+        let v = self.coords(h);
+        let m = self.cfg.neighbours;
+        let best = if self.cfg.all_neighbours {
+            None
+        } else {
+            dir(v)?.and_then(|d| best_offset(&d, m))
+        };
+        let n = self.cfg.n as i64;
+        for (k, o) in OFFSETS.iter().enumerate().take(m) {
+            let take = self.cfg.all_neighbours
+                || best == Some(k)
+                || p.rng.random::<f64>() < self.cfg.randomness;
+            let w = [0, 1, 2].map(|a| v[a] as i64 + i64::from(o[a]));
+            if !take || w.iter().any(|&c| c < 0 || c >= n) {
+                continue;
+            }
+            let w = ((w[2] * n + w[1]) * n + w[0]) as u32;
+            if self.cfg.separation == 0 {
+                let t = super::grow::tag_of(p.id);
+                let tag = &self.tag[w as usize];
+                if self.free(w, p.id) && tag.load(Relaxed) != t {
+                    tag.store(t, Relaxed);
+                    p.contour.push_back(w);
+                }
+            } else {
+                let z = &self.zone[w as usize];
+                if z.load(Relaxed) == p.id {
+                    z.store(QUEUED | p.id, Relaxed);
+                    p.contour.push_back(w);
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Adds `id` to the particles reaching a free cell: 0 → id, another id → CROWDED.
+fn reach(cell: &AtomicU32, id: u32) {
+    let mut v = cell.load(Relaxed);
+    loop {
+        let owner = v & !QUEUED;
+        if v & OCCUPIED != 0 || v == CROWDED || owner == id {
+            return;
+        }
+        let new = if owner == 0 { id } else { CROWDED };
+        match cell.compare_exchange_weak(v, new, Relaxed, Relaxed) {
+            Ok(_) => return,
+            Err(now) => v = now,
+        }
+    }
+}
+
+/// Phase 2's lookup: the proposals kept this round, one per bucket of edge s + 1.
+struct Buckets {
+    edge: usize,
+    per_axis: usize,
+    slot: Vec<u32>,
+}
+
+impl Buckets {
+    fn new(n: usize, s: u32) -> Self {
+        if s == 0 {
+            return Buckets {
+                edge: 1,
+                per_axis: 0,
+                slot: Vec::new(),
+            };
+        }
+        let edge = s as usize + 1;
+        let per_axis = n.div_ceil(edge);
+        Buckets {
+            edge,
+            per_axis,
+            slot: vec![0; per_axis.pow(3)],
+        }
+    }
+
+    fn index(&self, b: [usize; 3]) -> usize {
+        (b[2] * self.per_axis + b[1]) * self.per_axis + b[0]
+    }
+
+    /// Keeps `h` unless a kept proposal lies within `s` of it.
+    fn keep(&mut self, f: &Field, h: u32) -> bool {
+        let s = f.cfg.separation as usize;
+        let c = f.coords(h);
+        let b = c.map(|v| v / self.edge);
+        let lo = b.map(|v| v.saturating_sub(1));
+        let hi = b.map(|v| (v + 1).min(self.per_axis - 1));
+        for bz in lo[2]..=hi[2] {
+            for by in lo[1]..=hi[1] {
+                for bx in lo[0]..=hi[0] {
+                    let o = self.slot[self.index([bx, by, bz])];
+                    if o != 0 {
+                        let q = f.coords(o - 1);
+                        if (0..3).all(|a| c[a].abs_diff(q[a]) <= s) {
+                            return false;
+                        }
+                    }
+                }
+            }
+        }
+        let i = self.index(b);
+        self.slot[i] = h + 1;
+        true
+    }
+
+    fn clear(&mut self, f: &Field, h: u32) {
+        let i = self.index(f.coords(h).map(|v| v / self.edge));
+        self.slot[i] = 0;
+    }
+}
+
+/// Runs `f` on every item, split across `pool`'s threads when there is one and enough work.
+fn each<T: Send>(pool: Option<&ThreadPool>, items: &mut [T], f: impl Fn(&mut T) + Sync + Send) {
+    match pool {
+        Some(pool) if items.len() >= PAR_MIN => pool.install(|| {
+            items.par_iter_mut().with_min_len(16).for_each(f);
+        }),
+        _ => items.iter_mut().for_each(f),
+    }
+}
+
+/// Places the particles at random free cells (a few tries each), in id order, and occupies
+/// their seeds.
+fn seed(f: &Field, dir: &SyncDirector, occupied: &mut u64) -> Result<Vec<Particle>> {
+    let cfg = f.cfg;
+    let cells = (cfg.n as u64).pow(3);
+    let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
+    let mut parts = Vec::with_capacity(cfg.particles as usize);
+    for id in 1..=cfg.particles {
+        let left = draw_lifetime(&cfg.lifetimes, &mut rng);
+        for _ in 0..16 {
+            let c = rng.random_range(0..cells) as u32;
+            if f.zone[c as usize].load(Relaxed) == 0 {
+                let mut p = Particle {
+                    id,
+                    contour: VecDeque::new(),
+                    left,
+                    rng: particle_rng(cfg.seed, id),
+                    pick: None,
+                    won: None,
+                    err: None,
+                };
+                f.stamp(c, id);
+                *occupied += 1;
+                f.queue(&mut p, c, dir)?;
+                parts.push(p);
+                break;
+            }
+        }
+    }
+    Ok(parts)
+}
+
+/// Grows the crumb in rounds on `pool` (one thread when `None`). The result is the same
+/// for every pool size. `progress` receives the fraction of the lifetime budget used.
+pub fn grow_rounds(
+    cfg: &GrowConfig,
+    dir: &SyncDirector,
+    pool: Option<&ThreadPool>,
+    progress: &mut dyn FnMut(f32),
+) -> Result<Grown> {
+    let cells = cfg.n.pow(3);
+    let f = Field {
+        cfg,
+        zone: (0..cells).map(|_| AtomicU32::new(0)).collect(),
+        tag: if cfg.separation == 0 {
+            (0..cells).map(|_| AtomicU16::new(0)).collect()
+        } else {
+            Vec::new()
+        },
+    };
+    // Separation 0 lets two particles queue one cell in a round: one thread keeps the order.
+    let pool = pool.filter(|_| cfg.separation > 0);
+    let mut occupied = 0u64;
+    let mut parts = seed(&f, dir, &mut occupied)?;
+    let placed = parts.len() as u32;
+    let budget = parts
+        .iter()
+        .map(|p| p.left + 1)
+        .sum::<u64>()
+        .clamp(1, cells as u64) as f64;
+    let mut buckets = Buckets::new(cfg.n, cfg.separation);
+    let mut ended_by = EndedBy::MaxIterations;
+    let mut iterations = 0;
+    loop {
+        let finishing = iterations >= cfg.max_iterations;
+        each(pool, &mut parts, |p| {
+            if let Some(h) = p.won.take() {
+                if let Err(e) = f.queue(p, h, dir) {
+                    p.err = Some(e);
+                }
+            }
+            if !finishing {
+                f.propose(p);
+            }
+        });
+        if let Some(e) = parts.iter_mut().find_map(|p| p.err.take()) {
+            return Err(e);
+        }
+        if finishing {
+            break;
+        }
+        iterations += 1;
+        parts.retain(|p| p.pick.is_some());
+        if parts.is_empty() {
+            ended_by = EndedBy::AllDead;
+            break;
+        }
+        for p in parts.iter_mut() {
+            let Some(h) = p.pick.take() else { continue };
+            let kept = if cfg.separation == 0 {
+                // No bucket grid: a proposal loses to an earlier one on the same cell.
+                let free = f.zone[h as usize].load(Relaxed) & OCCUPIED == 0;
+                if free {
+                    f.stamp(h, p.id);
+                }
+                free
+            } else {
+                buckets.keep(&f, h)
+            };
+            if kept {
+                p.won = Some(h);
+                occupied += 1;
+            }
+        }
+        if cfg.separation > 0 {
+            each(pool, &mut parts, |p| {
+                if let Some(h) = p.won {
+                    f.stamp(h, p.id);
+                }
+            });
+            for p in &parts {
+                if let Some(h) = p.won {
+                    buckets.clear(&f, h);
+                }
+            }
+        }
+        if iterations % 32 == 0 {
+            progress((occupied as f64 / budget).min(1.0) as f32);
+        }
+    }
+    progress(1.0);
+    let report = GrowReport {
+        particles_placed: placed,
+        iterations,
+        cells_occupied: occupied,
+        porosity: occupied as f64 / cells as f64,
+        ended_by,
+    };
+    let zone = f
+        .zone
+        .into_iter()
+        .map(|z| {
+            let v = z.into_inner();
+            if v == CROWDED || v & OCCUPIED != 0 {
+                v
+            } else {
+                v & !QUEUED
+            }
+        })
+        .collect();
+    Ok(Grown {
+        n: cfg.n,
+        zone,
+        report,
+    })
+}
+
+#[cfg(test)]
+mod tests;
