@@ -208,6 +208,18 @@ fn crumb(particles: u32, lifetimes: &[u32], weights: &[f64], flow: &str) -> Crum
     }
 }
 
+/// A bread crumb at the scale of a real slice: sizes for a 512³ grid, thin walls
+/// (separation 1), physical from 256³ up (`CrumbParams::real_scale`, docs/crumb.md).
+fn real_crumb(particles: u32, lifetimes: &[u32], weights: &[f64], flow: &str) -> CrumbParams {
+    CrumbParams {
+        particles,
+        flow: flow.into(),
+        lifetimes: lifetimes.to_vec(),
+        lifetime_weights: weights.to_vec(),
+        ..CrumbParams::real_scale()
+    }
+}
+
 fn cut(normal: [f32; 3], offset: f32) -> Cut {
     Cut { normal, offset }
 }
@@ -215,10 +227,10 @@ fn cut(normal: [f32; 3], offset: f32) -> Cut {
 fn pan1() -> Scene {
     let mut s = base();
     s.volume.seed = 11;
-    s.crumb = crumb(
-        1800,
-        &[3000, 900, 300, 100],
-        &[0.04, 0.16, 0.4, 0.4],
+    s.crumb = real_crumb(
+        45_000,
+        &[30_000, 5000, 900, 150],
+        &[0.008, 0.06, 0.33, 0.602],
         "cycles",
     );
     s.crumb.randomness = 0.4;
@@ -237,14 +249,13 @@ fn pan2() -> Scene {
     let mut s = base();
     s.volume.seed = 5;
     s.volume.extent = [1.1, 1.1, 1.0];
-    s.crumb = crumb(
-        700,
-        &[9000, 2500, 600, 120],
-        &[0.05, 0.12, 0.33, 0.5],
+    s.crumb = real_crumb(
+        25_000,
+        &[60_000, 10_000, 1500, 200],
+        &[0.01, 0.05, 0.3, 0.64],
         "paper",
     );
     s.crumb.randomness = 0.25;
-    s.crumb.separation = 2;
     s.material.crumb_color = [0.8, 0.62, 0.36];
     s.material.crust_color = [0.13, 0.045, 0.012];
     s.crust.shape = CrustShape::Cylinder;
@@ -265,7 +276,7 @@ fn pan3() -> Scene {
     let mut s = base();
     s.volume.seed = 3;
     s.volume.extent = [1.0, 1.0, 1.0];
-    s.crumb = crumb(3500, &[600, 250, 90], &[0.15, 0.35, 0.5], "pendulum");
+    s.crumb = real_crumb(40_000, &[8000, 1500, 300], &[0.04, 0.26, 0.7], "pendulum");
     s.crumb.randomness = 0.5;
     s.material.crumb_color = [0.93, 0.86, 0.68];
     s.crust.shape = CrustShape::None;

@@ -4,7 +4,15 @@
 //! Sizes are given for a grid of `reference_size`³ voxels (128 by default) and scaled to the
 //! grid being generated, so a 256³ crumb shows the same bread as a 128³ one at twice the
 //! resolution: lifetimes and the iteration limit scale with the cell count (N/ref)³, the
-//! separation with N/ref; the particle count stays.
+//! separation with N/ref; the particle count stays. Below `cell_floor_size` (0: never) cells
+//! stop shrinking: the grid grows the floor size's cells, in voxels, from (N/floor)³ of the
+//! particles, so cells across the face fall in proportion to N rather than below two voxels.
+//! The real-scale presets (`reference_size` 512, floor 256) are physical breads from 256³
+//! up and the same crumb, coarser, below.
+//!
+//! Growth runs in parallel rounds ([`rounds`]) on every core by default, the same bytes for
+//! any thread count; [`GenerateOptions::sequential`] runs the paper's strict turn order
+//! ([`grow`]) for comparison.
 //!
 //! After growth the field is pressed against the crust (`compress.rs`): cells near the crust
 //! come out flattened along it, as the set crust held back the rising interior in the oven.
@@ -248,12 +256,16 @@ fn available_memory() -> Option<u64> {
     Some(kib * 1024)
 }
 
-/// The growth configuration for a size³ grid.
+/// The growth configuration for a size³ grid: sizes scaled from `reference_size` to the
+/// grid, or to `cell_floor_size` on a grid smaller than that, with the particle count
+/// scaled down by the volume ratio there (see the module documentation).
 fn scaled_config(params: &CrumbParams, size: usize, seed: u64, flow: Flow) -> GrowConfig {
+    let floor = params.cell_floor_size as usize;
+    let cells_at = if floor > size { floor } else { size };
     let (lin, cube) = if params.reference_size == 0 {
         (1.0, 1.0)
     } else {
-        let r = size as f64 / f64::from(params.reference_size);
+        let r = cells_at as f64 / f64::from(params.reference_size);
         (r, r * r * r)
     };
     let separation = if params.separation == 0 {
@@ -267,9 +279,10 @@ fn scaled_config(params: &CrumbParams, size: usize, seed: u64, flow: Flow) -> Gr
         .zip(&params.lifetime_weights)
         .map(|(&l, &w)| (((f64::from(l) * cube).round() as u64).max(1), w))
         .collect();
+    let shrink = (size as f64 / cells_at as f64).powi(3);
     GrowConfig {
         n: size,
-        particles: params.particles,
+        particles: ((f64::from(params.particles) * shrink).round() as u32).max(1),
         separation,
         randomness: params.randomness,
         lifetimes,

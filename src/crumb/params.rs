@@ -48,6 +48,11 @@ pub struct CrumbParams {
     pub lifetime_weights: Vec<f64>,
     /// Grid edge the sizes above are given for; 0 turns scaling off.
     pub reference_size: u32,
+    /// Grid edge below which cells stop shrinking with the grid: a smaller grid grows this
+    /// grid's cells (lifetimes and separation in voxels as at this size) from fewer particles,
+    /// (N / cell_floor_size)³ of them, so cells across the face fall in proportion to N
+    /// instead of cells falling below what the grid resolves. 0: no floor.
+    pub cell_floor_size: u32,
     /// Neighbourhood of a cell: 6 (face neighbours; every bubble stays one 6-connected
     /// cell) or 26 (the paper's full neighbourhood; thin diagonal tendrils can break up).
     pub neighbours: u32,
@@ -77,9 +82,28 @@ impl Default for CrumbParams {
             lifetimes: vec![5000, 1500, 450, 120],
             lifetime_weights: vec![0.03, 0.12, 0.35, 0.5],
             reference_size: 128,
+            cell_floor_size: 0,
             neighbours: 6,
             crust_compression: 2.5,
             crust_band: 0.15,
+        }
+    }
+}
+
+impl CrumbParams {
+    /// A white-bread crumb at the scale of a real slice (docs/crumb.md): sizes given for a
+    /// 512³ grid, where the cut face shows 600–900 cells of mean diameter ~1.4% of the face
+    /// with thin walls (separation 1); physical from 256³ up (cells across constant), the
+    /// same cells in voxels from fewer particles below that.
+    pub fn real_scale() -> Self {
+        CrumbParams {
+            particles: 45_000,
+            separation: 1,
+            lifetimes: vec![30_000, 5000, 900, 150],
+            lifetime_weights: vec![0.008, 0.06, 0.33, 0.602],
+            reference_size: 512,
+            cell_floor_size: 256,
+            ..CrumbParams::default()
         }
     }
 }
@@ -162,6 +186,7 @@ impl CrumbParams {
         }
         self.validate_lifetimes()?;
         int("crumb.reference_size", self.reference_size, 0, 4096)?;
+        int("crumb.cell_floor_size", self.cell_floor_size, 0, 4096)?;
         if self.neighbours != 6 && self.neighbours != 26 {
             return Err(Error::invalid(
                 "crumb.neighbours",

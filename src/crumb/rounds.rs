@@ -39,7 +39,7 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use rayon::ThreadPool;
 use std::collections::VecDeque;
-use std::sync::atomic::{AtomicU16, AtomicU32, Ordering::Relaxed};
+use std::sync::atomic::{AtomicBool, AtomicU16, AtomicU32, Ordering::Relaxed};
 
 /// Zone bit of a free cell already in its (only) particle's contour.
 pub const QUEUED: u32 = 1 << 30;
@@ -50,16 +50,17 @@ const PAR_MIN: usize = 64;
 /// The growth direction at a voxel, callable from every thread.
 pub type SyncDirector<'a> = dyn Fn([usize; 3]) -> Result<Option<[f64; 3]>> + Sync + 'a;
 
+/// A particle. Small (its stream and any error are boxed), so the live list stays compact.
 struct Particle {
     id: u32,
     contour: VecDeque<u32>,
     left: u64,
-    rng: ChaCha8Rng,
+    rng: Box<ChaCha8Rng>,
     /// The free candidate proposed this round.
     pick: Option<u32>,
     /// The cell won last round, whose neighbours are still to queue.
     won: Option<u32>,
-    err: Option<Error>,
+    err: Option<Box<Error>>,
 }
 
 /// The shared field: zone grid (see [`super::grow`]) and, for separation 0 only, the tags.
@@ -205,24 +206,18 @@ fn reach(cell: &AtomicU32, id: u32) {
     }
 }
 
-/// Phase 2's lookup: the proposals kept this round, one per bucket of edge s + 1.
+/// Phase 2's lookup: the proposals kept this round, one per bucket of edge s + 1 (two cells
+/// in one bucket are within s of each other), each slot tagged with its round.
 struct Buckets {
     edge: usize,
     per_axis: usize,
-    slot: Vec<u32>,
+    slot: Vec<u64>,
 }
 
 impl Buckets {
     fn new(n: usize, s: u32) -> Self {
-        if s == 0 {
-            return Buckets {
-                edge: 1,
-                per_axis: 0,
-                slot: Vec::new(),
-            };
-        }
         let edge = s as usize + 1;
-        let per_axis = n.div_ceil(edge);
+        let per_axis = if s == 0 { 0 } else { n.div_ceil(edge) };
         Buckets {
             edge,
             per_axis,
@@ -230,23 +225,20 @@ impl Buckets {
         }
     }
 
-    fn index(&self, b: [usize; 3]) -> usize {
-        (b[2] * self.per_axis + b[1]) * self.per_axis + b[0]
-    }
-
-    /// Keeps `h` unless a kept proposal lies within `s` of it.
-    fn keep(&mut self, f: &Field, h: u32) -> bool {
+    /// Keeps `h` in round `round` unless a proposal kept this round lies within `s` of it.
+    fn keep(&mut self, f: &Field, h: u32, round: u32) -> bool {
         let s = f.cfg.separation as usize;
         let c = f.coords(h);
-        let b = c.map(|v| v / self.edge);
-        let lo = b.map(|v| v.saturating_sub(1));
-        let hi = b.map(|v| (v + 1).min(self.per_axis - 1));
+        let e = self.edge;
+        let lo = c.map(|v| v.saturating_sub(s) / e);
+        let hi = c.map(|v| (v + s).min(f.cfg.n - 1) / e);
+        let pa = self.per_axis;
         for bz in lo[2]..=hi[2] {
             for by in lo[1]..=hi[1] {
                 for bx in lo[0]..=hi[0] {
-                    let o = self.slot[self.index([bx, by, bz])];
-                    if o != 0 {
-                        let q = f.coords(o - 1);
+                    let o = self.slot[(bz * pa + by) * pa + bx];
+                    if (o >> 32) as u32 == round {
+                        let q = f.coords(o as u32);
                         if (0..3).all(|a| c[a].abs_diff(q[a]) <= s) {
                             return false;
                         }
@@ -254,14 +246,9 @@ impl Buckets {
                 }
             }
         }
-        let i = self.index(b);
-        self.slot[i] = h + 1;
+        let b = c.map(|v| v / e);
+        self.slot[(b[2] * pa + b[1]) * pa + b[0]] = (u64::from(round) << 32) | u64::from(h);
         true
-    }
-
-    fn clear(&mut self, f: &Field, h: u32) {
-        let i = self.index(f.coords(h).map(|v| v / self.edge));
-        self.slot[i] = 0;
     }
 }
 
@@ -291,7 +278,7 @@ fn seed(f: &Field, dir: &SyncDirector, occupied: &mut u64) -> Result<Vec<Particl
                     id,
                     contour: VecDeque::new(),
                     left,
-                    rng: particle_rng(cfg.seed, id),
+                    rng: Box::new(particle_rng(cfg.seed, id)),
                     pick: None,
                     won: None,
                     err: None,
@@ -338,32 +325,35 @@ pub fn grow_rounds(
     let mut buckets = Buckets::new(cfg.n, cfg.separation);
     let mut ended_by = EndedBy::MaxIterations;
     let mut iterations = 0;
+    let failed = AtomicBool::new(false);
     loop {
         let finishing = iterations >= cfg.max_iterations;
         each(pool, &mut parts, |p| {
             if let Some(h) = p.won.take() {
                 if let Err(e) = f.queue(p, h, dir) {
-                    p.err = Some(e);
+                    p.err = Some(Box::new(e));
+                    failed.store(true, Relaxed);
                 }
             }
             if !finishing {
                 f.propose(p);
             }
         });
-        if let Some(e) = parts.iter_mut().find_map(|p| p.err.take()) {
-            return Err(e);
+        if failed.load(Relaxed) {
+            if let Some(e) = parts.iter_mut().find_map(|p| p.err.take()) {
+                return Err(*e);
+            }
         }
         if finishing {
             break;
         }
         iterations += 1;
-        parts.retain(|p| p.pick.is_some());
-        if parts.is_empty() {
-            ended_by = EndedBy::AllDead;
-            break;
-        }
-        for p in parts.iter_mut() {
-            let Some(h) = p.pick.take() else { continue };
+        let round = iterations as u32;
+        // Phase 2, in particle order; the dead (no proposal) leave the list.
+        parts.retain_mut(|p| {
+            let Some(h) = p.pick.take() else {
+                return false;
+            };
             let kept = if cfg.separation == 0 {
                 // No bucket grid: a proposal loses to an earlier one on the same cell.
                 let free = f.zone[h as usize].load(Relaxed) & OCCUPIED == 0;
@@ -372,12 +362,17 @@ pub fn grow_rounds(
                 }
                 free
             } else {
-                buckets.keep(&f, h)
+                buckets.keep(&f, h, round)
             };
             if kept {
                 p.won = Some(h);
                 occupied += 1;
             }
+            true
+        });
+        if parts.is_empty() {
+            ended_by = EndedBy::AllDead;
+            break;
         }
         if cfg.separation > 0 {
             each(pool, &mut parts, |p| {
@@ -385,11 +380,6 @@ pub fn grow_rounds(
                     f.stamp(h, p.id);
                 }
             });
-            for p in &parts {
-                if let Some(h) = p.won {
-                    buckets.clear(&f, h);
-                }
-            }
         }
         if iterations % 32 == 0 {
             progress((occupied as f64 / budget).min(1.0) as f32);

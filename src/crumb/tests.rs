@@ -328,3 +328,38 @@ fn crumb_bad_parameters_name_key_and_range() {
         .unwrap_or_default();
     assert!(e.contains("volume.size") && e.contains("[1, 1024]"), "{e}");
 }
+
+#[test]
+fn crumb_scaling_keeps_particles_above_the_cell_floor_and_cell_sizes_below_it() {
+    let p = CrumbParams {
+        particles: 40_000,
+        separation: 1,
+        lifetimes: vec![8000, 160],
+        lifetime_weights: vec![0.5, 0.5],
+        reference_size: 512,
+        cell_floor_size: 256,
+        ..CrumbParams::default()
+    };
+    let at = |n: usize| scaled_config(&p, n, 1, Flow::Cycles);
+    // At and above the floor: a physical bread, cells scale with the grid.
+    for (n, life, sep) in [(512, [8000, 160], 1), (1024, [64_000, 1280], 2), (256, [1000, 20], 1)] {
+        let c = at(n);
+        assert_eq!(c.particles, 40_000, "{n}");
+        assert_eq!(c.lifetimes.iter().map(|l| l.0).collect::<Vec<_>>(), life, "{n}");
+        assert_eq!(c.separation, sep, "{n}");
+    }
+    // Below it: the floor's cells in voxels, particles by the volume ratio.
+    for (n, particles) in [(128, 5000), (64, 625)] {
+        let c = at(n);
+        assert_eq!(c.particles, particles, "{n}");
+        assert_eq!(c.lifetimes, at(256).lifetimes, "{n}");
+        assert_eq!(c.separation, 1, "{n}");
+    }
+    // No floor: particles stay at every size, as before.
+    let free = CrumbParams {
+        cell_floor_size: 0,
+        ..p
+    };
+    assert_eq!(scaled_config(&free, 64, 1, Flow::Cycles).particles, 40_000);
+    assert_eq!(scaled_config(&free, 64, 1, Flow::Cycles).lifetimes[1].0, 1);
+}

@@ -427,6 +427,8 @@ impl Scene {
     pub fn builtin_default() -> Self {
         Scene {
             cut: vec![Cut::default()],
+            // Crumb at the scale of a real slice (docs/crumb.md).
+            crumb: crate::crumb::CrumbParams::real_scale(),
             ..Scene::default()
         }
     }
