@@ -276,7 +276,12 @@ fn pan3() -> Scene {
     let mut s = base();
     s.volume.seed = 3;
     s.volume.extent = [1.0, 1.0, 1.0];
-    s.crumb = real_crumb(40_000, &[8000, 1500, 300], &[0.04, 0.26, 0.7], "pendulum");
+    s.crumb = real_crumb(
+        40_000,
+        &[20_000, 3000, 400, 100],
+        &[0.01, 0.1, 0.39, 0.5],
+        "pendulum",
+    );
     s.crumb.randomness = 0.5;
     s.material.crumb_color = [0.93, 0.86, 0.68];
     s.crust.shape = CrustShape::None;

@@ -63,7 +63,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     bar.finish();
     let (volume, report) = result?;
     let grow_s = start.elapsed().as_secs_f64();
-    volume.write(&args.output)?;
+    write_streamed(&volume, &args.output)?;
     let total_s = start.elapsed().as_secs_f64();
     if !report.solver_note.is_empty() {
         eprintln!("{}", report.solver_note);
@@ -128,4 +128,39 @@ fn peak_rss_bytes() -> Option<u64> {
     let line = text.lines().find(|l| l.starts_with("VmHWM:"))?;
     let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kib * 1024)
+}
+
+/// Writes `volume` as a `.vol` file through a temporary sibling and a rename, a megabyte at
+/// a time: a 1024³ volume's 4 GiB of floats are not copied into a second buffer first.
+fn write_streamed(volume: &miga::vol::Volume, path: &std::path::Path) -> miga::Result<()> {
+    use std::io::Write;
+    let io = |source| miga::Error::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    // The header is what `to_bytes` writes before the data.
+    let header = miga::vol::Volume {
+        dims: volume.dims,
+        data: Vec::new(),
+        bbox: volume.bbox,
+    }
+    .to_bytes();
+    let name = path.file_name().map_or("volume".into(), |n| n.to_string_lossy());
+    let tmp = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
+    let write = || -> std::io::Result<()> {
+        let mut w = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
+        w.write_all(&header)?;
+        let mut buf = Vec::with_capacity(1 << 20);
+        for chunk in volume.data.chunks(1 << 18) {
+            buf.clear();
+            buf.extend(chunk.iter().flat_map(|v| v.to_le_bytes()));
+            w.write_all(&buf)?;
+        }
+        w.into_inner().map_err(|e| e.into_error())?.sync_all()?;
+        std::fs::rename(&tmp, path)
+    };
+    write().map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        io(e)
+    })
 }
