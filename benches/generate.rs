@@ -19,7 +19,9 @@ fn list(var: &str, default: &str) -> Vec<String> {
 fn run(preset: &str, size: &str, extra: &[&str]) -> Option<serde_json::Value> {
     let out = std::env::temp_dir().join(format!("miga-bench-generate-{size}.vol"));
     let r = Command::new(env!("CARGO_BIN_EXE_miga"))
-        .args(["generate", "--preset", preset, "--size", size, "--json", "-o"])
+        .args([
+            "generate", "--preset", preset, "--size", size, "--json", "-o",
+        ])
         .arg(&out)
         .args(extra)
         .output()

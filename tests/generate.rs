@@ -13,7 +13,9 @@ fn generate_gives_the_same_bytes_for_1_2_and_3_threads() {
     let run = |threads: &str| {
         let out = dir.join(format!("t{threads}.vol"));
         let r = miga_command()
-            .args(["generate", "--preset", "pan1", "--size", "56", "--seed", "4"])
+            .args([
+                "generate", "--preset", "pan1", "--size", "56", "--seed", "4",
+            ])
             .args(["--threads", threads, "--json", "-o"])
             .arg(&out)
             .output()
@@ -59,11 +61,20 @@ fn generate_refuses_a_size_beyond_the_memory_available() {
     let need = miga::crumb::memory_need(1024, 2, false);
     // Zone (4 bytes), buckets, then the dough mask and the float volume: 6 bytes a cell.
     assert!(need >= 6 << 30, "{need}");
-    assert!(need <= 8 << 30, "1024³ needs {need} bytes, above the 8 GB budget");
+    assert!(
+        need <= 8 << 30,
+        "1024³ needs {need} bytes, above the 8 GB budget"
+    );
     let e = miga::crumb::check_memory(1024, need, Some(2 << 30)).unwrap_err();
     let text = e.to_string();
-    assert!(text.contains("volume.size") && text.contains("1024"), "{text}");
-    assert!(text.contains("needed") && text.contains("2.00 GiB available"), "{text}");
+    assert!(
+        text.contains("volume.size") && text.contains("1024"),
+        "{text}"
+    );
+    assert!(
+        text.contains("needed") && text.contains("2.00 GiB available"),
+        "{text}"
+    );
     assert_eq!(e.exit_code(), 2);
     assert!(miga::crumb::check_memory(1024, need, Some(need)).is_ok());
     assert!(miga::crumb::check_memory(1024, need, None).is_ok());

@@ -58,8 +58,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         opts.thread_count()
     };
     let crumb = &scene.crumb;
-    let result =
-        miga::crumb::generate_with(crumb, outline, size, seed, opts, &mut |f| bar.set(f));
+    let result = miga::crumb::generate_with(crumb, outline, size, seed, opts, &mut |f| bar.set(f));
     bar.finish();
     let (volume, report) = result?;
     let grow_s = start.elapsed().as_secs_f64();
@@ -145,7 +144,9 @@ fn write_streamed(volume: &miga::vol::Volume, path: &std::path::Path) -> miga::R
         bbox: volume.bbox,
     }
     .to_bytes();
-    let name = path.file_name().map_or("volume".into(), |n| n.to_string_lossy());
+    let name = path
+        .file_name()
+        .map_or("volume".into(), |n| n.to_string_lossy());
     let tmp = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
     let write = || -> std::io::Result<()> {
         let mut w = std::io::BufWriter::new(std::fs::File::create(&tmp)?);

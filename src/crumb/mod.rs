@@ -35,8 +35,8 @@ use crate::error::{Error, Result};
 use crate::vol::Volume;
 use flows::{Flow, FlowMap};
 use grow::{GrowConfig, GrowReport};
-use rayon::prelude::*;
 use ode::{Failure, Method, System};
+use rayon::prelude::*;
 use serde::Serialize;
 
 /// Largest grid edge `generate` accepts.
@@ -152,7 +152,11 @@ pub fn generate_with(
         let d = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
         Ok(Some(map.to_voxels(&d)))
     };
-    check_memory(size, memory_need(size, cfg.separation, opts.sequential), available_memory())?;
+    check_memory(
+        size,
+        memory_need(size, cfg.separation, opts.sequential),
+        available_memory(),
+    )?;
     let threads = opts.thread_count();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)

@@ -30,8 +30,7 @@
 //! particle order, as the sequential run does.
 
 use super::grow::{
-    best_offset, draw_lifetime, EndedBy, GrowConfig, GrowReport, Grown, CROWDED, OCCUPIED,
-    OFFSETS,
+    best_offset, draw_lifetime, EndedBy, GrowConfig, GrowReport, Grown, CROWDED, OCCUPIED, OFFSETS,
 };
 use crate::error::{Error, Result};
 use rand::{RngExt, SeedableRng};

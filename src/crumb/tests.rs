@@ -342,10 +342,18 @@ fn crumb_scaling_keeps_particles_above_the_cell_floor_and_cell_sizes_below_it() 
     };
     let at = |n: usize| scaled_config(&p, n, 1, Flow::Cycles);
     // At and above the floor: a physical bread, cells scale with the grid.
-    for (n, life, sep) in [(512, [8000, 160], 1), (1024, [64_000, 1280], 2), (256, [1000, 20], 1)] {
+    for (n, life, sep) in [
+        (512, [8000, 160], 1),
+        (1024, [64_000, 1280], 2),
+        (256, [1000, 20], 1),
+    ] {
         let c = at(n);
         assert_eq!(c.particles, 40_000, "{n}");
-        assert_eq!(c.lifetimes.iter().map(|l| l.0).collect::<Vec<_>>(), life, "{n}");
+        assert_eq!(
+            c.lifetimes.iter().map(|l| l.0).collect::<Vec<_>>(),
+            life,
+            "{n}"
+        );
         assert_eq!(c.separation, sep, "{n}");
     }
     // Below it: the floor's cells in voxels, particles by the volume ratio.
