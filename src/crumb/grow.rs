@@ -1,5 +1,7 @@
 //! Particle growth on the voxel grid: the paper's Algorithm 1 (contours, the separation cube,
-//! death on an empty contour) guided by a flow as in Algorithm 2.
+//! death on an empty contour) guided by a flow as in Algorithm 2, in the paper's strict order
+//! of turns on one thread (`miga generate --sequential`). [`super::rounds`] runs the same
+//! algorithm in parallel rounds, the default.
 //!
 //! One `u32` per cell, the zone grid, holds everything the separation test needs:
 //! `OCCUPIED | i` where particle i occupies the cell (mass 0), `i` where the cell lies within
