@@ -14,7 +14,7 @@
 //!    loses its turn this round (the sequential algorithm would have popped on to its next
 //!    free candidate in the same iteration); the candidate is dropped, as it is no longer free
 //!    for it anyway. A proposal lookup grid of (s+1)³-voxel buckets holds the kept proposals,
-//!    at most one per bucket, so each test reads 27 buckets.
+//!    at most one per bucket, so each test reads the 8 (s = 1) to 27 buckets the cube meets.
 //! 3. **Stamp** (parallel): kept proposals are ≥ s+1 apart, so no stamp covers another's
 //!    cell; the zone of a cell only ever moves 0 → i → CROWDED, which compare-and-swap reaches
 //!    in any order, so the field after the stamps does not depend on their order.
