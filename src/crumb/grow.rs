@@ -129,6 +129,31 @@ pub(crate) fn best_offset(d: &[f64; 3], m: usize) -> Option<usize> {
     (0..m).min_by(|&a, &b| dist(&OFFSETS[a]).total_cmp(&dist(&OFFSETS[b])))
 }
 
+/// Algorithm 2's contour step at the just-occupied cell `v`: calls `join` with the index of
+/// each neighbour (of the first `cfg.neighbours` offsets, inside the grid) that joins the
+/// contour. The neighbour nearest the flow direction `d` always joins, every other with
+/// probability `randomness`; under Algorithm 1 (`all_neighbours`) all of them. One random
+/// number is drawn per neighbour that is neither, in offset order, so the sequential and the
+/// parallel growth consume their streams alike.
+pub(crate) fn joining_neighbours(
+    cfg: &GrowConfig,
+    v: [usize; 3],
+    d: Option<[f64; 3]>,
+    rng: &mut ChaCha8Rng,
+    mut join: impl FnMut(u32),
+) {
+    let m = cfg.neighbours;
+    let best = d.and_then(|d| best_offset(&d, m));
+    let n = cfg.n as i64;
+    for (k, o) in OFFSETS.iter().enumerate().take(m) {
+        let take = cfg.all_neighbours || best == Some(k) || rng.random::<f64>() < cfg.randomness;
+        let w = [0, 1, 2].map(|a| v[a] as i64 + i64::from(o[a]));
+        if take && w.iter().all(|&c| (0..n).contains(&c)) {
+            join(((w[2] * n + w[1]) * n + w[0]) as u32);
+        }
+    }
+}
+
 impl Grower<'_> {
     fn coords(&self, c: u32) -> [usize; 3] {
         let n = self.cfg.n;
@@ -201,31 +226,19 @@ impl Grower<'_> {
         self.stamp(h, p.id);
         p.left = p.left.saturating_sub(1);
         let v = self.coords(h);
-        let m = self.cfg.neighbours;
-        let best = if self.cfg.all_neighbours {
+        let d = if self.cfg.all_neighbours {
             None
         } else {
-            dir(v)?.and_then(|d| best_offset(&d, m))
+            dir(v)?
         };
-        let n = self.cfg.n as i64;
-        for (k, o) in OFFSETS.iter().enumerate().take(m) {
-            let take = self.cfg.all_neighbours
-                || best == Some(k)
-                || self.rng.random::<f64>() < self.cfg.randomness;
-            let w = [
-                v[0] as i64 + i64::from(o[0]),
-                v[1] as i64 + i64::from(o[1]),
-                v[2] as i64 + i64::from(o[2]),
-            ];
-            if !take || w.iter().any(|&c| c < 0 || c >= n) {
-                continue;
-            }
-            let w = ((w[2] * n + w[1]) * n + w[0]) as u32;
-            if self.free(w, p.id) && self.tag[w as usize] != tag_of(p.id) {
-                self.tag[w as usize] = tag_of(p.id);
+        let (zone, tag) = (&self.zone, &mut self.tag);
+        joining_neighbours(self.cfg, v, d, &mut self.rng, |w| {
+            let z = zone[w as usize];
+            if (z == 0 || z == p.id) && tag[w as usize] != tag_of(p.id) {
+                tag[w as usize] = tag_of(p.id);
                 p.contour.push_back(w);
             }
-        }
+        });
         Ok(())
     }
 

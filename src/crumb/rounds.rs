@@ -30,7 +30,7 @@
 //! particle order, as the sequential run does.
 
 use super::grow::{
-    best_offset, draw_lifetime, EndedBy, GrowConfig, GrowReport, Grown, CROWDED, OCCUPIED, OFFSETS,
+    draw_lifetime, joining_neighbours, EndedBy, GrowConfig, GrowReport, Grown, CROWDED, OCCUPIED,
 };
 use crate::error::{Error, Result};
 use rand::{RngExt, SeedableRng};
@@ -154,37 +154,28 @@ impl Field<'_> {
     fn queue(&self, p: &mut Particle, h: u32, dir: &SyncDirector) -> Result<()> {
         p.left = p.left.saturating_sub(1);
         let v = self.coords(h);
-        let m = self.cfg.neighbours;
-        let best = if self.cfg.all_neighbours {
+        let d = if self.cfg.all_neighbours {
             None
         } else {
-            dir(v)?.and_then(|d| best_offset(&d, m))
+            dir(v)?
         };
-        let n = self.cfg.n as i64;
-        for (k, o) in OFFSETS.iter().enumerate().take(m) {
-            let take = self.cfg.all_neighbours
-                || best == Some(k)
-                || p.rng.random::<f64>() < self.cfg.randomness;
-            let w = [0, 1, 2].map(|a| v[a] as i64 + i64::from(o[a]));
-            if !take || w.iter().any(|&c| c < 0 || c >= n) {
-                continue;
-            }
-            let w = ((w[2] * n + w[1]) * n + w[0]) as u32;
+        let id = p.id;
+        joining_neighbours(self.cfg, v, d, &mut p.rng, |w| {
             if self.cfg.separation == 0 {
-                let t = super::grow::tag_of(p.id);
+                let t = super::grow::tag_of(id);
                 let tag = &self.tag[w as usize];
-                if self.free(w, p.id) && tag.load(Relaxed) != t {
+                if self.free(w, id) && tag.load(Relaxed) != t {
                     tag.store(t, Relaxed);
                     p.contour.push_back(w);
                 }
             } else {
                 let z = &self.zone[w as usize];
-                if z.load(Relaxed) == p.id {
-                    z.store(QUEUED | p.id, Relaxed);
+                if z.load(Relaxed) == id {
+                    z.store(QUEUED | id, Relaxed);
                     p.contour.push_back(w);
                 }
             }
-        }
+        });
         Ok(())
     }
 }
