@@ -157,7 +157,8 @@ impl App {
             .volume
             .take()
             .ok_or_else(|| Error::Window("the window was opened twice".into()))?;
-        let mut renderer = Renderer::new(&ctx, &volume)?;
+        // The density is stored as `miga render` stores it (`[render] density_format`).
+        let mut renderer = Renderer::with_density(&ctx, &volume, self.scene.render.density_format)?;
         if let Some(trace) = self.options.trace.take() {
             renderer.set_trace(trace);
         }
