@@ -65,6 +65,15 @@ pub struct GrowConfig {
     pub neighbours: usize,
 }
 
+impl GrowConfig {
+    /// Voxel coordinates [x, y, z] of cell index `c` (x fastest).
+    pub(crate) fn coords(&self, c: u32) -> [usize; 3] {
+        let n = self.n;
+        let c = c as usize;
+        [c % n, (c / n) % n, c / (n * n)]
+    }
+}
+
 /// Why growth stopped.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -155,12 +164,6 @@ pub(crate) fn joining_neighbours(
 }
 
 impl Grower<'_> {
-    fn coords(&self, c: u32) -> [usize; 3] {
-        let n = self.cfg.n;
-        let c = c as usize;
-        [c % n, (c / n) % n, c / (n * n)]
-    }
-
     fn free(&self, c: u32, id: u32) -> bool {
         let z = self.zone[c as usize];
         z == 0 || z == id
@@ -173,7 +176,7 @@ impl Grower<'_> {
     fn stamp(&mut self, h: u32, id: u32) {
         let n = self.cfg.n as i64;
         let s = i64::from(self.cfg.separation);
-        let c = self.coords(h).map(|v| v as i64);
+        let c = self.cfg.coords(h).map(|v| v as i64);
         let mut lo = c.map(|v| (v - s).max(0));
         let mut hi = c.map(|v| (v + s).min(n - 1));
         if s > 0 {
@@ -225,7 +228,7 @@ impl Grower<'_> {
     fn occupy(&mut self, p: &mut Particle, h: u32, dir: &mut Director) -> Result<()> {
         self.stamp(h, p.id);
         p.left = p.left.saturating_sub(1);
-        let v = self.coords(h);
+        let v = self.cfg.coords(h);
         let d = if self.cfg.all_neighbours {
             None
         } else {

@@ -78,12 +78,6 @@ fn particle_rng(seed: u64, id: u32) -> ChaCha8Rng {
 }
 
 impl Field<'_> {
-    fn coords(&self, c: u32) -> [usize; 3] {
-        let n = self.cfg.n;
-        let c = c as usize;
-        [c % n, (c / n) % n, c / (n * n)]
-    }
-
     fn free(&self, c: u32, id: u32) -> bool {
         let z = self.zone[c as usize].load(Relaxed) & !QUEUED;
         z == 0 || z == id
@@ -108,7 +102,7 @@ impl Field<'_> {
     fn stamp(&self, h: u32, id: u32) {
         let n = self.cfg.n as i64;
         let s = i64::from(self.cfg.separation);
-        let c = self.coords(h).map(|v| v as i64);
+        let c = self.cfg.coords(h).map(|v| v as i64);
         let mut lo = c.map(|v| (v - s).max(0));
         let mut hi = c.map(|v| (v + s).min(n - 1));
         if s > 0 {
@@ -153,7 +147,7 @@ impl Field<'_> {
     /// contour, the others join with probability `randomness` (Algorithm 2).
     fn queue(&self, p: &mut Particle, h: u32, dir: &SyncDirector) -> Result<()> {
         p.left = p.left.saturating_sub(1);
-        let v = self.coords(h);
+        let v = self.cfg.coords(h);
         let d = if self.cfg.all_neighbours {
             None
         } else {
@@ -218,7 +212,7 @@ impl Buckets {
     /// Keeps `h` in round `round` unless a proposal kept this round lies within `s` of it.
     fn keep(&mut self, f: &Field, h: u32, round: u32) -> bool {
         let s = f.cfg.separation as usize;
-        let c = f.coords(h);
+        let c = f.cfg.coords(h);
         let e = self.edge;
         let lo = c.map(|v| v.saturating_sub(s) / e);
         let hi = c.map(|v| (v + s).min(f.cfg.n - 1) / e);
@@ -228,7 +222,7 @@ impl Buckets {
                 for bx in lo[0]..=hi[0] {
                     let o = self.slot[(bz * pa + by) * pa + bx];
                     if (o >> 32) as u32 == round {
-                        let q = f.coords(o as u32);
+                        let q = f.cfg.coords(o as u32);
                         if (0..3).all(|a| c[a].abs_diff(q[a]) <= s) {
                             return false;
                         }
