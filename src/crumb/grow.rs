@@ -72,6 +72,38 @@ impl GrowConfig {
         let c = c as usize;
         [c % n, (c / n) % n, c / (n * n)]
     }
+
+    /// The box of cells stamping `h` must mark: the cube of radius `separation` around it,
+    /// clipped to the grid. Stamping is idempotent, so when a face neighbour h − e already
+    /// belongs to the particle (`own(index)`) only the slab of the cube beyond that
+    /// neighbour's cube needs marking: (2s+1)² cells instead of (2s+1)³. An empty box
+    /// (lo > hi) when that slab lies outside the grid.
+    pub(crate) fn stamp_box(&self, h: u32, own: impl Fn(usize) -> bool) -> ([i64; 3], [i64; 3]) {
+        let n = self.n as i64;
+        let s = i64::from(self.separation);
+        let c = self.coords(h).map(|v| v as i64);
+        let mut lo = c.map(|v| (v - s).max(0));
+        let mut hi = c.map(|v| (v + s).min(n - 1));
+        if s == 0 {
+            return (lo, hi);
+        }
+        for axis in 0..3 {
+            for sign in [1i64, -1] {
+                let mut q = c;
+                q[axis] -= sign;
+                if (0..n).contains(&q[axis]) && own(((q[2] * n + q[1]) * n + q[0]) as usize) {
+                    let face = c[axis] + sign * s;
+                    if (0..n).contains(&face) {
+                        (lo[axis], hi[axis]) = (face, face);
+                    } else {
+                        (lo[axis], hi[axis]) = (1, 0);
+                    }
+                    return (lo, hi);
+                }
+            }
+        }
+        (lo, hi)
+    }
 }
 
 /// Why growth stopped.
@@ -175,22 +207,8 @@ impl Grower<'_> {
     /// instead of (2s+1)³.
     fn stamp(&mut self, h: u32, id: u32) {
         let n = self.cfg.n as i64;
-        let s = i64::from(self.cfg.separation);
-        let c = self.cfg.coords(h).map(|v| v as i64);
-        let mut lo = c.map(|v| (v - s).max(0));
-        let mut hi = c.map(|v| (v + s).min(n - 1));
-        if s > 0 {
-            if let Some((axis, sign)) = self.own_face_neighbour(c, id) {
-                let face = c[axis] + sign * s;
-                if !(0..n).contains(&face) {
-                    lo[axis] = 1;
-                    hi[axis] = 0;
-                } else {
-                    lo[axis] = face;
-                    hi[axis] = face;
-                }
-            }
-        }
+        let zone = &self.zone;
+        let (lo, hi) = self.cfg.stamp_box(h, |i| zone[i] == OCCUPIED | id);
         for cz in lo[2]..=hi[2] {
             for cy in lo[1]..=hi[1] {
                 let row = ((cz * n + cy) * n) as usize;
@@ -204,24 +222,6 @@ impl Grower<'_> {
         }
         self.zone[h as usize] = OCCUPIED | id;
         self.occupied += 1;
-    }
-
-    /// A face neighbour of `c` occupied by `id`, as (axis, +1 if c lies on its + side).
-    fn own_face_neighbour(&self, c: [i64; 3], id: u32) -> Option<(usize, i64)> {
-        let n = self.cfg.n as i64;
-        for axis in 0..3 {
-            for sign in [1i64, -1] {
-                let mut q = c;
-                q[axis] -= sign;
-                if (0..n).contains(&q[axis]) {
-                    let i = ((q[2] * n + q[1]) * n + q[0]) as usize;
-                    if self.zone[i] == OCCUPIED | id {
-                        return Some((axis, sign));
-                    }
-                }
-            }
-        }
-        None
     }
 
     /// Occupies `h` for `p` and adds its neighbours to p's contour (Algorithm 2).

@@ -101,20 +101,9 @@ impl Field<'_> {
     /// as in the sequential run, only the far slab when a face neighbour is already id's.
     fn stamp(&self, h: u32, id: u32) {
         let n = self.cfg.n as i64;
-        let s = i64::from(self.cfg.separation);
-        let c = self.cfg.coords(h).map(|v| v as i64);
-        let mut lo = c.map(|v| (v - s).max(0));
-        let mut hi = c.map(|v| (v + s).min(n - 1));
-        if s > 0 {
-            if let Some((axis, sign)) = self.own_face_neighbour(c, id) {
-                let face = c[axis] + sign * s;
-                if (0..n).contains(&face) {
-                    (lo[axis], hi[axis]) = (face, face);
-                } else {
-                    (lo[axis], hi[axis]) = (1, 0);
-                }
-            }
-        }
+        let (lo, hi) = self
+            .cfg
+            .stamp_box(h, |i| self.zone[i].load(Relaxed) == OCCUPIED | id);
         for cz in lo[2]..=hi[2] {
             for cy in lo[1]..=hi[1] {
                 let row = ((cz * n + cy) * n) as usize;
@@ -124,23 +113,6 @@ impl Field<'_> {
             }
         }
         self.zone[h as usize].store(OCCUPIED | id, Relaxed);
-    }
-
-    fn own_face_neighbour(&self, c: [i64; 3], id: u32) -> Option<(usize, i64)> {
-        let n = self.cfg.n as i64;
-        for axis in 0..3 {
-            for sign in [1i64, -1] {
-                let mut q = c;
-                q[axis] -= sign;
-                if (0..n).contains(&q[axis]) {
-                    let i = ((q[2] * n + q[1]) * n + q[0]) as usize;
-                    if self.zone[i].load(Relaxed) == OCCUPIED | id {
-                        return Some((axis, sign));
-                    }
-                }
-            }
-        }
-        None
     }
 
     /// Phase 4: `p` occupied `h`; one flow step picks the neighbour that always joins the
