@@ -1,13 +1,17 @@
 //! `miga bench`: GPU time per pass and error against the reference for a scene; with
 //! `--compare`, naive against precomputed shadows on the same scene and settings, in one run,
 //! with the shadowless frame, so that each method's shadow work (its frame less that one) is
-//! compared too. `--paper` reruns the paper's Tables 1 and 2 instead (see `paper.rs`).
+//! compared too; on a scene with multiple scattering, also its other scattering method and
+//! single scattering, so the scattering and occlusion passes' cost and error are compared.
+//! `--golden` measures the error against a golden image (e.g. a Mitsuba 3 golden) instead of
+//! the CPU reference: mean bias and RMSE over the golden's noise. `--paper` reruns the paper's Tables 1 and 2 instead (see `paper.rs`).
 
 use super::common::{load_volume, open_context, SceneArgs};
-use super::measure::{measure, method_label, MeasureArgs, Measured, Reference};
+use super::golden::{Golden, GoldenArgs, GoldenError};
+use super::measure::{measure_with_frame, method_label, MeasureArgs, Measured, Reference};
 use super::trace::{volume_phase, TraceArgs};
 use miga::renderer::Renderer;
-use miga::scene::{LightMethod, Scene, ShadowMode};
+use miga::scene::{LightMethod, ScatterMethod, Scattering, Scene, ShadowMode};
 use miga::trace::Trace;
 use serde_json::json;
 
@@ -47,6 +51,43 @@ pub struct Args {
     pub steps_list: Vec<u32>,
     #[command(flatten)]
     pub trace: TraceArgs,
+    #[command(flatten)]
+    pub golden: GoldenArgs,
+}
+
+/// The frames `bench` measures, each with its label: the scene's shadow mode, or with
+/// `--compare` naive, precomputed and no shadows, and on a multiple-scattering scene the
+/// other scattering method and single scattering (with the scene's shadows).
+fn runs(scene: &Scene, compare: bool) -> Vec<(String, Scene)> {
+    let with = |f: &dyn Fn(&mut Scene)| {
+        let mut s = scene.clone();
+        f(&mut s);
+        s
+    };
+    if !compare {
+        return vec![(scene.render.shadows.name().to_string(), scene.clone())];
+    }
+    // The shadowless frame too: what each shadow method adds to it is its shadow work.
+    let mut runs: Vec<(String, Scene)> =
+        [ShadowMode::Naive, ShadowMode::Precomputed, ShadowMode::None]
+            .into_iter()
+            .map(|mode| (mode.name().to_string(), with(&|s| s.render.shadows = mode)))
+            .collect();
+    if scene.render.scattering == Scattering::Multiple {
+        let other = match scene.render.scatter_method {
+            ScatterMethod::Transfer => ScatterMethod::Octaves,
+            ScatterMethod::Octaves => ScatterMethod::Transfer,
+        };
+        runs.push((
+            format!("multiple_{}", other.name()),
+            with(&|s| s.render.scatter_method = other),
+        ));
+        runs.push((
+            "single".to_string(),
+            with(&|s| s.render.scattering = Scattering::Single),
+        ));
+    }
+    runs
 }
 
 /// Runs `miga bench`.
@@ -70,37 +111,51 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     })?;
     let ctx = trace.time("open device", || open_context(&args.scene))?;
     let debug = ctx.debug_state();
-    let reference = trace.time("reference", || {
-        Reference::new(&scene, &volume, args.measure.pixels)
-    });
-    let modes = if args.compare {
-        // The shadowless frame too: what each shadow method adds to it is its shadow work.
-        vec![ShadowMode::Naive, ShadowMode::Precomputed, ShadowMode::None]
-    } else {
-        vec![scene.render.shadows]
+    let golden = args.golden.load(scene.image.width, scene.image.height)?;
+    // Against a golden the CPU reference is not needed (and on a physically lit scene slow).
+    let reference = match &golden {
+        Some(_) => Reference::empty(),
+        None => trace.time("reference", || {
+            Reference::new(&scene, &volume, args.measure.pixels)
+        }),
     };
+    let runs = runs(&scene, args.compare);
     let mut results: Vec<(String, Measured)> = Vec::new();
+    let mut errors: Vec<(String, GoldenError)> = Vec::new();
     {
         let mut renderer = trace.time("create renderer", || Renderer::new(&ctx, &volume))?;
         renderer.set_trace(trace);
-        let bar = super::progress::Bar::counting("bench", modes.len());
-        for mode in modes {
-            let mut s = scene.clone();
-            s.render.shadows = mode;
-            let m = measure_traced(&mut renderer, &s, args.measure.frames, &reference)?;
+        let bar = super::progress::Bar::counting("bench", runs.len());
+        for (label, s) in runs {
+            let s = supersampled(&s, golden.as_ref());
+            let (mut m, frame) =
+                measure_traced(&mut renderer, &s, args.measure.frames, &reference)?;
             bar.inc();
+            let error = match (&golden, &frame) {
+                (Some(g), Some(f)) => {
+                    let e = g.compare(&f.rgba);
+                    // The golden is this run's reference: its RMSE and maximum error.
+                    (m.rmse, m.max_err) = (e.rmse, e.max_err);
+                    errors.push((label.clone(), e));
+                    e.line()
+                }
+                _ => format!("RMSE {:.5}  max {:.4}", m.rmse, m.max_err),
+            };
             bar.note(&format!(
-                "miga: {:<12} ({:<5}) {:>10.2} ms  RMSE {:.5}  max {:.4}",
-                mode.name(),
+                "miga: {label:<18} ({:<5}) {:>10.2} ms  {error}",
                 method_label(&s),
                 m.total_gpu_ms,
-                m.rmse,
-                m.max_err
             ));
             for p in &m.passes {
                 bar.note(&format!("    {:<14} {:>10.2} ms", p.name, p.gpu_ms));
             }
-            results.push((mode.name().to_string(), m));
+            if m.scatter_ms > 0.0 {
+                bar.note(&format!(
+                    "    occlusion + scatter: {:.1}% of the frame",
+                    100.0 * m.scatter_ms / m.total_gpu_ms.max(1e-9)
+                ));
+            }
+            results.push((label, m));
         }
         trace = renderer.take_trace().unwrap_or_default();
     }
@@ -126,8 +181,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     });
     for (name, m) in &results {
         value[name] = serde_json::to_value(m)?;
+        value[name]["scatter_fraction"] = json!(m.scatter_ms / m.total_gpu_ms.max(1e-9));
     }
-    if let [(_, naive), (_, pre), (_, none)] = &results[..] {
+    if let Some(g) = &golden {
+        value["golden"] = json!({
+            "path": g.path,
+            "supersample": g.supersample,
+        });
+        for (name, e) in &errors {
+            value[name]["golden"] = serde_json::to_value(e)?;
+        }
+    }
+    if let [(_, naive), (_, pre), (_, none), ..] = &results[..] {
         let speedup = naive.total_gpu_ms / pre.total_gpu_ms.max(1e-9);
         let fraction = pre.light_ms / pre.total_gpu_ms.max(1e-9);
         value["speedup"] = json!(speedup);
@@ -159,16 +224,26 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// [`measure`], with the frames it rendered tagged in the renderer's trace: the shadow mode,
+/// `scene` at `golden`'s supersampling (the golden's pixels box-filter it), or as it is.
+fn supersampled(scene: &Scene, golden: Option<&Golden>) -> Scene {
+    let mut s = scene.clone();
+    if let Some(g) = golden {
+        s.image.width *= g.supersample;
+        s.image.height *= g.supersample;
+    }
+    s
+}
+
+/// [`measure_with_frame`], with the frames it rendered tagged in the renderer's trace: the shadow mode,
 /// and `warm_up` true on the first (untimed) one.
 fn measure_traced(
     renderer: &mut Renderer,
     scene: &Scene,
     frames: u32,
     reference: &Reference,
-) -> miga::Result<Measured> {
+) -> miga::Result<(Measured, Option<miga::renderer::Frame>)> {
     let from = renderer.trace_mut().map_or(0, |t| t.frames_recorded());
-    let measured = measure(renderer, scene, frames, reference)?;
+    let measured = measure_with_frame(renderer, scene, frames, reference)?;
     if let Some(trace) = renderer.trace_mut() {
         let mode = scene.render.shadows.name();
         trace.tag_frames(from, |i| json!({ "mode": mode, "warm_up": i == 0 }));

@@ -63,6 +63,16 @@ impl Reference {
         }
     }
 
+    /// No pixels: every frame's error is 0 (for a caller that measures against another
+    /// reference).
+    pub fn empty() -> Self {
+        Reference {
+            pixels: Vec::new(),
+            values: Vec::new(),
+            seconds: 0.0,
+        }
+    }
+
     /// Error of `frame` against this reference.
     pub fn error(&self, frame: &Frame) -> ErrorStats {
         error_stats(frame, &self.pixels, &self.values)
@@ -76,7 +86,10 @@ pub struct Measured {
     pub passes: Vec<PassTiming>,
     pub total_gpu_ms: f64,
     pub light_ms: f64,
+    /// The march and any other pass that is neither a light pass nor one of `scatter_ms`'s.
     pub march_ms: f64,
+    /// The occlusion and multiple-scattering passes (0 when the scene runs neither).
+    pub scatter_ms: f64,
     pub rmse: f64,
     pub max_err: f64,
 }
@@ -89,6 +102,21 @@ pub fn measure(
     frames: u32,
     reference: &Reference,
 ) -> miga::Result<Measured> {
+    measure_with_frame(renderer, scene, frames, reference).map(|(m, _)| m)
+}
+
+/// Whether pass `name` is one of light inside the crumb (`Measured::scatter_ms`).
+pub fn is_scatter_pass(name: &str) -> bool {
+    name == "occlusion" || name == "scatter"
+}
+
+/// [`measure`], and the last frame rendered.
+pub fn measure_with_frame(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    frames: u32,
+    reference: &Reference,
+) -> miga::Result<(Measured, Option<Frame>)> {
     let mut samples: Vec<Vec<PassTiming>> = Vec::new();
     let mut last = None;
     for i in 0..=frames.max(1) {
@@ -120,22 +148,27 @@ pub fn measure(
             }
         })
         .collect();
-    let sum = |light: bool| -> f64 {
+    let sum = |keep: &dyn Fn(&str) -> bool| -> f64 {
         passes
             .iter()
-            .filter(|p| p.name.starts_with("light") == light)
+            .filter(|p| keep(&p.name))
             .map(|p| p.gpu_ms)
             .sum::<f64>()
             + 0.0 // an empty sum is -0.0
     };
-    Ok(Measured {
-        total_gpu_ms: sum(true) + sum(false),
-        light_ms: sum(true),
-        march_ms: sum(false),
+    let light_ms = sum(&|n| n.starts_with("light"));
+    let scatter_ms = sum(&is_scatter_pass);
+    let march_ms = sum(&|n| !n.starts_with("light") && !is_scatter_pass(n));
+    let measured = Measured {
+        total_gpu_ms: light_ms + scatter_ms + march_ms,
+        light_ms,
+        march_ms,
+        scatter_ms,
         passes,
         rmse: err.rmse,
         max_err: err.max_err,
-    })
+    };
+    Ok((measured, last))
 }
 
 fn median(v: &mut [f64]) -> f64 {

@@ -5,6 +5,7 @@ pub mod check;
 pub mod common;
 pub mod formats;
 pub mod generate;
+pub mod golden;
 pub mod measure;
 pub mod ode_bench;
 pub mod paper;

@@ -3,10 +3,14 @@
 //! time, with their R²: march ≈ a + b · primary + c · secondary samples, and per light method
 //! light pass ≈ a + e · voxels + d · light-volume samples (extra runs vary the light volume's
 //! resolution and shadow steps so that voxels and samples vary apart).
+//! On a scene with a sky or multiple scattering, extra runs vary the occlusion and scattering
+//! grids and fit those passes' costs too (`scattering.rs`); `--golden` adds each such run's
+//! error against a golden image.
 //! Sample counts come from the GPU counters of an extra, untimed frame (the sweep's light-volume
 //! samples from the CPU replay in `miga::reference::SampleCounts`, which its shader does not count).
 
 use super::common::{load_volume, open_context, SceneArgs};
+use super::golden::GoldenArgs;
 use super::measure::{measure, method_label, MeasureArgs, Measured, Reference};
 use super::plot;
 use miga::reference::{Model, SampleCounts};
@@ -33,6 +37,8 @@ pub struct Args {
     /// the line where they agree) into this file: SVG or PNG by its extension.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub golden: GoldenArgs,
 }
 
 /// One pass's fitted model: its label with R², and per run (model's time, measured time).
@@ -146,6 +152,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut scene = args.scene.load()?;
     args.measure.apply(&mut scene)?;
     let volume = load_volume(&mut scene, &args.scene)?;
+    let golden = args.golden.load(scene.image.width, scene.image.height)?;
     let ctx = open_context(&args.scene)?;
     let debug = ctx.debug_state();
     let reference = Reference::new(&scene, &volume, args.measure.pixels.min(256));
@@ -172,6 +179,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
     }
     let mut runs = Vec::new();
+    let mut scattering_json = None;
     {
         let mut renderer = Renderer::new(&ctx, &volume)?;
         let bar = super::progress::Bar::counting("profile", configs.len());
@@ -203,6 +211,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             });
             bar.inc();
         }
+        bar.finish();
+        if scattering::applies(&scene) {
+            let reference = match &golden {
+                Some(_) => Reference::empty(),
+                None => reference,
+            };
+            let value = scattering::run(
+                &mut renderer,
+                &scene,
+                args.measure.frames,
+                &reference,
+                golden.as_ref(),
+            )?;
+            scattering_json = Some(value);
+        }
     }
     let device = ctx.device_name.clone();
     drop(ctx);
@@ -224,6 +247,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "table2": table,
             "cost_model": model,
             "runs": runs,
+            "scattering": scattering_json,
         });
         println!("{value}");
     }
@@ -368,5 +392,6 @@ fn figure(fits: &[PassFit], scene: &Scene) -> plot::Figure {
     }
 }
 
+mod scattering;
 #[cfg(test)]
 mod tests;
