@@ -7,10 +7,10 @@
 //! every primary step pays a long shadow ray.
 //! Run: `cargo bench --bench full_frame` (MIGA_BENCH_NAIVE_FRAMES=1 saves time).
 
-use miga::renderer::Renderer;
-use miga::scene::{CrustShape, LightMethod, Scene, ShadowMode};
-use miga::vk::{Context, ContextOptions, Validation};
-use miga::vol::Volume;
+use miga::gpu::renderer::Renderer;
+use miga::gpu::vk::{Context, ContextOptions, Validation};
+use miga::model::scene::{CrustShape, LightMethod, Scene, ShadowMode};
+use miga::model::volume::Volume;
 use std::sync::Arc;
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -107,7 +107,7 @@ fn main() {
         .and_then(|v| v.parse().ok())
         .unwrap_or(2);
     let base = Scene::builtin_default();
-    let crumb = miga::crumb::generate(
+    let crumb = miga::gen::crumb::generate(
         &base.crumb,
         base.volume.size as usize,
         base.volume.seed,
@@ -122,7 +122,7 @@ fn main() {
         naive_frames,
     );
     let mut lamp = base.clone();
-    lamp.light.kind = miga::scene::LightKind::Point;
+    lamp.light.kind = miga::model::scene::LightKind::Point;
     lamp.light.position = [1.2, 0.9, 1.1];
     lamp.light.intensity = 1.5;
     measure(

@@ -2,9 +2,9 @@
 //! GPU time per frame on the default device, light pass included where it runs.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use miga::renderer::Renderer;
-use miga::scene::{Scene, ShadowMode};
-use miga::vk::{Context, ContextOptions, Validation};
+use miga::gpu::renderer::Renderer;
+use miga::gpu::vk::{Context, ContextOptions, Validation};
+use miga::model::scene::{Scene, ShadowMode};
 
 fn shadow_modes(c: &mut Criterion) {
     let ctx = Context::new(&ContextOptions {
@@ -13,7 +13,7 @@ fn shadow_modes(c: &mut Criterion) {
     })
     .expect("Vulkan device");
     let base = Scene::builtin_default();
-    let volume = miga::crumb::generate(
+    let volume = miga::gen::crumb::generate(
         &base.crumb,
         base.volume.size as usize,
         base.volume.seed,

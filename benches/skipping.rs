@@ -5,9 +5,9 @@
 //! move with the cached light volume, which must run no light pass.
 //! Run: `cargo bench --bench skipping`.
 
-use miga::renderer::Renderer;
-use miga::scene::Scene;
-use miga::vk::{Context, ContextOptions, Validation};
+use miga::gpu::renderer::Renderer;
+use miga::gpu::vk::{Context, ContextOptions, Validation};
+use miga::model::scene::Scene;
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -40,7 +40,7 @@ fn main() {
     })
     .expect("Vulkan device");
     let fast = Scene::builtin_default();
-    let volume = miga::crumb::generate(
+    let volume = miga::gen::crumb::generate(
         &fast.crumb,
         fast.volume.size as usize,
         fast.volume.seed,

@@ -11,7 +11,7 @@
 // P.light_unmap. Image z runs along the light's dominant axis, x and y across it.
 //
 // For a point light the grid is projective: six faces of a cube around the light
-// (P.light_faces, CubeFrame in src/passes/light_shear.rs), each with depth slices, packed
+// (P.light_faces, CubeFrame in src/gpu/light_grid.rs), each with depth slices, packed
 // into one image. A column at fixed (u, v) of a face is the ray from the light along
 // (±1, u, v); the thread for it walks it outward from the light.
 

@@ -274,7 +274,7 @@ fn bad_scenes_exit_2_name_the_problem_and_write_nothing() {
 fn corrupt_vol_files_are_refused_with_the_reason() {
     let dir = temp_dir("vol");
     let vol = dir.join("bad.vol");
-    let mut bytes = miga::vol::Volume::filled([4, 4, 4], 0.5).to_bytes();
+    let mut bytes = miga::model::volume::Volume::filled([4, 4, 4], 0.5).to_bytes();
     bytes.truncate(100);
     std::fs::write(&vol, &bytes).unwrap();
     let png = dir.join("o.png");
@@ -291,7 +291,7 @@ fn corrupt_vol_files_are_refused_with_the_reason() {
         "{}",
         stderr(&out)
     );
-    let mut v = miga::vol::Volume::filled([4, 4, 4], 0.5);
+    let mut v = miga::model::volume::Volume::filled([4, 4, 4], 0.5);
     v.data[5] = f32::NAN;
     v.write(&vol).unwrap();
     let out = miga(&[

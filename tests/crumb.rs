@@ -18,7 +18,7 @@ fn crumb_cli_generate_json_then_stats() {
         serde_json::from_str(stdout.trim()).unwrap_or_else(|e| panic!("{e}: {stdout}"));
     assert_eq!(v["report"]["size"], 32);
     assert_eq!(v["report"]["solver_requested"], "auto");
-    let vol = miga::vol::Volume::read(&out, miga::vol::DensityPolicy::Reject)
+    let vol = miga::model::volume::Volume::read(&out, miga::io::vol::DensityPolicy::Reject)
         .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(vol.dims, [32; 3]);
     assert_eq!(v["report"]["crust_outline"], "cylinder");

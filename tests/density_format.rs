@@ -6,10 +6,10 @@ mod common;
 
 use common::gpu::{rmse, with_validated_context};
 use common::scenes::{absorption_scene, smooth_volume};
-use miga::renderer::density::{self, DensityFormat, AUTO_RMSE_BOUND};
-use miga::renderer::{Frame, Renderer};
-use miga::scene::Scene;
-use miga::vol::Volume;
+use miga::gpu::renderer::density::{self, DensityFormat, AUTO_RMSE_BOUND};
+use miga::gpu::renderer::{Frame, Renderer};
+use miga::model::scene::Scene;
+use miga::model::volume::Volume;
 
 const FORMATS: [DensityFormat; 4] = [
     DensityFormat::R8,
@@ -19,7 +19,7 @@ const FORMATS: [DensityFormat; 4] = [
 ];
 
 fn render(
-    ctx: &std::sync::Arc<miga::vk::Context>,
+    ctx: &std::sync::Arc<miga::gpu::vk::Context>,
     v: &Volume,
     f: DensityFormat,
     s: &Scene,
@@ -74,8 +74,8 @@ fn crumb_and_scene() -> (Volume, Scene) {
     let mut s = Scene::builtin_default();
     s.image.width = 96;
     s.image.height = 66;
-    let outline = miga::crumb::Outline::of(&s.crust);
-    let (v, _) = miga::crumb::generate_against(&s.crumb, outline, 40, 1, &mut |_| {}).unwrap();
+    let outline = miga::gen::crumb::Outline::of(&s.crust);
+    let (v, _) = miga::gen::crumb::generate_against(&s.crumb, outline, 40, 1, &mut |_| {}).unwrap();
     (v, s)
 }
 
@@ -87,7 +87,7 @@ fn auto_stays_within_the_stated_rmse_of_f32() {
         "the crumb has ramps"
     );
     let mut naive = s.clone();
-    naive.render.shadows = miga::scene::ShadowMode::Naive;
+    naive.render.shadows = miga::model::scene::ShadowMode::Naive;
     with_validated_context(|ctx| {
         for scene in [&s, &naive] {
             let f32_frame = render(ctx, &v, DensityFormat::F32, scene);

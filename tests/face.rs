@@ -44,7 +44,7 @@ fn stats_measures_the_scene_cut_or_a_given_plane_of_a_volume() {
     let n = 64;
     // Void slabs: x in cells along z = 0.5 only (a 4×4 grid of square cells 6 voxels wide,
     // 3 voxels thick around the cut face), dough elsewhere.
-    let mut v = miga::vol::Volume::filled([n; 3], 1.0);
+    let mut v = miga::model::volume::Volume::filled([n; 3], 1.0);
     for z in 30..34 {
         for j in 0..4 {
             for i in 0..4 {

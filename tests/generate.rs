@@ -5,7 +5,7 @@
 mod common;
 
 use common::cli::{miga_command, temp_dir};
-use miga::crumb::face::FaceImage;
+use miga::gen::crumb::face::FaceImage;
 
 #[test]
 fn generate_gives_the_same_bytes_for_1_2_and_3_threads() {
@@ -58,14 +58,14 @@ fn generate_refuses_bad_sizes_and_thread_counts_with_exit_2() {
 
 #[test]
 fn generate_refuses_a_size_beyond_the_memory_available() {
-    let need = miga::crumb::memory_need(1024, 2, false);
+    let need = miga::gen::crumb::memory_need(1024, 2, false);
     // Zone (4 bytes), buckets, then the dough mask and the float volume: 6 bytes a cell.
     assert!(need >= 6 << 30, "{need}");
     assert!(
         need <= 8 << 30,
         "1024³ needs {need} bytes, above the 8 GB budget"
     );
-    let e = miga::crumb::check_memory(1024, need, Some(2 << 30)).unwrap_err();
+    let e = miga::gen::crumb::check_memory(1024, need, Some(2 << 30)).unwrap_err();
     let text = e.to_string();
     assert!(
         text.contains("volume.size") && text.contains("1024"),
@@ -76,20 +76,30 @@ fn generate_refuses_a_size_beyond_the_memory_available() {
         "{text}"
     );
     assert_eq!(e.exit_code(), 2);
-    assert!(miga::crumb::check_memory(1024, need, Some(need)).is_ok());
-    assert!(miga::crumb::check_memory(1024, need, None).is_ok());
+    assert!(miga::gen::crumb::check_memory(1024, need, Some(need)).is_ok());
+    assert!(miga::gen::crumb::check_memory(1024, need, None).is_ok());
     // Sequential growth keeps the tag grid too, and separation 0 has no buckets.
-    assert!(miga::crumb::memory_need(512, 1, true) > miga::crumb::memory_need(512, 1, false));
-    assert_eq!(miga::crumb::memory_need(256, 0, false), 7 * 256u64.pow(3));
+    assert!(
+        miga::gen::crumb::memory_need(512, 1, true) > miga::gen::crumb::memory_need(512, 1, false)
+    );
+    assert_eq!(
+        miga::gen::crumb::memory_need(256, 0, false),
+        7 * 256u64.pow(3)
+    );
 }
 
 /// Cells on `preset`'s cut face grown at `size`³.
-fn face_cells(preset: &str, size: usize) -> miga::crumb::face::FaceStats {
-    let scene = miga::presets::preset(preset).unwrap_or_else(|e| panic!("{e}"));
-    let outline = miga::crumb::Outline::of(&scene.crust);
-    let (v, _) =
-        miga::crumb::generate_against(&scene.crumb, outline, size, scene.volume.seed, &mut |_| {})
-            .unwrap_or_else(|e| panic!("{e}"));
+fn face_cells(preset: &str, size: usize) -> miga::gen::crumb::face::FaceStats {
+    let scene = miga::load::presets::preset(preset).unwrap_or_else(|e| panic!("{e}"));
+    let outline = miga::gen::crumb::Outline::of(&scene.crust);
+    let (v, _) = miga::gen::crumb::generate_against(
+        &scene.crumb,
+        outline,
+        size,
+        scene.volume.seed,
+        &mut |_| {},
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
     let cut = &scene.cut[0];
     let normal = cut.normal.map(f64::from);
     let len2: f64 = normal.iter().map(|c| c * c).sum();

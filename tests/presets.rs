@@ -7,10 +7,11 @@ mod common;
 use common::cli::miga_command;
 use common::gpu::{render_validated, rmse};
 use common::scenes::camera_ray;
-use miga::presets::{make_volume, preset, PRESETS};
-use miga::renderer::Frame;
-use miga::scene::Scene;
-use miga::vol::Volume;
+use miga::app::volume::make_volume;
+use miga::gpu::renderer::Frame;
+use miga::load::presets::{preset, PRESETS};
+use miga::model::scene::Scene;
+use miga::model::volume::Volume;
 
 /// A preset at a small size, with its volume at `size`³.
 fn small(name: &str, width: u32, height: u32, size: usize) -> (Scene, Volume) {
@@ -78,7 +79,7 @@ fn optical_depth(s: &Scene, v: &Volume, x: u32, y: u32) -> f64 {
     for i in 0..n {
         let t = t0 + (f64::from(i) + 0.5) * h;
         let p: [f64; 3] = std::array::from_fn(|a| (o[a] + t * d[a] - lo[a]) / e[a]);
-        tau += miga::shape::material_density(s, v, p).0 * h;
+        tau += miga::model::shape::material_density(s, v, p).0 * h;
     }
     f64::from(s.material.extinction) * tau
 }
@@ -157,7 +158,7 @@ fn miga_presets_lists_one_line_each_and_unknown_names_are_refused() {
         .lines()
         .filter_map(|l| l.split_whitespace().next())
         .collect();
-    assert_eq!(names, miga::presets::names());
+    assert_eq!(names, miga::load::presets::names());
     let out = miga_command()
         .args(["render", "--preset", "baguette", "-o", "/nonexistent/x.png"])
         .output()
@@ -180,8 +181,8 @@ fn every_preset_and_the_default_pass_the_invariant_checks() {
     for (name, s) in scenes {
         let v = make_volume(&s, 48).unwrap();
         let checks = common::gpu::with_validated_context(|ctx| {
-            let mut renderer = miga::renderer::Renderer::new(ctx, &v).unwrap();
-            miga::check::run_all(&mut renderer, &s, 64).unwrap()
+            let mut renderer = miga::gpu::renderer::Renderer::new(ctx, &v).unwrap();
+            miga::verify::check::run_all(&mut renderer, &s, 64).unwrap()
         });
         for c in &checks {
             assert!(c.passed, "{name}: {} failed: {}", c.name, c.detail);
@@ -195,8 +196,9 @@ fn every_preset_and_the_default_pass_the_invariant_checks() {
 /// follows each light ray and resamples nothing: the march's accuracy.
 #[test]
 fn the_shear_is_as_accurate_as_the_march_where_the_sweep_diffuses() {
-    use miga::reference::{error_stats, stratified_pixels, Model};
-    use miga::scene::LightMethod;
+    use miga::model::scene::LightMethod;
+    use miga::verify::measure::{error_stats, stratified_pixels};
+    use miga::verify::reference::Model;
     let (s, v) = small("esponja-backlit", 60, 40, 32);
     let scenes: Vec<Scene> = [LightMethod::March, LightMethod::Sweep, LightMethod::Shear]
         .into_iter()
@@ -229,8 +231,8 @@ fn shipped_scene_files_load_and_validate() {
         s.validate().unwrap();
         names.push(path.file_name().unwrap().to_string_lossy().into_owned());
         if names.last().unwrap() == "lamp.toml" {
-            assert_eq!(s.light.kind, miga::scene::LightKind::Point);
-            assert_eq!(s.light_method(), miga::scene::LightMethod::Shear);
+            assert_eq!(s.light.kind, miga::model::scene::LightKind::Point);
+            assert_eq!(s.light_method(), miga::model::scene::LightMethod::Shear);
             assert_eq!(s.cut.len(), 1);
         }
     }

@@ -5,9 +5,10 @@ mod common;
 
 use common::gpu::render_validated;
 use common::scenes::{axis_scene, camera_ray, smooth_volume};
-use miga::reference::{error_stats, stratified_pixels, Model};
-use miga::scene::{CrustShape, LightKind, LightMethod, Scene, ShadowMode};
-use miga::vol::Volume;
+use miga::model::scene::{CrustShape, LightKind, LightMethod, Scene, ShadowMode};
+use miga::model::volume::Volume;
+use miga::verify::measure::{error_stats, stratified_pixels};
+use miga::verify::reference::Model;
 
 fn ramp_volume(n: usize, axis: usize) -> Volume {
     let mut v = Volume::filled([n; 3], 0.0);
@@ -197,12 +198,12 @@ fn light_method_scene() -> Scene {
     s.render.light_res = 16;
     s.render.shadow_steps = 64;
     s.render.steps = 96;
-    s.render.light_format = miga::scene::LightFormat::R32f;
+    s.render.light_format = miga::model::scene::LightFormat::R32f;
     s
 }
 
 /// RMSE of each scene's frame against the reference on every pixel of the 32×24 image.
-fn rmse_against_reference(v: &miga::vol::Volume, scenes: &[Scene]) -> Vec<f64> {
+fn rmse_against_reference(v: &miga::model::volume::Volume, scenes: &[Scene]) -> Vec<f64> {
     let frames = render_validated(v, scenes);
     let pixels = stratified_pixels(32, 24, 32 * 24, 2);
     scenes
@@ -252,7 +253,7 @@ fn point_light_shear_is_more_accurate_than_the_march() {
     for position in [[1.2, 0.9, 1.1], [0.1, 0.0, 0.56], [-0.15, 0.1, 0.05]] {
         for method in [LightMethod::March, LightMethod::Shear] {
             let mut s = light_method_scene();
-            s.light.kind = miga::scene::LightKind::Point;
+            s.light.kind = miga::model::scene::LightKind::Point;
             s.light.intensity = 1.5;
             s.light.position = position;
             s.render.light_method = method;
@@ -277,7 +278,7 @@ fn light_method_key_parses_and_the_sweep_refuses_point_lights() {
     let mut s = Scene::default();
     assert_eq!(s.render.light_method, LightMethod::Auto);
     assert_eq!(s.light_method(), LightMethod::Shear);
-    s.light.kind = miga::scene::LightKind::Point;
+    s.light.kind = miga::model::scene::LightKind::Point;
     assert_eq!(s.light_method(), LightMethod::Shear);
     assert!(s.validate().is_ok());
     let point = |method: &str| {
@@ -304,7 +305,7 @@ fn light_method_key_parses_and_the_sweep_refuses_point_lights() {
 #[test]
 fn a_stiff_crumb_stays_close_to_the_exact_reference() {
     let base = Scene::builtin_default();
-    let v = miga::crumb::generate(&base.crumb, 32, 4, &mut |_| {}).unwrap();
+    let v = miga::gen::crumb::generate(&base.crumb, 32, 4, &mut |_| {}).unwrap();
     let mut s = base.clone();
     s.image.width = 40;
     s.image.height = 28;
@@ -324,7 +325,7 @@ fn a_stiff_crumb_stays_close_to_the_exact_reference() {
 fn progress_reports_rise_to_one_and_leave_the_values_unchanged() {
     let v = smooth_volume(12);
     let s = common::scenes::smooth_scene(24, 16);
-    let pixels = miga::reference::stratified_pixels(24, 16, 24 * 16, 5);
+    let pixels = miga::verify::measure::stratified_pixels(24, 16, 24 * 16, 5);
     let model = Model::new(&s, &v);
     let mut reported = Vec::new();
     let with = model.evaluate_with_progress(&pixels, &mut |f| reported.push(f));

@@ -1,5 +1,5 @@
 //! The reference's bites, slice gaps, loaf crust and browning against closed forms (CPU
-//! only), its material against the independent mirror in src/shape.rs on every preset, and
+//! only), its material against the independent mirror in src/model/shape.rs on every preset, and
 //! the GPU image converging to it on scenes that use each of them (validation on, zero
 //! validation errors asserted).
 
@@ -7,11 +7,11 @@ mod common;
 
 use common::gpu::errors_by_steps;
 use common::scenes::{axis_scene, smooth_volume};
-use miga::color::GradientSpace;
-use miga::reference::Model;
-use miga::scene::{CrustShape, Cut, LightKind, Scene, ShadowMode};
-use miga::shape::{Bite, Slices};
-use miga::vol::Volume;
+use miga::model::color::GradientSpace;
+use miga::model::scene::{CrustShape, Cut, LightKind, Scene, ShadowMode};
+use miga::model::shape::{Bite, Slices};
+use miga::model::volume::Volume;
+use miga::verify::reference::Model;
 
 const X: [f64; 3] = [1.0, 0.0, 0.0];
 const Y: [f64; 3] = [0.0, 1.0, 0.0];
@@ -239,7 +239,7 @@ fn browning_colours_a_constant_slab_as_the_smoothstep_says() {
 #[test]
 fn the_reference_material_agrees_with_the_shape_mirror_on_every_preset() {
     // Two independent f64 codings of model.glsl's material_density: the reference's and
-    // src/shape.rs's (used for occupancy). They must agree at random points.
+    // src/model/shape.rs's (used for occupancy). They must agree at random points.
     let v = smooth_volume(8);
     let mut seed = 0x2545_f491_4f6c_dd1du64;
     let mut next = || {
@@ -248,13 +248,13 @@ fn the_reference_material_agrees_with_the_shape_mirror_on_every_preset() {
         seed ^= seed << 17;
         (seed >> 11) as f64 / (1u64 << 53) as f64
     };
-    for preset in &miga::presets::PRESETS {
+    for preset in &miga::load::presets::PRESETS {
         let scene = preset.scene();
         let m = Model::new(&scene, &v);
         for _ in 0..4000 {
             let p = [next(), next(), next()];
             let got = m.material(p);
-            let (rho, brown) = miga::shape::material_density(&scene, &v, p);
+            let (rho, brown) = miga::model::shape::material_density(&scene, &v, p);
             let ok = (got.density - rho).abs() < 1e-9 && (got.browning - brown).abs() < 1e-6;
             assert!(ok, "{} at {p:?}: {got:?} vs ({rho}, {brown})", preset.name);
         }

@@ -6,8 +6,8 @@ mod common;
 use common::cli::temp_dir;
 use common::gpu::{render_validated, rmse};
 use common::scenes::{absorption_scene, camera_ray};
-use miga::scene::{LightKind, Scene, ShadowMode};
-use miga::vol::Volume;
+use miga::model::scene::{LightKind, Scene, ShadowMode};
+use miga::model::volume::Volume;
 
 /// Length of the ray's chord through the axis-aligned box (0 when it misses).
 fn chord(o: [f64; 3], d: [f64; 3], lo: [f64; 3], hi: [f64; 3]) -> f64 {
@@ -32,7 +32,7 @@ fn constant_box_from_a_vol_file_matches_beer_lambert() {
     let path = dir.join("box.vol");
     let rho = 0.6f32;
     Volume::filled([8, 8, 8], rho).write(&path).unwrap();
-    let volume = Volume::read(&path, miga::vol::DensityPolicy::Reject).unwrap();
+    let volume = Volume::read(&path, miga::io::vol::DensityPolicy::Reject).unwrap();
     std::fs::remove_dir_all(&dir).unwrap();
     let mut scene = absorption_scene(96, 64, 4.0);
     scene.volume.extent = [1.2, 0.8, 1.0];
@@ -63,7 +63,7 @@ fn constant_box_from_a_vol_file_matches_beer_lambert() {
 }
 
 fn small_crumb_volume() -> Volume {
-    miga::crumb::generate(&Default::default(), 48, 7, &mut |_| {}).unwrap()
+    miga::gen::crumb::generate(&Default::default(), 48, 7, &mut |_| {}).unwrap()
 }
 
 /// The default slice at 120×84 with 48 shadow steps and a 96³ light volume, for comparing
@@ -82,15 +82,15 @@ fn precomputed_shadows_agree_with_naive_shadow_rays() {
     let volume = small_crumb_volume();
     let mut scene = shadow_scene();
     // The per-voxel march takes the same steps toward the light as a naive ray.
-    scene.render.light_method = miga::scene::LightMethod::March;
+    scene.render.light_method = miga::model::scene::LightMethod::March;
     let mut naive = scene.clone();
     naive.render.shadows = ShadowMode::Naive;
     let mut none = scene.clone();
     none.render.shadows = ShadowMode::None;
     let mut sweep = scene.clone();
-    sweep.render.light_method = miga::scene::LightMethod::Sweep;
+    sweep.render.light_method = miga::model::scene::LightMethod::Sweep;
     let mut shear = scene.clone();
-    shear.render.light_method = miga::scene::LightMethod::Shear;
+    shear.render.light_method = miga::model::scene::LightMethod::Shear;
     let frames = render_validated(&volume, &[scene, naive, none, sweep, shear]);
     let e = rmse(&frames[0], &frames[1]);
     assert!(e < 2e-3, "RMSE precomputed vs naive = {e}");
@@ -114,7 +114,7 @@ fn precomputed_shadows_agree_with_naive_shadow_rays() {
 fn a_point_lights_cube_grid_agrees_with_naive_shadow_rays() {
     let volume = small_crumb_volume();
     let mut scene = shadow_scene();
-    scene.light.kind = miga::scene::LightKind::Point;
+    scene.light.kind = miga::model::scene::LightKind::Point;
     let mut scenes = Vec::new();
     // Outside the loaf, in front of its cut face; inside it; and 5·10⁵ away (a sun), where
     // the grid keeps its precision only by measuring from a point near the box.
@@ -126,7 +126,10 @@ fn a_point_lights_cube_grid_agrees_with_naive_shadow_rays() {
             scenes.push(s);
         }
     }
-    assert_eq!(scenes[0].light_method(), miga::scene::LightMethod::Shear);
+    assert_eq!(
+        scenes[0].light_method(),
+        miga::model::scene::LightMethod::Shear
+    );
     let frames = render_validated(&volume, &scenes);
     for (f, position) in frames.chunks(3).zip(["outside", "inside", "far away"]) {
         let e = rmse(&f[0], &f[1]);
@@ -149,7 +152,7 @@ fn a_point_lights_cube_grid_agrees_with_naive_shadow_rays() {
 fn camera_move_reuses_the_cached_light_volume() {
     let volume = small_crumb_volume();
     common::gpu::with_validated_context(|ctx| {
-        let mut renderer = miga::renderer::Renderer::new(ctx, &volume).unwrap();
+        let mut renderer = miga::gpu::renderer::Renderer::new(ctx, &volume).unwrap();
         let mut scene = Scene::builtin_default();
         scene.image.width = 32;
         scene.image.height = 24;

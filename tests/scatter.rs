@@ -6,8 +6,9 @@ mod common;
 
 use common::gpu::{errors_by_steps, render_validated};
 use common::scenes::{smooth_scene, smooth_volume};
-use miga::reference::{error_stats, stratified_pixels, Model};
-use miga::scene::{CrustShape, LightFormat, LightKind, Scattering, Scene, ShadowMode};
+use miga::model::scene::{CrustShape, LightFormat, LightKind, Scattering, Scene, ShadowMode};
+use miga::verify::measure::{error_stats, stratified_pixels};
+use miga::verify::reference::Model;
 
 /// RMS of the difference between two reference images.
 fn rms_diff(a: &[[f64; 3]], b: &[[f64; 3]]) -> f64 {

@@ -2,10 +2,10 @@
 
 mod common;
 
-use miga::renderer::{Frame, Renderer};
-use miga::scene::{CrustShape, Scene, ShadowMode};
-use miga::vk::{Context, ContextOptions, Validation};
-use miga::vol::Volume;
+use miga::gpu::renderer::{Frame, Renderer};
+use miga::gpu::vk::{Context, ContextOptions, Validation};
+use miga::model::scene::{CrustShape, Scene, ShadowMode};
+use miga::model::volume::Volume;
 
 /// A dense ball in a mostly empty 64³ box.
 fn ball() -> Volume {
@@ -66,7 +66,7 @@ fn scene_for(shadows: ShadowMode) -> Scene {
     s.render.light_res = 48;
     s.render.shadow_steps = 48;
     // The per-voxel march counts its samples (the sweep's are replayed on the CPU).
-    s.render.light_method = miga::scene::LightMethod::March;
+    s.render.light_method = miga::model::scene::LightMethod::March;
     s
 }
 
@@ -103,14 +103,14 @@ fn skipping_empty_bricks_keeps_the_image_and_takes_fewer_samples() {
 #[test]
 fn skipping_keeps_the_default_bread_slice_identical() {
     let s = Scene::builtin_default();
-    let volume = miga::crumb::generate(&s.crumb, 48, 3, &mut |_| {}).unwrap();
+    let volume = miga::gen::crumb::generate(&s.crumb, 48, 3, &mut |_| {}).unwrap();
     let mut scene = s.clone();
     scene.image.width = 80;
     scene.image.height = 56;
     scene.render.light_res = 48;
     // render_pair nudges the light by 1e-7 to rerun the light pass; in r16f that can flip the
     // rounding of a stored optical depth, which says nothing about skipping.
-    scene.render.light_format = miga::scene::LightFormat::R32f;
+    scene.render.light_format = miga::model::scene::LightFormat::R32f;
     let (off, on) = render_pair(&volume, &scene);
     let diff = max_abs_diff(&off, &on);
     assert!(diff <= 1e-5, "max |difference| = {diff}");
@@ -141,7 +141,7 @@ fn sample_counts_match_the_geometry_of_a_simple_march() {
 #[test]
 fn marching_the_whole_box_takes_more_samples_for_a_close_image() {
     let s = Scene::builtin_default();
-    let volume = miga::crumb::generate(&s.crumb, 32, 3, &mut |_| {}).unwrap();
+    let volume = miga::gen::crumb::generate(&s.crumb, 32, 3, &mut |_| {}).unwrap();
     let mut scene = s.clone();
     scene.image.width = 64;
     scene.image.height = 44;
@@ -169,19 +169,19 @@ fn marching_the_whole_box_takes_more_samples_for_a_close_image() {
     // Half the box is cut away and the corners lie outside the crust cylinder.
     assert!(b > 2 * a, "primary samples {a} clipped vs {b} whole box");
     // Same integral, only the step grid's phase at the cut face differs.
-    let e = miga::check::rms(&clipped, &unclipped);
+    let e = miga::verify::check::rms(&clipped, &unclipped);
     assert!(e < 0.05, "RMS difference {e}");
 }
 
 #[test]
 fn shear_samples_counted_on_the_gpu_match_the_cpu_replay() {
     let s = Scene::builtin_default();
-    let volume = miga::crumb::generate(&s.crumb, 24, 5, &mut |_| {}).unwrap();
+    let volume = miga::gen::crumb::generate(&s.crumb, 24, 5, &mut |_| {}).unwrap();
     let mut scene = s.clone();
     scene.image.width = 24;
     scene.image.height = 16;
     scene.render.light_res = 24;
-    scene.render.light_method = miga::scene::LightMethod::Shear;
+    scene.render.light_method = miga::model::scene::LightMethod::Shear;
     // The sheared grid of the directional light, then the cube grids of point lights: far
     // above (the cut face at z = ½ then lies on a slice, where only the skipped zero-length
     // segments keep the GPU's f32 and the CPU's f64 from disagreeing), close above, in front
@@ -195,7 +195,7 @@ fn shear_samples_counted_on_the_gpu_match_the_cpu_replay() {
         [0.1, -0.2, 0.05],
     ] {
         let mut s = scene.clone();
-        s.light.kind = miga::scene::LightKind::Point;
+        s.light.kind = miga::model::scene::LightKind::Point;
         s.light.position = position;
         scenes.push(s);
     }
@@ -208,7 +208,7 @@ fn shear_samples_counted_on_the_gpu_match_the_cpu_replay() {
             .collect()
     });
     for (s, gpu) in scenes.iter().zip(gpu) {
-        let cpu = miga::reference::Model::new(s, &volume)
+        let cpu = miga::verify::reference::Model::new(s, &volume)
             .sample_counts(s, 1)
             .light_volume;
         // One sample per texel segment inside the material, at least: the grid holds 24³

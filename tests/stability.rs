@@ -3,10 +3,10 @@
 
 mod common;
 
-use miga::check::{color_bound, frame_checks, monotone_check};
-use miga::renderer::{Frame, Renderer};
-use miga::scene::{CrustShape, Cut, LightFormat, LightKind, Scene, ShadowMode};
-use miga::vol::Volume;
+use miga::gpu::renderer::{Frame, Renderer};
+use miga::model::scene::{CrustShape, Cut, LightFormat, LightKind, Scene, ShadowMode};
+use miga::model::volume::Volume;
+use miga::verify::check::{color_bound, frame_checks, monotone_check};
 use proptest::prelude::*;
 
 /// Renders every scene with `volume`, asserts the frame invariants and zero validation errors.
@@ -100,7 +100,7 @@ fn the_image_converges_as_steps_grow() {
     let reference = frames.last().unwrap();
     let errors: Vec<f64> = frames[..4]
         .iter()
-        .map(|f| miga::check::rms(f, reference))
+        .map(|f| miga::verify::check::rms(f, reference))
         .collect();
     for w in errors.windows(2) {
         assert!(
@@ -240,7 +240,7 @@ fn lights_along_an_axis_grazing_inside_and_behind_the_camera() {
     }
     let frames = render_checked(&volume, &scenes);
     for pair in frames.chunks(2) {
-        let e = miga::check::rms(&pair[0], &pair[1]);
+        let e = miga::verify::check::rms(&pair[0], &pair[1]);
         assert!(e < 0.03, "precomputed and naive disagree by {e}");
     }
 }

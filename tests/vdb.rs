@@ -5,8 +5,9 @@
 mod common;
 
 use common::cli::{miga, stderr, temp_dir};
-use miga::vdb::{read, read_with, VdbOptions};
-use miga::vol::{DensityPolicy, Volume};
+use miga::io::vdb::{read, read_with, VdbOptions};
+use miga::io::vol::DensityPolicy;
+use miga::model::volume::Volume;
 use std::path::PathBuf;
 
 fn fixture(name: &str) -> PathBuf {

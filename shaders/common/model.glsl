@@ -3,7 +3,7 @@
 // Needs: params.glsl, `layout(binding = 1) uniform sampler3D density_tex;`, and
 // OCCUPANCY_BINDING / COUNTERS_BINDING defined to free binding numbers.
 
-// One flag per brick of dims.w³ voxels: 0 where density is certainly 0 (src/occupancy.rs).
+// One flag per brick of dims.w³ voxels: 0 where density is certainly 0 (src/gpu/occupancy.rs).
 layout(std430, set = 0, binding = OCCUPANCY_BINDING) readonly buffer Occupancy {
     uint occupied[];
 };
@@ -19,7 +19,7 @@ uint g_shadow_samples = 0u;
 
 // Offset-ellipse depth of q inside the ellipse of semi-axes `semi`: the d < min(a, b) with
 // (q.x / (a - d))^2 + (q.y / (b - d))^2 = 1, from a guess exact on both axes and
-// DOME_NEWTON_STEPS safeguarded Newton steps on 1 - 1/E(d); src/shape.rs `dome_depth_steps`
+// DOME_NEWTON_STEPS safeguarded Newton steps on 1 - 1/E(d); src/model/shape.rs `dome_depth_steps`
 // mirrors it step for step (and bounds its error).
 const uint DOME_NEWTON_STEPS = 3u;
 float dome_depth(vec2 semi, vec2 q) {
@@ -43,7 +43,7 @@ float dome_depth(vec2 semi, vec2 q) {
     return d;
 }
 
-// Depth of p inside the crust shape's outline (negative outside); src/shape.rs mirrors it.
+// Depth of p inside the crust shape's outline (negative outside); src/model/shape.rs mirrors it.
 float crust_depth(vec3 p) {
     if (CRUST_SHAPE == CRUST_CYLINDER) {
         return 0.5 - length(p.xy - vec2(0.5));

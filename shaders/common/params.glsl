@@ -1,4 +1,4 @@
-// Scene parameters shared by every pass (std140; mirrors `GpuParams` in src/passes/params.rs)
+// Scene parameters shared by every pass (std140; mirrors `GpuParams` in src/gpu/passes/params.rs)
 // and the feature switches compiled in as specialization constants.
 
 layout(constant_id = 0) const uint SHADOW_MODE = 0u; // 0 none, 1 precomputed, 2 naive
@@ -72,7 +72,7 @@ layout(std140, set = 0, binding = 0) uniform Params {
     // on its far side so that a light far away keeps its precision: [4f] (u0 - u_r,
     // v0 - v_r, 1/du, 1/dv), [4f + 1] (width, height, slices, 1/delta), [4f + 2] (image
     // origin xyz, slice 0's p_a), [4f + 3] (u_r, v_r, D_r, r_a); zero slices for a face left
-    // out. See CubeFace in src/passes/light_shear.rs.
+    // out. See CubeFace in src/gpu/light_grid.rs.
     vec4 light_faces[FACE_VECS * CUBE_FACES];
     // The cube grid's tiles of 8×8 columns, numbered face after face, one workgroup each in
     // the light pass: (face, first tile) of the faces kept, two pairs per vector, and

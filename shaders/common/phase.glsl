@@ -1,5 +1,5 @@
 // The Henyey–Greenstein phase function and the fixed direction set of the occlusion and
-// multiple-scattering passes. src/reference/scatter.rs writes both again in f64.
+// multiple-scattering passes. src/verify/reference/scatter.rs writes both again in f64.
 
 const float PI = 3.14159265358979;
 

@@ -6,9 +6,9 @@
 use super::common::{load_volume, open_context, SceneArgs};
 use super::measure::{measure, method_label, MeasureArgs, Measured, Reference};
 use super::trace::{volume_phase, TraceArgs};
-use miga::renderer::Renderer;
-use miga::scene::{LightMethod, Scene, ShadowMode};
-use miga::trace::Trace;
+use miga::gpu::renderer::Renderer;
+use miga::io::trace::Trace;
+use miga::model::scene::{LightMethod, Scene, ShadowMode};
 use serde_json::json;
 
 /// Arguments of `miga bench`.
@@ -25,7 +25,7 @@ pub struct Args {
     #[arg(long)]
     pub steps: Option<u32>,
     /// How the precomputed light volume is filled (overrides [render] light_method).
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = crate::cli::common::named::<LightMethod>())]
     pub light_method: Option<LightMethod>,
     /// Print one JSON object on stdout.
     #[arg(long)]

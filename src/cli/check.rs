@@ -1,8 +1,8 @@
 //! `miga check`: runs the renderer's invariants on a user's scene and reports each one.
 
 use super::common::{load_volume, open_context, SceneArgs};
-use miga::check::run_all;
-use miga::renderer::Renderer;
+use miga::gpu::renderer::Renderer;
+use miga::verify::check::run_all;
 use serde_json::json;
 
 /// Arguments of `miga check`.

@@ -1,8 +1,10 @@
 //! Arguments and steps shared by the subcommands that load a scene and a volume.
 
-use miga::scene::{Placement, Scene, VolumeSource};
-use miga::vk::{Context, ContextOptions};
-use miga::vol::{DensityPolicy, Volume};
+use clap::builder::{PossibleValuesParser, TypedValueParser};
+use miga::gpu::vk::{Context, ContextOptions};
+use miga::io::vol::DensityPolicy;
+use miga::model::scene::{Named, Placement, Scene, VolumeSource};
+use miga::model::volume::Volume;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -46,7 +48,7 @@ impl SceneArgs {
     pub fn load(&self) -> miga::Result<Scene> {
         let mut scene = load_scene(self.scene.as_deref(), self.preset.as_deref())?;
         if let Some(path) = &self.volume {
-            scene.volume.source = if miga::vdb::is_vdb_path(path) {
+            scene.volume.source = if miga::io::vdb::is_vdb_path(path) {
                 VolumeSource::Vdb
             } else {
                 VolumeSource::File
@@ -71,7 +73,7 @@ impl SceneArgs {
 /// The preset `preset`, else the scene file `scene`, else the built-in default.
 pub fn load_scene(scene: Option<&std::path::Path>, preset: Option<&str>) -> miga::Result<Scene> {
     match preset {
-        Some(name) => miga::presets::preset(name),
+        Some(name) => miga::load::presets::preset(name),
         None => Scene::load(scene),
     }
 }
@@ -108,7 +110,7 @@ fn read_volume(scene: &Scene, args: &SceneArgs) -> miga::Result<Volume> {
         (VolumeSource::Vdb, Some(path)) => {
             let path = volume_path(path, args);
             let grid = scene.volume.grid.as_deref();
-            let vdb = miga::vdb::read(&path, grid, policy)?;
+            let vdb = miga::io::vdb::read(&path, grid, policy)?;
             let (center, extent) = vdb.volume.center_extent();
             eprintln!(
                 "miga: read grid `{}` of {}: {:?} voxels from index {:?}; the file places it \
@@ -125,10 +127,10 @@ fn read_volume(scene: &Scene, args: &SceneArgs) -> miga::Result<Volume> {
             let size = scene.volume.size as usize;
             let started = std::time::Instant::now();
             let progress = super::progress::Bar::new("growing crumb");
-            let outline = miga::crumb::Outline::of(&scene.crust);
+            let outline = miga::gen::crumb::Outline::of(&scene.crust);
             let seed = scene.volume.seed;
             let (volume, _) =
-                miga::crumb::generate_against(&scene.crumb, outline, size, seed, &mut |f| {
+                miga::gen::crumb::generate_against(&scene.crumb, outline, size, seed, &mut |f| {
                     progress.set(f)
                 })?;
             progress.finish();
@@ -163,7 +165,7 @@ pub fn open_context(args: &SceneArgs) -> miga::Result<Arc<Context>> {
 pub fn noise_volume(scene: &Scene) -> miga::Result<Volume> {
     let size = scene.volume.size as usize;
     let started = std::time::Instant::now();
-    let volume = miga::noise::generate(&scene.noise, size, scene.volume.seed)?;
+    let volume = miga::gen::noise::generate(&scene.noise, size, scene.volume.seed)?;
     eprintln!(
         "miga: computed a {size}^3 {:?} noise density in {:.2} s",
         scene.noise.kind,
@@ -184,19 +186,19 @@ pub struct RenderFlags {
     /// Primary steps across the volume box's diagonal.
     #[arg(long)]
     pub steps: Option<u32>,
-    #[arg(long, value_enum)]
-    pub shadows: Option<miga::scene::ShadowMode>,
+    #[arg(long, value_parser = named::<miga::model::scene::ShadowMode>())]
+    pub shadows: Option<miga::model::scene::ShadowMode>,
     /// Shadow steps across the box's diagonal (light pass and naive rays alike).
     #[arg(long)]
     pub shadow_steps: Option<u32>,
     /// Light-volume resolution per axis.
     #[arg(long)]
     pub light_res: Option<u32>,
-    #[arg(long, value_enum)]
-    pub light_format: Option<miga::scene::LightFormat>,
+    #[arg(long, value_parser = named::<miga::model::scene::LightFormat>())]
+    pub light_format: Option<miga::model::scene::LightFormat>,
     /// How precomputed shadows fill the light volume (overrides [render] light_method).
-    #[arg(long, value_enum)]
-    pub light_method: Option<miga::scene::LightMethod>,
+    #[arg(long, value_parser = named::<miga::model::scene::LightMethod>())]
+    pub light_method: Option<miga::model::scene::LightMethod>,
 }
 
 impl RenderFlags {
@@ -213,4 +215,15 @@ impl RenderFlags {
         scene.image.height = self.height.unwrap_or(scene.image.height);
         scene.validate()
     }
+}
+
+/// A command-line value parser for one of the model's named settings: the names come from
+/// [`Named::ALL`], so the flags accept exactly what scene files do, and clap lists them in
+/// `--help` and in its error for a bad value.
+pub fn named<T: Named + Clone + Send + Sync>() -> impl TypedValueParser<Value = T> {
+    let names: Vec<&'static str> = T::ALL.iter().map(|v| v.label()).collect();
+    PossibleValuesParser::new(names).map(|name| {
+        // PossibleValuesParser has already refused any other name.
+        T::from_label(&name).unwrap_or(T::ALL[0])
+    })
 }

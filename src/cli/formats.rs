@@ -6,9 +6,9 @@
 use super::bench::Args;
 use super::common::{load_volume, open_context};
 use super::measure::Reference;
-use miga::plan::scale;
-use miga::renderer::{density, Frame, Renderer};
-use miga::scene::{DensityFormat, ShadowMode};
+use miga::gpu::plan::scale;
+use miga::gpu::renderer::{density, Frame, Renderer};
+use miga::model::scene::{DensityFormat, ShadowMode};
 use serde_json::json;
 
 /// The formats compared, f32 (the baseline) first.
@@ -37,7 +37,7 @@ fn image_error(a: &Frame, b: &Frame) -> (f64, f64) {
 /// the median GPU time of each pass, the error against the reference, and the last frame.
 fn measured(
     renderer: &mut Renderer,
-    scene: &miga::scene::Scene,
+    scene: &miga::model::scene::Scene,
     frames: u32,
     reference: &Reference,
 ) -> miga::Result<(serde_json::Value, Frame)> {

@@ -38,17 +38,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut scene = super::common::load_scene(args.scene.as_deref(), args.preset.as_deref())?;
     let size = args.size.unwrap_or(scene.volume.size) as usize;
     let seed = args.seed.unwrap_or(scene.volume.seed);
-    miga::crumb::check_size(size)?;
-    miga::vol::check_writable(&[("-o", &args.output)])?;
-    if scene.volume.source == miga::scene::VolumeSource::Noise {
+    miga::gen::crumb::check_size(size)?;
+    miga::io::vol::check_writable(&[("-o", &args.output)])?;
+    if scene.volume.source == miga::model::scene::VolumeSource::Noise {
         scene.volume.size = size as u32;
         scene.volume.seed = seed;
         return write_noise(&scene, &args);
     }
     let start = Instant::now();
     let bar = super::progress::Bar::new("growing");
-    let outline = miga::crumb::Outline::of(&scene.crust);
-    let opts = miga::crumb::GenerateOptions {
+    let outline = miga::gen::crumb::Outline::of(&scene.crust);
+    let opts = miga::gen::crumb::GenerateOptions {
         threads: args.threads.unwrap_or(0) as usize,
         sequential: args.sequential,
     };
@@ -58,7 +58,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         opts.thread_count()
     };
     let crumb = &scene.crumb;
-    let result = miga::crumb::generate_with(crumb, outline, size, seed, opts, &mut |f| bar.set(f));
+    let result =
+        miga::gen::crumb::generate_with(crumb, outline, size, seed, opts, &mut |f| bar.set(f));
     bar.finish();
     let (volume, report) = result?;
     let grow_s = start.elapsed().as_secs_f64();
@@ -100,7 +101,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 }
 
 /// `generate` for a scene whose density is `[noise]` rather than a grown crumb.
-fn write_noise(scene: &miga::scene::Scene, args: &Args) -> anyhow::Result<()> {
+fn write_noise(scene: &miga::model::scene::Scene, args: &Args) -> anyhow::Result<()> {
     let start = Instant::now();
     let volume = super::common::noise_volume(scene)?;
     volume.write(&args.output)?;
@@ -131,14 +132,17 @@ fn peak_rss_bytes() -> Option<u64> {
 
 /// Writes `volume` as a `.vol` file through a temporary sibling and a rename, a megabyte at
 /// a time: a 1024³ volume's 4 GiB of floats are not copied into a second buffer first.
-fn write_streamed(volume: &miga::vol::Volume, path: &std::path::Path) -> miga::Result<()> {
+fn write_streamed(
+    volume: &miga::model::volume::Volume,
+    path: &std::path::Path,
+) -> miga::Result<()> {
     use std::io::Write;
     let io = |source| miga::Error::Io {
         path: path.to_path_buf(),
         source,
     };
     // The header is what `to_bytes` writes before the data.
-    let header = miga::vol::Volume {
+    let header = miga::model::volume::Volume {
         dims: volume.dims,
         data: Vec::new(),
         bbox: volume.bbox,

@@ -2,11 +2,12 @@
 //! after a warm-up (the light volume recomputed every frame, so its pass is timed too), and
 //! error against the CPU reference on a stratified set of pixels.
 
-use miga::reference::{error_stats, stratified_pixels, ErrorStats, Model};
-use miga::renderer::{Frame, Renderer};
-use miga::scene::{Scene, ShadowMode};
-use miga::vk::profiler::PassTiming;
-use miga::vol::Volume;
+use miga::gpu::renderer::{Frame, Renderer};
+use miga::gpu::vk::profiler::PassTiming;
+use miga::model::scene::{Scene, ShadowMode};
+use miga::model::volume::Volume;
+use miga::verify::measure::{error_stats, stratified_pixels, ErrorStats};
+use miga::verify::reference::Model;
 use serde::Serialize;
 use std::time::Instant;
 

@@ -2,7 +2,7 @@
 
 use super::plot;
 use anyhow::Context;
-use miga::crumb::ode::bench::{self, BenchRow};
+use miga::gen::crumb::ode::bench::{self, BenchRow};
 use std::path::PathBuf;
 
 /// Arguments of `miga ode-bench`.
@@ -29,7 +29,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         plot::target(path)?;
     }
     if let Some(path) = &args.csv {
-        miga::vol::check_writable(&[("--csv", path)])?;
+        miga::io::vol::check_writable(&[("--csv", path)])?;
     }
     let bar = super::progress::Bar::new("ode-bench");
     let rows = bench::run(args.quick, &mut |f| bar.set(f));
@@ -46,7 +46,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         );
     }
     if let Some(path) = &args.csv {
-        miga::vol::write_atomic(path, csv(&rows).as_bytes())?;
+        miga::io::vol::write_atomic(path, csv(&rows).as_bytes())?;
     }
     if let Some(path) = &args.plot {
         plot::write(&figure(&rows), path)?;

@@ -14,9 +14,9 @@ use super::bench::Args;
 use super::common::open_context;
 use super::measure::{measure, method_label, Measured, Reference};
 use super::table2::{self, Row};
-use miga::renderer::Renderer;
-use miga::scene::{Scene, ShadowMode};
-use miga::vk::Context;
+use miga::gpu::renderer::Renderer;
+use miga::gpu::vk::Context;
+use miga::model::scene::{Scene, ShadowMode};
 use serde::Serialize;
 use serde_json::json;
 use std::sync::Arc;
@@ -124,12 +124,12 @@ fn no_reference() -> Reference {
 fn table1(ctx: &Arc<Context>, args: &Args, size: (u32, u32)) -> miga::Result<Vec<Table1Row>> {
     let mut rows = Vec::new();
     for paper in &TABLE1 {
-        let mut scene = miga::presets::preset(paper.preset)?;
+        let mut scene = miga::load::presets::preset(paper.preset)?;
         (scene.image.width, scene.image.height) = size;
         scene.volume.seed = args.scene.seed.unwrap_or(scene.volume.seed);
         scene.volume.size = args.scene.size.unwrap_or(scene.volume.size);
         scene.validate()?;
-        let volume = miga::presets::make_volume(&scene, scene.volume.size as usize)?;
+        let volume = miga::app::volume::make_volume(&scene, scene.volume.size as usize)?;
         let mut renderer = Renderer::new(ctx, &volume)?;
         let m = measure(&mut renderer, &scene, args.measure.frames, &no_reference())?;
         let fps = 1000.0 / m.total_gpu_ms.max(1e-9);

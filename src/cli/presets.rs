@@ -13,12 +13,12 @@ pub struct Args {
 /// Runs `miga presets`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(name) = &args.toml {
-        let scene = miga::presets::preset(name)?;
+        let scene = miga::load::presets::preset(name)?;
         let text = toml::to_string(&scene).context("encoding the preset as TOML")?;
         print!("{text}");
         return Ok(());
     }
-    for p in &miga::presets::PRESETS {
+    for p in &miga::load::presets::PRESETS {
         println!("{:<16} {}", p.name, p.summary);
     }
     Ok(())

@@ -4,14 +4,15 @@
 //! light pass ≈ a + e · voxels + d · light-volume samples (extra runs vary the light volume's
 //! resolution and shadow steps so that voxels and samples vary apart).
 //! Sample counts come from the GPU counters of an extra, untimed frame (the sweep's light-volume
-//! samples from the CPU replay in `miga::reference::SampleCounts`, which its shader does not count).
+//! samples from the CPU replay in `miga::verify::counts::SampleCounts`, which its shader does not count).
 
 use super::common::{load_volume, open_context, SceneArgs};
 use super::measure::{measure, method_label, MeasureArgs, Measured, Reference};
 use super::plot;
-use miga::reference::{Model, SampleCounts};
-use miga::renderer::Renderer;
-use miga::scene::{LightMethod, Scene, ShadowMode};
+use miga::gpu::renderer::Renderer;
+use miga::model::scene::{LightMethod, Scene, ShadowMode};
+use miga::verify::counts::SampleCounts;
+use miga::verify::reference::Model;
 use serde::Serialize;
 use serde_json::json;
 use std::path::PathBuf;
@@ -117,7 +118,7 @@ fn fit(x: &[Vec<f64>], y: &[f64]) -> Option<(Vec<f64>, f64)> {
 fn count_samples(
     renderer: &mut Renderer,
     s: &Scene,
-    volume: &miga::vol::Volume,
+    volume: &miga::model::volume::Volume,
     stride: u32,
 ) -> miga::Result<SampleCounts> {
     renderer.set_count_samples(true);
@@ -196,7 +197,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 method: method_label(&s),
                 steps,
                 light_res,
-                light_texels: miga::passes::params::LightGrid::of(&s).texels_written() as f64,
+                light_texels: miga::gpu::passes::params::LightGrid::of(&s).texels_written() as f64,
                 shadow_steps,
                 measured,
                 samples,

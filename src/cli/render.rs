@@ -2,13 +2,13 @@
 
 use super::common::{load_volume, open_context, RenderFlags, SceneArgs};
 use super::trace::{volume_phase, TraceArgs};
-use miga::output;
-use miga::plan::limits::{self, DeviceLimits};
-use miga::plan::scale::{self, Given};
-use miga::plan::Plan;
-use miga::renderer::{density, Frame, Renderer};
-use miga::scene::{DensityFormat, Scene, VolumeSource};
-use miga::trace::Trace;
+use miga::gpu::plan::limits::{self, DeviceLimits};
+use miga::gpu::plan::scale::{self, Given};
+use miga::gpu::plan::Plan;
+use miga::gpu::renderer::{density, Frame, Renderer};
+use miga::io::output;
+use miga::io::trace::Trace;
+use miga::model::scene::{DensityFormat, Scene, VolumeSource};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
@@ -27,8 +27,8 @@ pub struct Args {
     pub flags: RenderFlags,
     /// How the density volume is stored on the device (overrides [render] density_format):
     /// auto picks the smallest format that adds no error (see docs/real-scale.md).
-    #[arg(long, value_enum)]
-    pub density_format: Option<miga::scene::DensityFormat>,
+    #[arg(long, value_parser = crate::cli::common::named::<miga::model::scene::DensityFormat>())]
+    pub density_format: Option<miga::model::scene::DensityFormat>,
     /// Print GPU time per pass on stderr.
     #[arg(long)]
     pub timings: bool,
@@ -51,12 +51,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     // A bad output path fails now, not after the crumb has grown and the frame rendered.
     let mut outputs = vec![("-o", args.output.as_path())];
     outputs.extend(args.exr.as_deref().map(|p| ("--exr", p)));
-    miga::vol::check_writable(&outputs)?;
+    miga::io::vol::check_writable(&outputs)?;
     if let Some(f) = args.density_format {
         scene.render.density_format = f;
     }
     let ctx = trace.time("open device", || open_context(&args.scene))?;
-    let limits = miga::renderer::device_limits(&ctx);
+    let limits = miga::gpu::renderer::device_limits(&ctx);
     let given = given_keys(
         &args.scene,
         args.flags.steps.is_some(),
@@ -159,7 +159,7 @@ fn refuse_before_growing(scene: &Scene, given: Given, limits: &DeviceLimits) -> 
 /// Resolves the density format for the device: `auto` takes r8 where the whole plan with r16
 /// would not fit the device's limits.
 fn choose_format(
-    ctx: &miga::vk::Context,
+    ctx: &miga::gpu::vk::Context,
     scene: &Scene,
     dims: [usize; 3],
     given: Given,
@@ -209,15 +209,15 @@ fn write_images(
     };
     let encoded = trace.time(what, || -> miga::Result<_> {
         let exr = match exr {
-            Some(path) => Some((path, output::exr_bytes(frame, path)?)),
+            Some(path) => Some((path, output::exr_bytes(frame.pixels(), path)?)),
             None => None,
         };
-        Ok((output::png_bytes(frame, png)?, exr))
+        Ok((output::png_bytes(frame.pixels(), png)?, exr))
     })?;
     let (png_data, exr) = encoded;
     let mut files: Vec<(&Path, &[u8])> = vec![(png, &png_data)];
     if let Some((path, data)) = &exr {
         files.push((path, data));
     }
-    trace.time("write images", || miga::vol::write_all_atomic(&files))
+    trace.time("write images", || miga::io::vol::write_all_atomic(&files))
 }

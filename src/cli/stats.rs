@@ -2,8 +2,9 @@
 //! photograph or render of a cut face, measured the same way.
 
 use anyhow::Context;
-use miga::crumb::face::{FaceImage, FaceStats};
-use miga::vol::{DensityPolicy, Volume};
+use miga::gen::crumb::face::{FaceImage, FaceStats};
+use miga::io::vol::DensityPolicy;
+use miga::model::volume::Volume;
 use std::path::PathBuf;
 
 /// Arguments of `miga stats`.
@@ -61,7 +62,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .context("give a volume to measure, or --image FACE.png")?;
     let (normal, offset) = face_plane(&args)?;
     let volume = Volume::read(path, policy)?;
-    let s = miga::crumb::stats::measure(&volume);
+    let s = miga::gen::crumb::stats::measure(&volume);
     let origin = plane_origin(normal, offset);
     let face = FaceImage::from_plane(&volume, origin, normal).measure();
     if let Some(png) = &args.slice_png {
@@ -173,8 +174,8 @@ fn print_face(f: &FaceStats) {
     );
 }
 
-fn print_table(s: &miga::crumb::stats::CrumbStats) {
-    let d = |d: &miga::crumb::stats::SizeDist| {
+fn print_table(s: &miga::gen::crumb::stats::CrumbStats) {
+    let d = |d: &miga::gen::crumb::stats::SizeDist| {
         format!(
             "{} cells, diameter mean {:.2} median {:.2} p10 {:.2} p90 {:.2} max {:.2}, skewness {:.2}",
             d.count, d.mean, d.median, d.p10, d.p90, d.max, d.skewness
@@ -223,6 +224,6 @@ fn write_slice(v: &Volume, path: &std::path::Path) -> anyhow::Result<()> {
             path: path.to_path_buf(),
             message: e.to_string(),
         })?;
-    miga::vol::write_atomic(path, &png.into_inner())?;
+    miga::io::vol::write_atomic(path, &png.into_inner())?;
     Ok(())
 }

@@ -5,8 +5,8 @@
 use super::common::{load_volume, open_context, SceneArgs};
 use super::measure::{measure, method_label, MeasureArgs, Measured, Reference};
 use super::plot;
-use miga::renderer::Renderer;
-use miga::scene::{LightFormat, LightMethod, Scene, ShadowMode};
+use miga::gpu::renderer::Renderer;
+use miga::model::scene::{LightFormat, LightMethod, Scene, ShadowMode};
 use serde::Serialize;
 use serde_json::json;
 use std::fmt::Write as _;
@@ -53,7 +53,7 @@ pub struct Args {
 fn scatter_configurations(base: &Scene) -> Vec<Scene> {
     let mut out = Vec::new();
     let mut s = base.clone();
-    s.render.scattering = miga::scene::Scattering::Multiple;
+    s.render.scattering = miga::model::scene::Scattering::Multiple;
     for (res, dirs, orders) in [
         (16, 16, 2),
         (16, 16, 4),
@@ -65,13 +65,13 @@ fn scatter_configurations(base: &Scene) -> Vec<Scene> {
         (32, 16, 6),
     ] {
         let mut c = s.clone();
-        c.render.scatter_method = miga::scene::ScatterMethod::Transfer;
+        c.render.scatter_method = miga::model::scene::ScatterMethod::Transfer;
         (c.render.scatter_res, c.render.scatter_dirs) = (res, dirs);
         c.render.scatter_orders = orders;
         out.push(c);
     }
     let mut c = s;
-    c.render.scatter_method = miga::scene::ScatterMethod::Octaves;
+    c.render.scatter_method = miga::model::scene::ScatterMethod::Octaves;
     c.render.scatter_res = 64;
     out.push(c);
     out.into_iter().filter(|c| c.validate().is_ok()).collect()
@@ -198,7 +198,7 @@ fn configurations(base: &Scene, quick: bool, n: u32) -> Vec<Scene> {
 
 /// Resets the settings a method does not read to the base's, so duplicates compare equal.
 fn normalize(s: &mut Scene) {
-    let d = miga::scene::RenderCfg::default();
+    let d = miga::model::scene::RenderCfg::default();
     let r = &mut s.render;
     if r.shadows != ShadowMode::Precomputed {
         r.light_res = d.light_res;
@@ -399,7 +399,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         plot::target(path)?;
     }
     if let Some(path) = &args.csv {
-        miga::vol::check_writable(&[("--csv", path)])?;
+        miga::io::vol::check_writable(&[("--csv", path)])?;
     }
     let mut scene = args.scene.load()?;
     if args.quick {
@@ -470,7 +470,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     mark_frontier(&mut rows);
     eprint!("{}", table(&rows));
     if let Some(path) = &args.csv {
-        miga::vol::write_atomic(path, csv(&rows).as_bytes())?;
+        miga::io::vol::write_atomic(path, csv(&rows).as_bytes())?;
         eprintln!("miga: wrote {}", path.display());
     }
     if let Some(path) = &args.plot {

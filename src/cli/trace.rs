@@ -1,8 +1,8 @@
 //! `--trace FILE.json` of `render`, `bench` and `view`: where the timeline goes, refused
-//! before any long work when it cannot be written (see `miga::trace` for the format).
+//! before any long work when it cannot be written (see `miga::io::trace` for the format).
 
-use miga::scene::{Scene, VolumeSource};
-use miga::trace::Trace;
+use miga::io::trace::Trace;
+use miga::model::scene::{Scene, VolumeSource};
 use std::path::PathBuf;
 
 /// Frames a viewer session keeps in its trace: the last ones, written when it exits.
@@ -22,7 +22,7 @@ impl TraceArgs {
     /// Refuses an unwritable path; call before the long work starts.
     pub fn check(&self) -> miga::Result<()> {
         match &self.trace {
-            Some(path) => miga::vol::check_writable(&[("--trace", path)]),
+            Some(path) => miga::io::vol::check_writable(&[("--trace", path)]),
             None => Ok(()),
         }
     }

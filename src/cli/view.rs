@@ -3,8 +3,8 @@
 use super::common::{load_volume, RenderFlags, SceneArgs};
 use super::trace::{volume_phase, TraceArgs, VIEW_FRAMES_KEPT};
 use anyhow::Context as _;
-use miga::viewer::{self, controls, ViewOptions, ViewReport};
-use miga::vk::ContextOptions;
+use miga::app::viewer::{self, controls, ViewOptions, ViewReport};
+use miga::gpu::vk::ContextOptions;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `miga view`.
@@ -38,7 +38,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         None => Vec::new(),
     };
     args.trace.check()?;
-    let mut trace = miga::trace::Trace::keeping_last(VIEW_FRAMES_KEPT);
+    let mut trace = miga::io::trace::Trace::keeping_last(VIEW_FRAMES_KEPT);
     let mut scene = args.scene.load()?;
     args.flags.apply(&mut scene)?;
     let volume = trace.time(volume_phase(&scene), || {
@@ -114,6 +114,6 @@ fn save_screenshot(report: &ViewReport, path: &Path) -> anyhow::Result<()> {
     image
         .write_to(&mut png, image::ImageFormat::Png)
         .with_context(|| format!("encoding {}", path.display()))?;
-    miga::vol::write_atomic(path, &png.into_inner())?;
+    miga::io::vol::write_atomic(path, &png.into_inner())?;
     Ok(())
 }

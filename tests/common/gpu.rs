@@ -1,10 +1,10 @@
 //! GPU helpers: a context with validation (synchronization included) required, and the
 //! assertion that validation reported nothing, leaks at shutdown included.
 
-use miga::renderer::{Frame, Renderer};
-use miga::scene::Scene;
-use miga::vk::{Context, ContextOptions, Validation};
-use miga::vol::Volume;
+use miga::gpu::renderer::{Frame, Renderer};
+use miga::gpu::vk::{Context, ContextOptions, Validation};
+use miga::model::scene::Scene;
+use miga::model::volume::Volume;
 
 /// Runs `f` with a context that has validation required, then drops the context and asserts
 /// that validation reported nothing, leaks at shutdown included.
@@ -42,7 +42,7 @@ pub fn render_validated(volume: &Volume, scenes: &[Scene]) -> Vec<Frame> {
 /// Root-mean-square difference of the RGB channels of two frames of one size.
 pub fn rmse(a: &Frame, b: &Frame) -> f64 {
     assert_eq!((a.width, a.height), (b.width, b.height));
-    miga::check::rms(a, b)
+    miga::verify::check::rms(a, b)
 }
 
 /// RMSE of the GPU against the reference for each primary step count (naive shadows with as
@@ -59,10 +59,10 @@ pub fn errors_by_steps(s: &Scene, v: &Volume, steps: &[u32]) -> Vec<f64> {
         .collect();
     let frames = render_validated(v, &scenes);
     let (w, h) = (s.image.width, s.image.height);
-    let pixels = miga::reference::stratified_pixels(w, h, w * h, 5);
-    let reference = miga::reference::Model::new(s, v).evaluate(&pixels);
+    let pixels = miga::verify::measure::stratified_pixels(w, h, w * h, 5);
+    let reference = miga::verify::reference::Model::new(s, v).evaluate(&pixels);
     frames
         .iter()
-        .map(|f| miga::reference::error_stats(f, &pixels, &reference).rmse)
+        .map(|f| miga::verify::measure::error_stats(f, &pixels, &reference).rmse)
         .collect()
 }

@@ -21,9 +21,10 @@
 //! by each caller and measured in docs/mitsuba.md; the σ terms are the golden's noise.
 
 use super::gpu::render_validated;
-use miga::renderer::Frame;
-use miga::scene::Scene;
-use miga::vol::{DensityPolicy, Volume};
+use miga::gpu::renderer::Frame;
+use miga::io::vol::DensityPolicy;
+use miga::model::scene::Scene;
+use miga::model::volume::Volume;
 use std::path::{Path, PathBuf};
 
 /// The folder of the goldens, their scenes, the crumb and the manifest.

@@ -1,8 +1,8 @@
 //! Scene and volume builders shared by the GPU and reference tests, and the camera ray
 //! written independently of the shader's code.
 
-use miga::scene::{CrustShape, LightKind, Scene};
-use miga::vol::Volume;
+use miga::model::scene::{CrustShape, LightKind, Scene};
+use miga::model::volume::Volume;
 
 /// A scene that sees only absorption: no light, no emission, white background.
 pub fn absorption_scene(width: u32, height: u32, extinction: f32) -> Scene {
@@ -58,7 +58,7 @@ pub fn smooth_scene(width: u32, height: u32) -> Scene {
     s.material.extinction = 4.0;
     s.material.specular = 0.0;
     s.render.min_transmittance = 0.0;
-    s.render.shadows = miga::scene::ShadowMode::Naive;
+    s.render.shadows = miga::model::scene::ShadowMode::Naive;
     s
 }
 

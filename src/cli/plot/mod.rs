@@ -134,7 +134,7 @@ impl Scale {
 /// be written, and that a font for the plot's text can be loaded.
 pub fn target(path: &Path) -> miga::Result<Format> {
     let format = Format::of(path)?;
-    miga::vol::check_writable(&[("--plot", path)])?;
+    miga::io::vol::check_writable(&[("--plot", path)])?;
     font(path)?;
     Ok(format)
 }
@@ -146,7 +146,7 @@ pub fn write(figure: &Figure, path: &Path) -> miga::Result<()> {
         path: path.to_path_buf(),
         message,
     })?;
-    miga::vol::write_atomic(path, &bytes)
+    miga::io::vol::write_atomic(path, &bytes)
 }
 
 /// Where a sans-serif TrueType font is looked for when `MIGA_FONT` is not set: Debian and

@@ -1,0 +1,356 @@
+//! Particle growth on the voxel grid: the paper's Algorithm 1 (contours, the separation cube,
+//! death on an empty contour) guided by a flow as in Algorithm 2, in the paper's strict order
+//! of turns on one thread (`miga generate --sequential`). [`super::rounds`] runs the same
+//! algorithm in parallel rounds, the default.
+//!
+//! One `u32` per cell, the zone grid, holds everything the separation test needs:
+//! `OCCUPIED | i` where particle i occupies the cell (mass 0), `i` where the cell lies within
+//! `separation` (Chebyshev distance) of cells of particle i only, `CROWDED` where it lies
+//! within reach of two or more particles, 0 elsewhere. A cell is free for particle i exactly
+//! when its zone is 0 or i: no cell of another particle within the full cube of radius
+//! `separation`. Stamping the cube once per occupied cell makes the test O(1) per candidate.
+//! The paper's owner grid also marks a particle's contour; here that is folded into the zone
+//! (claiming h's neighbourhood and testing a cube of radius s − 1 excludes the same cells as
+//! testing radius s on occupied cells, without depending on who claimed first).
+
+use crate::error::Result;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+use std::collections::VecDeque;
+
+/// Zone bit of an occupied cell.
+pub const OCCUPIED: u32 = 1 << 31;
+/// Zone value of a cell within reach of two or more particles.
+pub const CROWDED: u32 = OCCUPIED - 1;
+pub use crate::model::crumb::MAX_PARTICLES;
+
+/// The 26 neighbour offsets of a cell, the 6 face neighbours first.
+pub(crate) const OFFSETS: [[i32; 3]; 26] = {
+    let mut o = [[0; 3]; 26];
+    let mut k = 0;
+    // Pass 1 lists the faces (one non-zero component), pass 2 edges and corners.
+    let mut pass = 1;
+    while pass <= 2 {
+        let mut i = 0;
+        while i < 27 {
+            let d = [i % 3 - 1, (i / 3) % 3 - 1, i / 9 - 1];
+            let nonzero = (d[0] != 0) as i32 + (d[1] != 0) as i32 + (d[2] != 0) as i32;
+            if (pass == 1 && nonzero == 1) || (pass == 2 && nonzero >= 2) {
+                o[k] = d;
+                k += 1;
+            }
+            i += 1;
+        }
+        pass += 1;
+    }
+    o
+};
+
+/// Inputs of a growth run, already scaled to the grid.
+#[derive(Clone, Debug)]
+pub struct GrowConfig {
+    pub n: usize,
+    pub particles: u32,
+    pub separation: u32,
+    pub randomness: f64,
+    /// Lifetime classes: (cells a particle may occupy, relative weight).
+    pub lifetimes: Vec<(u64, f64)>,
+    pub max_iterations: u64,
+    pub seed: u64,
+    /// Algorithm 1: every neighbour joins the contour, no flow.
+    pub all_neighbours: bool,
+    /// Neighbourhood of a cell: 6 (faces) or 26 (faces, edges, corners).
+    pub neighbours: usize,
+}
+
+impl GrowConfig {
+    /// Voxel coordinates [x, y, z] of cell index `c` (x fastest).
+    pub(crate) fn coords(&self, c: u32) -> [usize; 3] {
+        let n = self.n;
+        let c = c as usize;
+        [c % n, (c / n) % n, c / (n * n)]
+    }
+
+    /// The box of cells stamping `h` must mark: the cube of radius `separation` around it,
+    /// clipped to the grid. Stamping is idempotent, so when a face neighbour h − e already
+    /// belongs to the particle (`own(index)`) only the slab of the cube beyond that
+    /// neighbour's cube needs marking: (2s+1)² cells instead of (2s+1)³. An empty box
+    /// (lo > hi) when that slab lies outside the grid.
+    pub(crate) fn stamp_box(&self, h: u32, own: impl Fn(usize) -> bool) -> ([i64; 3], [i64; 3]) {
+        let n = self.n as i64;
+        let s = i64::from(self.separation);
+        let c = self.coords(h).map(|v| v as i64);
+        let mut lo = c.map(|v| (v - s).max(0));
+        let mut hi = c.map(|v| (v + s).min(n - 1));
+        if s == 0 {
+            return (lo, hi);
+        }
+        for axis in 0..3 {
+            for sign in [1i64, -1] {
+                let mut q = c;
+                q[axis] -= sign;
+                if (0..n).contains(&q[axis]) && own(((q[2] * n + q[1]) * n + q[0]) as usize) {
+                    let face = c[axis] + sign * s;
+                    if (0..n).contains(&face) {
+                        (lo[axis], hi[axis]) = (face, face);
+                    } else {
+                        (lo[axis], hi[axis]) = (1, 0);
+                    }
+                    return (lo, hi);
+                }
+            }
+        }
+        (lo, hi)
+    }
+}
+
+/// Why growth stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EndedBy {
+    MaxIterations,
+    AllDead,
+    NoProgress,
+}
+
+/// What a growth run did.
+#[derive(Clone, Debug, Serialize)]
+pub struct GrowReport {
+    pub particles_placed: u32,
+    pub iterations: u64,
+    pub cells_occupied: u64,
+    pub porosity: f64,
+    pub ended_by: EndedBy,
+}
+
+/// The grown grid: zone values as described in the module documentation.
+pub struct Grown {
+    pub n: usize,
+    pub zone: Vec<u32>,
+    pub report: GrowReport,
+}
+
+/// Supplies the growth direction at a voxel in voxel units (None: no preferred neighbour).
+pub type Director<'a> = dyn FnMut([usize; 3]) -> Result<Option<[f64; 3]>> + 'a;
+
+struct Particle {
+    id: u32,
+    contour: VecDeque<u32>,
+    left: u64,
+}
+
+struct Grower<'a> {
+    cfg: &'a GrowConfig,
+    zone: Vec<u32>,
+    /// Last particle (id mod 65535, plus 1) that queued the cell, to keep contours short.
+    tag: Vec<u16>,
+    rng: ChaCha8Rng,
+    occupied: u64,
+}
+
+pub(crate) fn tag_of(id: u32) -> u16 {
+    (id % 65535) as u16 + 1
+}
+
+/// Of the first `m` neighbour offsets, the one nearest to the unit vector along `d`, if `d`
+/// has a direction.
+pub(crate) fn best_offset(d: &[f64; 3], m: usize) -> Option<usize> {
+    let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+    if !(len.is_finite() && len > 1e-12) {
+        return None;
+    }
+    let u = [d[0] / len, d[1] / len, d[2] / len];
+    let dist = |o: &[i32; 3]| {
+        (0..3)
+            .map(|k| (f64::from(o[k]) - u[k]).powi(2))
+            .sum::<f64>()
+    };
+    (0..m).min_by(|&a, &b| dist(&OFFSETS[a]).total_cmp(&dist(&OFFSETS[b])))
+}
+
+/// Algorithm 2's contour step at the just-occupied cell `v`: calls `join` with the index of
+/// each neighbour (of the first `cfg.neighbours` offsets, inside the grid) that joins the
+/// contour. The neighbour nearest the flow direction `d` always joins, every other with
+/// probability `randomness`; under Algorithm 1 (`all_neighbours`) all of them. One random
+/// number is drawn per neighbour that is neither, in offset order, so the sequential and the
+/// parallel growth consume their streams alike.
+pub(crate) fn joining_neighbours(
+    cfg: &GrowConfig,
+    v: [usize; 3],
+    d: Option<[f64; 3]>,
+    rng: &mut ChaCha8Rng,
+    mut join: impl FnMut(u32),
+) {
+    let m = cfg.neighbours;
+    let best = d.and_then(|d| best_offset(&d, m));
+    let n = cfg.n as i64;
+    for (k, o) in OFFSETS.iter().enumerate().take(m) {
+        let take = cfg.all_neighbours || best == Some(k) || rng.random::<f64>() < cfg.randomness;
+        let w = [0, 1, 2].map(|a| v[a] as i64 + i64::from(o[a]));
+        if take && w.iter().all(|&c| (0..n).contains(&c)) {
+            join(((w[2] * n + w[1]) * n + w[0]) as u32);
+        }
+    }
+}
+
+impl Grower<'_> {
+    fn free(&self, c: u32, id: u32) -> bool {
+        let z = self.zone[c as usize];
+        z == 0 || z == id
+    }
+
+    /// Marks the cube of radius `separation` around `h` as reached by `id`, then occupies h.
+    /// Stamping is idempotent, so when a face neighbour h − e already belongs to `id` only
+    /// the slab of the cube beyond that neighbour's cube needs marking: (2s+1)² cells
+    /// instead of (2s+1)³.
+    fn stamp(&mut self, h: u32, id: u32) {
+        let n = self.cfg.n as i64;
+        let zone = &self.zone;
+        let (lo, hi) = self.cfg.stamp_box(h, |i| zone[i] == OCCUPIED | id);
+        for cz in lo[2]..=hi[2] {
+            for cy in lo[1]..=hi[1] {
+                let row = ((cz * n + cy) * n) as usize;
+                for cx in lo[0]..=hi[0] {
+                    let v = &mut self.zone[row + cx as usize];
+                    if *v & OCCUPIED == 0 && *v != id {
+                        *v = if *v == 0 { id } else { CROWDED };
+                    }
+                }
+            }
+        }
+        self.zone[h as usize] = OCCUPIED | id;
+        self.occupied += 1;
+    }
+
+    /// Occupies `h` for `p` and adds its neighbours to p's contour (Algorithm 2).
+    fn occupy(&mut self, p: &mut Particle, h: u32, dir: &mut Director) -> Result<()> {
+        self.stamp(h, p.id);
+        p.left = p.left.saturating_sub(1);
+        let v = self.cfg.coords(h);
+        let d = if self.cfg.all_neighbours {
+            None
+        } else {
+            dir(v)?
+        };
+        let (zone, tag) = (&self.zone, &mut self.tag);
+        joining_neighbours(self.cfg, v, d, &mut self.rng, |w| {
+            let z = zone[w as usize];
+            if (z == 0 || z == p.id) && tag[w as usize] != tag_of(p.id) {
+                tag[w as usize] = tag_of(p.id);
+                p.contour.push_back(w);
+            }
+        });
+        Ok(())
+    }
+
+    /// One turn of `p`: takes candidates from its contour oldest first until one is free,
+    /// and occupies it. With neighbours joining at random this is first-passage growth on a
+    /// random graph, which keeps bubbles round where the flow does not stretch them.
+    /// False if p died.
+    fn turn(&mut self, p: &mut Particle, dir: &mut Director) -> Result<bool> {
+        if p.left > 0 {
+            while let Some(c) = p.contour.pop_front() {
+                if self.free(c, p.id) {
+                    self.occupy(p, c, dir)?;
+                    return Ok(true);
+                }
+            }
+        }
+        p.contour = VecDeque::new();
+        Ok(false)
+    }
+
+    fn draw_lifetime(&mut self) -> u64 {
+        draw_lifetime(&self.cfg.lifetimes, &mut self.rng)
+    }
+
+    /// Places the particles at random free cells (a few tries each) and occupies their seeds.
+    fn seed(&mut self, dir: &mut Director) -> Result<Vec<Particle>> {
+        let cells = (self.cfg.n as u64).pow(3);
+        let mut parts = Vec::with_capacity(self.cfg.particles as usize);
+        for id in 1..=self.cfg.particles {
+            let left = self.draw_lifetime();
+            for _ in 0..16 {
+                let c = self.rng.random_range(0..cells) as u32;
+                if self.zone[c as usize] == 0 {
+                    let mut p = Particle {
+                        id,
+                        contour: VecDeque::new(),
+                        left,
+                    };
+                    self.occupy(&mut p, c, dir)?;
+                    parts.push(p);
+                    break;
+                }
+            }
+        }
+        Ok(parts)
+    }
+}
+
+/// Draws a lifetime class by weight.
+pub(crate) fn draw_lifetime(lifetimes: &[(u64, f64)], rng: &mut ChaCha8Rng) -> u64 {
+    let total: f64 = lifetimes.iter().map(|c| c.1).sum();
+    let mut r = rng.random::<f64>() * total;
+    for &(cells, w) in lifetimes {
+        if r < w {
+            return cells;
+        }
+        r -= w;
+    }
+    lifetimes.last().map_or(1, |c| c.0)
+}
+
+/// Grows the crumb. `progress` receives the fraction of the lifetime budget used so far.
+pub fn grow(cfg: &GrowConfig, dir: &mut Director, progress: &mut dyn FnMut(f32)) -> Result<Grown> {
+    let cells = cfg.n.pow(3);
+    let mut g = Grower {
+        cfg,
+        zone: vec![0; cells],
+        tag: vec![0; cells],
+        rng: ChaCha8Rng::seed_from_u64(cfg.seed),
+        occupied: 0,
+    };
+    let mut parts = g.seed(dir)?;
+    let placed = parts.len() as u32;
+    let budget = parts
+        .iter()
+        .map(|p| p.left + 1)
+        .sum::<u64>()
+        .clamp(1, cells as u64) as f64;
+    let mut ended_by = EndedBy::MaxIterations;
+    let mut iterations = 0;
+    while iterations < cfg.max_iterations {
+        iterations += 1;
+        let mut progressed = false;
+        for p in parts.iter_mut() {
+            progressed |= g.turn(p, dir)?;
+        }
+        parts.retain(|p| p.left > 0 && !p.contour.is_empty());
+        if parts.is_empty() {
+            ended_by = EndedBy::AllDead;
+            break;
+        }
+        if !progressed {
+            ended_by = EndedBy::NoProgress;
+            break;
+        }
+        if iterations % 32 == 0 {
+            progress((g.occupied as f64 / budget).min(1.0) as f32);
+        }
+    }
+    progress(1.0);
+    let report = GrowReport {
+        particles_placed: placed,
+        iterations,
+        cells_occupied: g.occupied,
+        porosity: g.occupied as f64 / cells as f64,
+        ended_by,
+    };
+    Ok(Grown {
+        n: cfg.n,
+        zone: g.zone,
+        report,
+    })
+}

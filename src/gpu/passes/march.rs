@@ -1,0 +1,105 @@
+//! Pass 2 (`shaders/march.comp`): primary rays into a linear RGBA storage image.
+
+use super::params::Features;
+use crate::error::Result;
+use crate::gpu::vk::commands::{barrier, Access};
+use crate::gpu::vk::memory::{Buffer, Image, Sampler};
+use crate::gpu::vk::pipeline::ComputePipeline;
+use crate::gpu::vk::Context;
+use ash::vk;
+use std::sync::Arc;
+
+static SPIRV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/march.spv"));
+
+/// What the march reads and writes.
+#[derive(Clone, Copy)]
+pub struct MarchInputs<'a> {
+    pub params: vk::Buffer,
+    pub sampler: &'a Sampler,
+    pub density: &'a Image,
+    /// The light volume, or a placeholder when the pipeline was compiled without one.
+    pub light: &'a Image,
+    pub target: &'a Image,
+    /// Brick flags for empty-space skipping.
+    pub occupancy: &'a Buffer,
+    /// Per-row sample counters.
+    pub counters: &'a Buffer,
+    /// The occlusion volume (sky) and the multiple-scattering volume, or placeholders.
+    pub occlusion: &'a Image,
+    pub scatter: &'a Image,
+}
+
+/// The primary march for one set of shader features.
+pub struct MarchPass {
+    pipeline: ComputePipeline,
+}
+
+impl MarchPass {
+    /// Compiles the pass with `features` as specialization constants.
+    pub fn new(ctx: &Arc<Context>, features: &Features) -> Result<Self> {
+        let bindings = [
+            vk::DescriptorType::UNIFORM_BUFFER,
+            vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
+            vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
+            vk::DescriptorType::STORAGE_IMAGE,
+            vk::DescriptorType::STORAGE_BUFFER,
+            vk::DescriptorType::STORAGE_BUFFER,
+            vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
+            vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
+        ];
+        let pipeline = ComputePipeline::new(
+            ctx,
+            "march",
+            SPIRV,
+            &bindings,
+            &features.constants(),
+            [8, 8, 1],
+        )?;
+        Ok(MarchPass { pipeline })
+    }
+
+    /// Records the march into `target`, leaving it ready to be copied out.
+    pub fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, inputs: &MarchInputs<'_>) {
+        let MarchInputs {
+            params,
+            sampler,
+            density,
+            light,
+            target,
+            occupancy,
+            counters,
+            occlusion,
+            scatter,
+        } = *inputs;
+        self.pipeline.bind_uniform(0, params);
+        self.pipeline
+            .bind_image(1, density.view, Some(sampler.handle));
+        self.pipeline
+            .bind_image(2, light.view, Some(sampler.handle));
+        self.pipeline.bind_image(3, target.view, None);
+        self.pipeline.bind_storage(4, occupancy.handle);
+        self.pipeline.bind_storage(5, counters.handle);
+        self.pipeline
+            .bind_image(6, occlusion.view, Some(sampler.handle));
+        self.pipeline
+            .bind_image(7, scatter.view, Some(sampler.handle));
+        // Every pixel is written: discard old contents, make the image writable.
+        barrier(
+            ctx,
+            cmd,
+            Some(target.handle),
+            Access::UNDEFINED,
+            Access::COMPUTE_WRITE,
+        );
+        self.pipeline
+            .dispatch(cmd, [target.extent.width, target.extent.height, 1]);
+        // The copy to the readback buffer reads what the march wrote.
+        barrier(
+            ctx,
+            cmd,
+            Some(target.handle),
+            Access::COMPUTE_WRITE,
+            Access::TRANSFER_READ,
+        );
+    }
+}

@@ -1,0 +1,138 @@
+use super::*;
+use crate::model::scene::DensityFormat;
+
+fn roomy() -> DeviceLimits {
+    DeviceLimits {
+        device: "testdev".into(),
+        max_image_3d: 2048,
+        max_image_2d: 16384,
+        device_memory: 16 << 30,
+        max_allocation: 2 << 30,
+        max_storage_buffer_range: 1 << 27,
+    }
+}
+
+fn checked(s: &Scene, dims: [usize; 3], limits: &DeviceLimits) -> Result<()> {
+    check(&Plan::of(s, dims), s, dims, limits)
+}
+
+fn message(r: Result<()>) -> String {
+    let e = r.unwrap_err();
+    assert_eq!(e.exit_code(), 2, "{e}");
+    e.to_string()
+}
+
+#[test]
+fn the_default_slice_fits_a_roomy_device() {
+    checked(&Scene::builtin_default(), [128; 3], &roomy()).unwrap();
+}
+
+#[test]
+fn a_volume_wider_than_the_3d_limit_names_its_size_bytes_and_the_limit() {
+    let mut s = Scene::builtin_default();
+    s.render.density_format = DensityFormat::R8;
+    let limits = DeviceLimits {
+        max_image_3d: 256,
+        ..roomy()
+    };
+    let err = message(checked(&s, [512, 512, 300], &limits));
+    for part in [
+        "density volume of 512x512x300",
+        "75.0 MiB",
+        "r8",
+        "up to 256 per axis",
+        "testdev",
+    ] {
+        assert!(err.contains(part), "{part}: {err}");
+    }
+    // The shear's grid at light_res 250 is wider than 256 across the light.
+    s.render.light_res = 250;
+    let err = message(checked(&s, [256; 3], &limits));
+    assert!(err.contains("light volume of"), "{err}");
+    s.render.shadows = crate::model::scene::ShadowMode::None;
+    checked(&s, [256; 3], &limits).unwrap();
+}
+
+#[test]
+fn the_light_volume_and_the_image_have_their_limits_too() {
+    let mut s = Scene::builtin_default();
+    s.render.light_res = 300;
+    let limits = DeviceLimits {
+        max_image_3d: 300,
+        ..roomy()
+    };
+    let err = message(checked(&s, [128; 3], &limits));
+    assert!(
+        err.contains("light volume of") && err.contains("lower --light-res"),
+        "{err}"
+    );
+    let mut s = Scene::builtin_default();
+    s.image.width = 5000;
+    let limits = DeviceLimits {
+        max_image_2d: 4096,
+        ..roomy()
+    };
+    let err = message(checked(&s, [64; 3], &limits));
+    assert!(
+        err.contains("image of 5000x990") && err.contains("4096"),
+        "{err}"
+    );
+}
+
+#[test]
+fn one_allocation_over_the_limit_names_the_format_that_would_fit() {
+    let mut s = Scene::builtin_default();
+    s.render.density_format = DensityFormat::F32;
+    let err = message(checked(&s, [1024; 3], &roomy()));
+    for part in [
+        "density of 1024x1024x1024",
+        "r32f",
+        "4.00 GiB",
+        "at most 2.00 GiB",
+        "r8 or r16",
+    ] {
+        assert!(err.contains(part), "{part}: {err}");
+    }
+    s.render.density_format = DensityFormat::R16;
+    checked(&s, [1024; 3], &roomy()).unwrap(); // exactly 2 GiB is allowed
+    s.render.density_format = DensityFormat::R8;
+    checked(&s, [1024; 3], &roomy()).unwrap();
+}
+
+#[test]
+fn the_plans_total_over_the_heap_lists_what_takes_the_memory() {
+    let mut s = Scene::builtin_default();
+    s.render.density_format = DensityFormat::R16;
+    let limits = DeviceLimits {
+        device_memory: 64 << 20,
+        ..roomy()
+    };
+    checked(&s, [128; 3], &limits).unwrap();
+    let total: u64 = Plan::of(&s, [512; 3])
+        .resources
+        .iter()
+        .map(|r| r.bytes)
+        .sum();
+    let err = message(checked(&s, [512; 3], &limits));
+    assert!(err.contains(&human_bytes(total)), "{err}");
+    assert!(
+        err.contains("density 256.0 MiB") && err.contains("64.0 MiB"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_storage_buffer_over_its_range_is_refused() {
+    let s = Scene::builtin_default();
+    let limits = DeviceLimits {
+        max_storage_buffer_range: 1 << 10,
+        ..roomy()
+    };
+    // 128³ has 16³ bricks of 4 bytes: 16 KiB.
+    let err = message(checked(&s, [128; 3], &limits));
+    assert!(
+        err.contains("occupancy buffer of 16.0 KiB") && err.contains("1.0 KiB"),
+        "{err}"
+    );
+    checked(&s, [32; 3], &limits).unwrap();
+}

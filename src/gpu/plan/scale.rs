@@ -1,0 +1,137 @@
+//! Fitting a scene's sampling to its volume: primary steps and light-volume resolution that
+//! the scene leaves on their defaults grow with the volume, so that a 512³ crumb is not
+//! marched with the step and shadowed with the light volume chosen for 128³. Explicit values
+//! (a scene file's `[render] steps` / `light_res`, `--steps`, `--light-res`) win. Plain Rust.
+
+use crate::gpu::passes::params::LightGrid;
+use crate::model::scene::{Scene, ShadowMode};
+
+/// The volume size the defaults (140 steps, a 128³ light volume) and the presets' steps were
+/// chosen for; volumes up to this size are left exactly as the scene says.
+pub const BASE_SIZE: usize = 128;
+
+/// Largest light-volume resolution the scaling goes to. Measured on the default slice with a
+/// 512³ crumb at 1440×990 (docs/real-scale.md): light_res 128 / 256 / 448 gave RMSE 1.45e-3 /
+/// 6.6e-4 / 6.2e-4 against the reference for a shear pass of 1.4 / 4.3 / 25–39 s on lavapipe:
+/// 256 has 93% of the gain for a sixth of the time.
+pub const LIGHT_RES_CAP: u32 = 256;
+
+/// Most bytes a scaled light volume may take (an explicit `light_res` may take more): the
+/// bound that holds before [`LIGHT_RES_CAP`] for a point light's larger cube grid.
+pub const LIGHT_BUDGET: u64 = 512 << 20;
+
+/// Which of the scaled keys the user gave explicitly.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Given {
+    pub steps: bool,
+    pub light_res: bool,
+}
+
+impl Given {
+    /// The keys a scene file's text sets in its `[render]` table (a preset's own values, and
+    /// the defaults, are not "given": they were chosen for [`BASE_SIZE`]).
+    pub fn of_toml(text: &str) -> Given {
+        let table: Option<toml::Table> = toml::from_str(text).ok();
+        let render = table
+            .as_ref()
+            .and_then(|t| t.get("render"))
+            .and_then(|r| r.as_table());
+        let has = |key: &str| render.is_some_and(|r| r.contains_key(key));
+        Given {
+            steps: has("steps"),
+            light_res: has("light_res"),
+        }
+    }
+
+    /// Either key given by either source.
+    pub fn or(self, other: Given) -> Given {
+        Given {
+            steps: self.steps || other.steps,
+            light_res: self.light_res || other.light_res,
+        }
+    }
+}
+
+/// Scales `scene`'s steps and light-volume resolution to a volume of `dims` voxels where
+/// `given` leaves them to the plan; returns one line per decision for `--explain`.
+pub fn fit(scene: &mut Scene, dims: [usize; 3], given: Given) -> Vec<String> {
+    let n = dims.iter().copied().max().unwrap_or(1);
+    let mut notes = Vec::new();
+    if n <= BASE_SIZE {
+        return notes;
+    }
+    let factor = n as f64 / BASE_SIZE as f64;
+    let diagonal = dims.iter().map(|&d| (d * d) as f64).sum::<f64>().sqrt();
+    let r = &mut scene.render;
+    if given.steps {
+        notes.push(format!(
+            "steps: {} as given (not scaled; a step of {:.2} voxels at {n} voxels across)",
+            r.steps,
+            diagonal / f64::from(r.steps)
+        ));
+    } else {
+        let from = r.steps;
+        r.steps = ((f64::from(from) * factor).round() as u32).min(100_000);
+        notes.push(format!(
+            "steps: {from} -> {}, scaled by {factor:.2} with the volume ({n} voxels across, \
+             {BASE_SIZE} for the default): the step stays {:.2} voxels",
+            r.steps,
+            diagonal / f64::from(r.steps)
+        ));
+    }
+    if r.shadows == ShadowMode::Precomputed {
+        notes.push(light_res(scene, n, factor, given.light_res));
+        notes.push(format!(
+            "light method: {} at {n} voxels across (auto is the shear at every size: one \
+             thread per light ray, O(N^3) like the sweep without its diffusion)",
+            scene.light_method().name()
+        ));
+    }
+    notes
+}
+
+/// Scales `light_res` with the volume, up to the volume's own resolution, [`LIGHT_RES_CAP`]
+/// and [`LIGHT_BUDGET`] bytes of light volume; the note says which bound held.
+fn light_res(scene: &mut Scene, n: usize, factor: f64, given: bool) -> String {
+    let from = scene.render.light_res;
+    if given {
+        return format!("light_res: {from} as given (not scaled)");
+    }
+    let scaled = ((f64::from(from) * factor).round() as u32).min(n as u32);
+    let wanted = scaled.min(LIGHT_RES_CAP.max(from));
+    let mut res = wanted;
+    while res > from && light_bytes(scene, res) > LIGHT_BUDGET {
+        res = (res * 7 / 8).max(from);
+    }
+    scene.render.light_res = res;
+    let bytes = light_bytes(scene, res) as f64 / f64::from(1 << 20);
+    let bound = if res < wanted {
+        format!(
+            "capped from {wanted} by the {} MiB light budget",
+            LIGHT_BUDGET >> 20
+        )
+    } else if wanted < scaled {
+        format!(
+            "capped from {scaled} at {LIGHT_RES_CAP} (beyond it the light pass costs far more \
+             than the error it saves; docs/real-scale.md)"
+        )
+    } else {
+        "the light volume scaled with the volume".into()
+    };
+    format!("light_res: {from} -> {res}, {bound} ({bytes:.1} MiB)")
+}
+
+/// Bytes of `scene`'s light volume at resolution `res`.
+fn light_bytes(scene: &Scene, res: u32) -> u64 {
+    let mut s = scene.clone();
+    s.render.light_res = res;
+    let texels: u64 = LightGrid::of(&s)
+        .extent()
+        .iter()
+        .map(|&e| u64::from(e))
+        .product();
+    texels * s.render.light_format.texel_bytes()
+}
+
+#[cfg(test)]
+mod tests;

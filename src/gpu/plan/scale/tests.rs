@@ -1,0 +1,98 @@
+use super::*;
+
+#[test]
+fn volumes_up_to_the_base_size_are_left_as_the_scene_says() {
+    for n in [16, 64, 128] {
+        let mut s = Scene::builtin_default();
+        let before = s.clone();
+        assert!(fit(&mut s, [n; 3], Given::default()).is_empty());
+        assert_eq!(s, before, "{n}");
+    }
+    // A long thin volume whose largest axis is 128 counts as 128.
+    let mut s = Scene::builtin_default();
+    assert!(fit(&mut s, [128, 32, 8], Given::default()).is_empty());
+}
+
+#[test]
+fn steps_scale_so_that_the_step_stays_the_same_in_voxels() {
+    let base = Scene::builtin_default();
+    for n in [256usize, 512, 1024] {
+        let mut s = base.clone();
+        let notes = fit(&mut s, [n; 3], Given::default());
+        assert_eq!(s.render.steps, 140 * n as u32 / 128, "{n}");
+        // Voxels per step: the diagonal in voxels over the steps, as at 128³.
+        let per_step = |steps: u32, n: usize| 3f64.sqrt() * n as f64 / f64::from(steps);
+        assert!((per_step(s.render.steps, n) - per_step(140, 128)).abs() < 1e-9);
+        assert!(
+            notes[0].contains(&format!("140 -> {}", s.render.steps)),
+            "{notes:?}"
+        );
+    }
+}
+
+#[test]
+fn the_light_volume_grows_with_the_volume_up_to_its_cap() {
+    for (n, res) in [(192usize, 192u32), (256, 256), (512, 256), (1024, 256)] {
+        let mut s = Scene::builtin_default();
+        let notes = fit(&mut s, [n; 3], Given::default());
+        assert_eq!(s.render.light_res, res, "{n}: {notes:?}");
+        assert!(light_bytes(&s, res) <= LIGHT_BUDGET);
+        let line = notes.iter().find(|l| l.starts_with("light_res")).unwrap();
+        assert!(line.contains(&format!("128 -> {res}")), "{line}");
+        assert_eq!(line.contains("capped"), n > 256, "{line}");
+        assert!(
+            notes.iter().any(|l| l.starts_with("light method: shear")),
+            "{notes:?}"
+        );
+    }
+    // A point light's cube grid is larger: the byte budget holds it below the cap if needed.
+    let mut s = Scene::builtin_default();
+    s.light.kind = crate::model::scene::LightKind::Point;
+    fit(&mut s, [1024; 3], Given::default());
+    assert!(s.render.light_res <= LIGHT_RES_CAP);
+    assert!(light_bytes(&s, s.render.light_res) <= LIGHT_BUDGET);
+    // No light volume, nothing to scale.
+    let mut s = Scene::builtin_default();
+    s.render.shadows = ShadowMode::Naive;
+    let notes = fit(&mut s, [512; 3], Given::default());
+    assert_eq!((s.render.light_res, notes.len()), (128, 1), "{notes:?}");
+}
+
+#[test]
+fn explicit_values_win() {
+    let mut s = Scene::builtin_default();
+    s.render.steps = 300;
+    s.render.light_res = 96;
+    let given = Given {
+        steps: true,
+        light_res: true,
+    };
+    let notes = fit(&mut s, [512; 3], given);
+    assert_eq!((s.render.steps, s.render.light_res), (300, 96));
+    assert!(
+        notes.iter().any(|l| l.contains("300 as given")),
+        "{notes:?}"
+    );
+    assert!(notes.iter().any(|l| l.contains("96 as given")), "{notes:?}");
+}
+
+#[test]
+fn given_keys_are_read_from_the_render_table_only() {
+    let g = Given::of_toml("[render]\nsteps = 9\n[light]\nlight_res = 3\n");
+    assert_eq!(
+        g,
+        Given {
+            steps: true,
+            light_res: false
+        }
+    );
+    let g = Given::of_toml("preset = \"pan1\"\n[render]\nlight_res = 64\n");
+    assert!(g.light_res && !g.steps);
+    assert_eq!(Given::of_toml("[image]\nwidth = 3\n"), Given::default());
+    assert_eq!(Given::of_toml("not toml ["), Given::default());
+    let both = Given::of_toml("[render]\nsteps = 9\n").or(Given {
+        steps: false,
+        light_res: true,
+    });
+    assert!(both.steps && both.light_res);
+}

@@ -1,0 +1,206 @@
+use super::*;
+use crate::model::scene::{Cut, LightFormat};
+use glam::Vec3;
+
+fn runs(plan: &Plan, name: &str) -> bool {
+    plan.passes.iter().any(|p| p.name == name && p.runs)
+}
+
+fn compiled(plan: &Plan, name: &str) -> bool {
+    plan.features
+        .iter()
+        .any(|f| f.name == name && f.compiled_in)
+}
+
+fn has_resource(plan: &Plan, name: &str) -> bool {
+    plan.resources.iter().any(|r| r.name == name)
+}
+
+#[test]
+fn the_default_slice_runs_everything() {
+    let s = Scene::builtin_default();
+    let plan = Plan::of(&s, [128; 3]);
+    assert!(runs(&plan, "light_shear") && runs(&plan, "march"));
+    for (method, pass) in [
+        (LightMethod::Sweep, "light_sweep"),
+        (LightMethod::March, "light_volume"),
+    ] {
+        let mut s = Scene::builtin_default();
+        s.render.light_method = method;
+        let plan = Plan::of(&s, [128; 3]);
+        assert!(runs(&plan, pass) && !runs(&plan, "light_shear"));
+    }
+    for f in [
+        "shadows",
+        "light",
+        "crust",
+        "cuts",
+        "specular",
+        "backlight",
+        "empty skipping",
+        "ray clipping",
+    ] {
+        assert!(compiled(&plan, f), "{f}");
+    }
+    let light = plan
+        .resources
+        .iter()
+        .find(|r| r.name == "light volume")
+        .unwrap();
+    // The shear's grid: N + 1 slices of at least N² and at most (2N)² texels (2 bytes).
+    let n = 128u64;
+    assert!(light.bytes >= 2 * (n + 1) * n * n && light.bytes <= 2 * (n + 1) * 4 * n * n);
+    let e = crate::gpu::passes::params::LightGrid::of(&s).extent();
+    assert_eq!(light.size, format!("{}x{}x{}", e[0], e[1], e[2]));
+    // Only the carving the default slice has no use for is left out, and the physical
+    // light it does not ask for (no sky, single scattering).
+    assert_eq!(plan.left_out.len(), 4, "{:?}", plan.left_out);
+    assert!(plan.left_out.iter().all(|l| l.contains("bite")
+        || l.contains("slice")
+        || l.contains("no sky")
+        || l.contains("scattering = \"single\"")));
+}
+
+#[test]
+fn no_light_means_no_light_pass_no_light_volume_and_no_specular() {
+    let mut s = Scene::builtin_default();
+    s.light.kind = LightKind::None;
+    let plan = Plan::of(&s, [64; 3]);
+    assert!(!runs(&plan, "light_volume"));
+    assert!(!has_resource(&plan, "light volume"));
+    assert!(!compiled(&plan, "specular") && !compiled(&plan, "shadows"));
+    assert!(plan.left_out.iter().any(|l| l.contains("no light")));
+    assert!(plan.to_text().contains("left out"));
+}
+
+#[test]
+fn naive_and_none_shadows_allocate_no_light_volume() {
+    for mode in [ShadowMode::Naive, ShadowMode::None] {
+        let mut s = Scene::builtin_default();
+        s.render.shadows = mode;
+        let plan = Plan::of(&s, [64; 3]);
+        assert!(!runs(&plan, "light_volume"));
+        assert!(!has_resource(&plan, "light volume"));
+        assert_eq!(compiled(&plan, "shadows"), mode == ShadowMode::Naive);
+    }
+}
+
+#[test]
+fn crust_cuts_and_backlight_are_compiled_out_when_absent() {
+    let mut s = Scene::builtin_default();
+    s.crust.shape = CrustShape::None;
+    s.cut.clear();
+    s.image.background = [0.0; 3];
+    let plan = Plan::of(&s, [64; 3]);
+    assert!(!compiled(&plan, "crust") && !compiled(&plan, "cuts") && !compiled(&plan, "backlight"));
+    assert_eq!(plan.left_out.len(), 7, "{:?}", plan.left_out);
+    s.cut = vec![Cut::default(), Cut::default()];
+    s.image.background = [0.0, 0.0, 0.1];
+    let plan = Plan::of(&s, [64; 3]);
+    assert!(compiled(&plan, "cuts") && compiled(&plan, "backlight"));
+    assert_eq!(
+        plan.features
+            .iter()
+            .find(|f| f.name == "cuts")
+            .unwrap()
+            .value,
+        "2"
+    );
+}
+
+#[test]
+fn a_point_lights_plan_names_its_cube_grid() {
+    let mut s = Scene::builtin_default();
+    s.light.kind = LightKind::Point;
+    let plan = Plan::of(&s, [128; 3]);
+    assert!(runs(&plan, "light_shear"));
+    let light = plan.features.iter().find(|f| f.name == "light").unwrap();
+    assert!(light.value.contains("cube grid"), "{}", light.value);
+    let e = crate::gpu::light_grid::CubeFrame::new(Vec3::splat(2.0), 128)
+        .unwrap()
+        .extent;
+    let volume = plan
+        .resources
+        .iter()
+        .find(|r| r.name == "light volume")
+        .unwrap();
+    assert_eq!(volume.size, format!("{}x{}x{}", e[0], e[1], e[2]));
+    assert_eq!(
+        volume.bytes,
+        2 * e.iter().map(|&d| u64::from(d)).product::<u64>()
+    );
+}
+
+#[test]
+fn resources_are_sized_to_the_plan() {
+    let mut s = Scene::builtin_default();
+    s.render.light_res = 40;
+    s.render.light_format = LightFormat::R32f;
+    s.image.width = 10;
+    s.image.height = 20;
+    s.render.light_method = LightMethod::March;
+    let plan = Plan::of(&s, [16, 8, 4]);
+    let bytes = |n: &str| plan.resources.iter().find(|r| r.name == n).unwrap().bytes;
+    assert_eq!(bytes("density"), 4 * 16 * 8 * 4);
+    assert_eq!(bytes("light volume"), 4 * 40 * 40 * 40);
+    // The shear's grid along an axis light: 40 × 40 columns of 41 slices.
+    s.light.direction = [0.0, -1.0, 0.0];
+    s.render.light_method = LightMethod::Shear;
+    let plan = Plan::of(&s, [16, 8, 4]);
+    let light = plan
+        .resources
+        .iter()
+        .find(|r| r.name == "light volume")
+        .unwrap();
+    assert_eq!(light.bytes, 4 * 40 * 40 * 41);
+    assert_eq!(bytes("frame"), 16 * 200);
+    assert_eq!(bytes("occupancy"), 4 * 2);
+}
+
+#[test]
+fn bites_slices_and_the_loaf_are_listed() {
+    let mut s = Scene::builtin_default();
+    s.bite.push(crate::model::shape::Bite::default());
+    s.slices.count = 3;
+    s.crust.shape = CrustShape::Loaf;
+    s.crust.browning = 0.1;
+    let plan = Plan::of(&s, [64; 3]);
+    assert!(compiled(&plan, "bites") && compiled(&plan, "slices"));
+    let crust = plan.features.iter().find(|f| f.name == "crust").unwrap();
+    assert!(
+        crust.value.contains("loaf") && crust.value.contains("lab"),
+        "{}",
+        crust.value
+    );
+    assert!(!plan
+        .left_out
+        .iter()
+        .any(|l| l.contains("bite") || l.contains("slice")));
+}
+
+#[test]
+fn occlusion_and_scattering_passes_run_only_when_the_scene_needs_them() {
+    let mut s = Scene::builtin_default();
+    let plan = Plan::of(&s, [64; 3]);
+    assert!(!runs(&plan, "occlusion") && !runs(&plan, "scatter"));
+    assert!(!has_resource(&plan, "occlusion volume"));
+    s.material.diffuse = 1.0;
+    s.render.scattering = crate::model::scene::Scattering::Multiple;
+    s.sky.radiance = [0.3; 3];
+    let plan = Plan::of(&s, [64; 3]);
+    assert!(runs(&plan, "occlusion") && runs(&plan, "scatter"));
+    let order: Vec<&str> = plan.passes.iter().map(|p| p.name).collect();
+    assert_eq!(order, ["light_shear", "occlusion", "scatter", "march"]);
+    let r = &s.render;
+    let ms = plan
+        .resources
+        .iter()
+        .find(|r| r.name == "multiple-scattering volumes")
+        .unwrap();
+    assert_eq!(ms.bytes, 4 * 8 * u64::from(r.scatter_res).pow(3));
+    // Albedo 0: nothing scatters, so the pass is left out with that reason.
+    s.material.diffuse = 0.0;
+    let plan = Plan::of(&s, [64; 3]);
+    assert!(!runs(&plan, "scatter"));
+    assert!(plan.left_out.iter().any(|l| l.contains("albedo")));
+}

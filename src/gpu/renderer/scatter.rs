@@ -1,0 +1,260 @@
+//! The renderer's part for light inside the crumb: the cached local-occlusion and
+//! multiple-scattering volumes, their keys and their passes. Like the light volume, each is
+//! recomputed only when what it depends on changed.
+
+use super::transfer::{check_memory, require_format};
+use crate::error::Result;
+use crate::gpu::passes::occlusion::OcclusionPass;
+use crate::gpu::passes::params::{Features, LightKey};
+use crate::gpu::passes::scatter::{ScatterInputs, ScatterPass};
+use crate::gpu::vk::memory::{Buffer, Image, Sampler};
+use crate::gpu::vk::profiler::Profiler;
+use crate::gpu::vk::Context;
+use crate::model::scene::{LightKind, Scene, ShadowMode};
+use ash::vk;
+use std::collections::HashMap;
+use std::sync::Arc;
+
+/// Everything the occlusion volume depends on: the material's geometry and extinction
+/// (the light volume's key without the light), the grid and the directions.
+#[derive(Clone, Debug, PartialEq)]
+struct OcclusionKey {
+    geometry: LightKey,
+    res: u32,
+    dirs: u32,
+    steps: u32,
+}
+
+impl OcclusionKey {
+    fn of(scene: &Scene) -> Self {
+        let mut unlit = scene.clone();
+        unlit.light.kind = LightKind::None;
+        unlit.render.shadows = ShadowMode::None;
+        OcclusionKey {
+            geometry: LightKey::of(&unlit),
+            res: scene.render.occlusion_res,
+            dirs: scene.render.scatter_dirs,
+            steps: scene.render.scatter_steps,
+        }
+    }
+}
+
+/// Everything the multiple-scattering volume depends on beyond the occlusion volume's key.
+#[derive(Clone, Debug, PartialEq)]
+struct ScatterKey {
+    occlusion: OcclusionKey,
+    res: u32,
+    light: LightKey,
+    shadows: ShadowMode,
+    /// Colours, diffuse, phase g, light colour · intensity, sky radiance.
+    shading: Vec<f32>,
+    gradient: crate::model::color::GradientSpace,
+}
+
+impl ScatterKey {
+    fn of(scene: &Scene) -> Self {
+        let m = &scene.material;
+        let l = &scene.light;
+        let mut shading = Vec::with_capacity(16);
+        shading.extend(m.crumb_color);
+        shading.extend(m.crust_color);
+        shading.extend([m.diffuse, m.phase_g, scene.crust.browning, l.intensity]);
+        shading.push(scene.render.scatter_orders as f32);
+        shading.push(scene.render.scatter_method as u32 as f32);
+        shading.extend(l.color);
+        shading.extend(scene.sky.radiance);
+        ScatterKey {
+            occlusion: OcclusionKey::of(scene),
+            res: scene.render.scatter_res,
+            light: LightKey::of(scene),
+            shadows: scene.render.shadows,
+            shading,
+            gradient: m.gradient,
+        }
+    }
+}
+
+/// The cached volumes and their compiled passes.
+#[derive(Default)]
+pub(super) struct ScatterVolumes {
+    occlusion: Option<(OcclusionKey, Image)>,
+    /// Two pairs of (order, running sum) volumes and the stages that filled them.
+    scatter: Option<(ScatterKey, [Image; 4], u32)>,
+    occlusion_passes: HashMap<Features, OcclusionPass>,
+    scatter_passes: HashMap<Features, ScatterPass>,
+    /// Sample counters the passes write when counting (one word per slice), not reported.
+    counters: Option<Buffer>,
+}
+
+/// Which of the two passes a frame runs.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct ScatterRuns {
+    pub occlusion: bool,
+    pub scatter: bool,
+}
+
+/// A `res`³ image of `format` that compute passes write and sample.
+fn volume(
+    ctx: &Arc<Context>,
+    name: &str,
+    res: u32,
+    format: vk::Format,
+    texel: u64,
+) -> Result<Image> {
+    check_memory(ctx, name, texel * u64::from(res).pow(3))?;
+    require_format(
+        ctx,
+        format,
+        vk::FormatFeatureFlags::STORAGE_IMAGE | vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR,
+        &format!("the {name} (storage and linear filtering)"),
+    )?;
+    let extent = vk::Extent3D {
+        width: res,
+        height: res,
+        depth: res,
+    };
+    let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
+    Image::new(ctx, name, extent, format, true, usage)
+}
+
+impl ScatterVolumes {
+    /// Forgets both volumes, so that the next frame reruns their passes (to time them).
+    pub fn invalidate(&mut self) {
+        self.occlusion = None;
+        self.scatter = None;
+    }
+
+    /// Allocates what `scene`'s frame needs and compiles its passes; says which must run.
+    pub fn prepare(
+        &mut self,
+        ctx: &Arc<Context>,
+        scene: &Scene,
+        f: &Features,
+    ) -> Result<ScatterRuns> {
+        let mut runs = ScatterRuns::default();
+        let res = scene.render.scatter_res;
+        if f.needs_occlusion() {
+            let key = OcclusionKey::of(scene);
+            if !self.occlusion.as_ref().is_some_and(|(k, _)| *k == key) {
+                self.occlusion = None;
+                let n = scene.render.occlusion_res;
+                let image = volume(ctx, "occlusion volume", n, vk::Format::R16_SFLOAT, 2)?;
+                self.occlusion = Some((key, image));
+                runs.occlusion = true;
+            }
+            if !self.occlusion_passes.contains_key(f) {
+                self.occlusion_passes
+                    .insert(*f, OcclusionPass::new(ctx, f)?);
+            }
+        }
+        if f.multiple {
+            let key = ScatterKey::of(scene);
+            let stages = if f.octaves {
+                1
+            } else {
+                scene.render.scatter_orders - 1
+            };
+            if runs.occlusion || !self.scatter.as_ref().is_some_and(|(k, _, _)| *k == key) {
+                self.scatter = None;
+                let format = vk::Format::R16G16B16A16_SFLOAT;
+                let names = [
+                    "scattering order 0",
+                    "scattering sum 0",
+                    "scattering order 1",
+                    "scattering sum 1",
+                ];
+                let mut images = Vec::with_capacity(4);
+                for name in names {
+                    images.push(volume(ctx, name, res, format, 8)?);
+                }
+                let images: [Image; 4] = images
+                    .try_into()
+                    .map_err(|_| crate::error::Error::Internal("four scattering volumes".into()))?;
+                self.scatter = Some((key, images, stages));
+                runs.scatter = true;
+            }
+            if !self.scatter_passes.contains_key(f) {
+                self.scatter_passes.insert(*f, ScatterPass::new(ctx, f)?);
+            }
+            if let Some(pass) = self.scatter_passes.get_mut(f) {
+                pass.ensure(ctx, stages)?;
+            }
+        }
+        if runs.occlusion || runs.scatter {
+            self.counters = Some(super::transfer::counter_buffer(
+                ctx,
+                "scatter sample counters",
+                res.max(scene.render.occlusion_res) as usize,
+            )?);
+        }
+        Ok(runs)
+    }
+
+    /// The occlusion volume for the march (or `placeholder` when the scene has no sky).
+    pub fn occlusion<'a>(&'a self, f: &Features, placeholder: &'a Image) -> &'a Image {
+        match (&self.occlusion, f.needs_occlusion()) {
+            (Some((_, image)), true) => image,
+            _ => placeholder,
+        }
+    }
+
+    /// The multiple-scattering volume for the march (or `placeholder`).
+    pub fn scatter<'a>(&'a self, f: &Features, placeholder: &'a Image) -> &'a Image {
+        match (&self.scatter, f.multiple) {
+            (Some((_, images, stages)), true) => {
+                &images[2 * ScatterPass::result_index(*stages) + 1]
+            }
+            _ => placeholder,
+        }
+    }
+
+    /// Records the passes `runs` asks for, each timed by `profiler`.
+    #[allow(clippy::too_many_arguments)] // the frame's shared inputs, as the light pass takes them
+    pub fn record(
+        &self,
+        ctx: &Context,
+        cmd: vk::CommandBuffer,
+        profiler: &mut Profiler,
+        f: &Features,
+        runs: ScatterRuns,
+        params: vk::Buffer,
+        (density, sampler): (&Image, &Sampler),
+        (light, occupancy, placeholder): (&Image, &Buffer, &Image),
+    ) {
+        let Some(counters) = &self.counters else {
+            return;
+        };
+        if runs.occlusion {
+            if let (Some(pass), Some((_, target))) = (self.occlusion_passes.get(f), &self.occlusion)
+            {
+                profiler.pass(cmd, "occlusion", |cmd| {
+                    pass.record(
+                        ctx,
+                        cmd,
+                        params,
+                        (density, sampler),
+                        target,
+                        (occupancy, counters),
+                    )
+                });
+            }
+        }
+        if runs.scatter {
+            if let (Some(pass), Some((_, v, stages))) = (self.scatter_passes.get(f), &self.scatter)
+            {
+                let inputs = ScatterInputs {
+                    params,
+                    sampler,
+                    density,
+                    light,
+                    occlusion: self.occlusion(f, placeholder),
+                    volumes: [(&v[0], &v[1]), (&v[2], &v[3])],
+                    stages: *stages,
+                    occupancy,
+                    counters,
+                };
+                profiler.pass(cmd, "scatter", |cmd| pass.record(ctx, cmd, &inputs));
+            }
+        }
+    }
+}
