@@ -10,9 +10,9 @@ use super::common::{load_volume, open_context, SceneArgs};
 use super::golden::{Golden, GoldenArgs, GoldenError};
 use super::measure::{measure_with_frame, method_label, MeasureArgs, Measured, Reference};
 use super::trace::{volume_phase, TraceArgs};
-use miga::renderer::Renderer;
-use miga::scene::{LightMethod, ScatterMethod, Scattering, Scene, ShadowMode};
-use miga::trace::Trace;
+use miga::gpu::renderer::Renderer;
+use miga::io::trace::Trace;
+use miga::model::scene::{LightMethod, ScatterMethod, Scattering, Scene, ShadowMode};
 use serde_json::json;
 
 /// Arguments of `miga bench`.
@@ -29,7 +29,7 @@ pub struct Args {
     #[arg(long)]
     pub steps: Option<u32>,
     /// How the precomputed light volume is filled (overrides [render] light_method).
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = crate::cli::common::named::<LightMethod>())]
     pub light_method: Option<LightMethod>,
     /// Print one JSON object on stdout.
     #[arg(long)]
@@ -241,7 +241,7 @@ fn measure_traced(
     scene: &Scene,
     frames: u32,
     reference: &Reference,
-) -> miga::Result<(Measured, Option<miga::renderer::Frame>)> {
+) -> miga::Result<(Measured, Option<miga::gpu::renderer::Frame>)> {
     let from = renderer.trace_mut().map_or(0, |t| t.frames_recorded());
     let measured = measure_with_frame(renderer, scene, frames, reference)?;
     if let Some(trace) = renderer.trace_mut() {

@@ -7,8 +7,8 @@
 use super::super::golden::{Golden, GoldenError};
 use super::super::measure::{measure_with_frame, Measured, Reference};
 use super::fit;
-use miga::renderer::Renderer;
-use miga::scene::{ScatterMethod, Scattering, Scene};
+use miga::gpu::renderer::Renderer;
+use miga::model::scene::{ScatterMethod, Scattering, Scene};
 use serde::Serialize;
 use serde_json::json;
 
