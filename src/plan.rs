@@ -1,21 +1,29 @@
-//! The plan derived from a scene: which passes run, which shader features are compiled in,
-//! which resources are allocated (and how large), and what was left out and why.
-//! Plain Rust, no Vulkan: `miga render --explain` prints it, `--json` includes it.
+//! The frame plan: what a render of a scene builds, as one object. The renderer derives it
+//! from the scene, compiles its passes from [`FramePlan::features`] and allocates every
+//! device resource from [`FramePlan::resources`] (by name, size and format); `miga render
+//! --explain` prints the same object and `--json` includes it, so the plan cannot drift from
+//! what runs. A test compares its resources with the allocator's own report of live
+//! allocations. Plain Rust, no Vulkan.
 
 use crate::occupancy::BRICK;
-use crate::passes::params::Features;
+use crate::passes::params::{Features, GpuParams, LightGrid};
 use crate::scene::{CrustShape, DensityFormat, LightKind, LightMethod, Scene, ShadowMode};
 use serde::Serialize;
 
-/// One pass and whether it runs.
+/// Host staging for the density upload, at most: the volume goes up in z-slabs this large.
+pub const STAGING_BYTES: u64 = 64 << 20;
+
+/// One pass, whether it is part of the frame, and what it reads and writes (resource names).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PlannedPass {
     pub name: &'static str,
     pub runs: bool,
     pub why: String,
+    pub reads: Vec<&'static str>,
+    pub writes: Vec<&'static str>,
 }
 
-/// One shader feature (a specialization constant) and its value.
+/// One shader feature (a specialization constant) and its value, for a person to read.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PlannedFeature {
     pub name: &'static str,
@@ -23,95 +31,289 @@ pub struct PlannedFeature {
     pub compiled_in: bool,
 }
 
-/// One device resource.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct PlannedResource {
-    pub name: &'static str,
-    pub size: String,
-    pub format: &'static str,
-    pub bytes: u64,
+/// How long a resource lives.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Lifetime {
+    /// Only while the density is uploaded (freed before the first frame).
+    Upload,
+    /// As long as the renderer: the uploaded density and the placeholder volume.
+    Volume,
+    /// Kept across frames while what it depends on holds (light volume, occupancy, ...).
+    Cached,
+    /// One per frame in flight, reused while its size holds.
+    Frame,
 }
 
-/// Everything a render of a scene does and does not do.
+/// What a resource is on the device.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Kind {
+    Image2d,
+    Image3d,
+    Buffer,
+}
+
+/// The element format of a resource: texels of an image, elements of a buffer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Format {
+    R8,
+    R16,
+    R16f,
+    R32f,
+    Rgba16f,
+    Rgba32f,
+    /// 32-bit words (counters, occupancy flags).
+    U32,
+    /// Two f32 optical depths per texel (the sweep's two-slice carry).
+    Rg32f,
+    /// Raw bytes (the parameter block, staging).
+    Bytes,
+}
+
+impl Format {
+    /// The name the resource table prints.
+    pub fn name(self) -> &'static str {
+        match self {
+            Format::R8 => "r8",
+            Format::R16 => "r16",
+            Format::R16f => "r16f",
+            Format::R32f => "r32f",
+            Format::Rgba16f => "rgba16f",
+            Format::Rgba32f => "rgba32f",
+            Format::U32 => "u32",
+            Format::Rg32f => "rg32f",
+            Format::Bytes => "bytes",
+        }
+    }
+
+    /// Bytes of one element.
+    pub fn bytes(self) -> u64 {
+        match self {
+            Format::R8 | Format::Bytes => 1,
+            Format::R16 | Format::R16f => 2,
+            Format::R32f | Format::U32 => 4,
+            Format::Rgba16f | Format::Rg32f => 8,
+            Format::Rgba32f => 16,
+        }
+    }
+
+    /// The format a density volume of `f` is stored in (`auto`, unresolved, as f32).
+    pub fn of_density(f: DensityFormat) -> Format {
+        match f {
+            DensityFormat::R8 => Format::R8,
+            DensityFormat::R16 => Format::R16,
+            DensityFormat::R16f => Format::R16f,
+            DensityFormat::Auto | DensityFormat::F32 => Format::R32f,
+        }
+    }
+}
+
+/// One device resource: its allocation's name, shape, format and bytes.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Plan {
+pub struct PlannedResource {
+    /// The allocation's (and Vulkan object's) name.
+    pub name: &'static str,
+    pub kind: Kind,
+    /// Texels per axis of an image; elements of a buffer in `extent[0]`.
+    pub extent: [u32; 3],
+    pub format: Format,
+    /// The size as the table prints it ("128^3", "640x480", "12 words").
+    pub size: String,
+    /// Bytes of one copy.
+    pub bytes: u64,
+    pub lifetime: Lifetime,
+    /// Copies allocated: the frames in flight for a per-frame resource, else 1.
+    pub copies: u32,
+}
+
+impl PlannedResource {
+    /// A 3D image of `extent` texels.
+    pub fn image3d(name: &'static str, e: [u32; 3], format: Format, lifetime: Lifetime) -> Self {
+        let size = if e[0] == e[1] && e[1] == e[2] {
+            format!("{}^3", e[0])
+        } else {
+            format!("{}x{}x{}", e[0], e[1], e[2])
+        };
+        let texels: u64 = e.iter().map(|&d| u64::from(d)).product();
+        PlannedResource {
+            name,
+            kind: Kind::Image3d,
+            extent: e,
+            format,
+            size,
+            bytes: texels * format.bytes(),
+            lifetime,
+            copies: 1,
+        }
+    }
+
+    /// A 2D image of `w`×`h` texels.
+    pub fn image2d(
+        name: &'static str,
+        [w, h]: [u32; 2],
+        format: Format,
+        lifetime: Lifetime,
+    ) -> Self {
+        PlannedResource {
+            name,
+            kind: Kind::Image2d,
+            extent: [w, h, 1],
+            format,
+            size: format!("{w}x{h}"),
+            bytes: u64::from(w) * u64::from(h) * format.bytes(),
+            lifetime,
+            copies: 1,
+        }
+    }
+
+    /// A buffer of `n` elements of `format` (at least one).
+    pub fn buffer(name: &'static str, n: u64, format: Format, lifetime: Lifetime) -> Self {
+        let n = n.max(1);
+        let size = match format {
+            Format::U32 => format!("{n} words"),
+            Format::Bytes => format!("{n} bytes"),
+            f => format!("{n} x {}", f.name()),
+        };
+        PlannedResource {
+            name,
+            kind: Kind::Buffer,
+            extent: [n as u32, 1, 1],
+            format,
+            size,
+            bytes: n * format.bytes(),
+            lifetime,
+            copies: 1,
+        }
+    }
+
+    /// Bytes of every copy.
+    pub fn total_bytes(&self) -> u64 {
+        self.bytes * u64::from(self.copies)
+    }
+}
+
+/// How the renderer runs a frame, beyond what the scene says.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct FrameOptions {
+    /// Count the samples every ray takes (the shaders' counters get a row per pixel row).
+    pub count_samples: bool,
+    /// Copy the image back to the host (a presenter that blits it needs no copy).
+    pub read_back: bool,
+    /// Sets of per-frame resources (2 in the viewer: one frame records while one runs).
+    pub frames_in_flight: u32,
+    /// Host staging bytes for the density upload, at most.
+    pub staging_bytes: u64,
+}
+
+impl Default for FrameOptions {
+    fn default() -> Self {
+        FrameOptions {
+            count_samples: false,
+            read_back: true,
+            frames_in_flight: 1,
+            staging_bytes: STAGING_BYTES,
+        }
+    }
+}
+
+/// Everything a render of a scene does and does not do: the passes in order with what they
+/// read and write, the shader features they are compiled with, and every resource.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FramePlan {
     pub passes: Vec<PlannedPass>,
-    pub features: Vec<PlannedFeature>,
+    /// The specialization constants every pass of the frame is compiled with.
+    #[serde(skip)]
+    pub features: Features,
+    /// [`FramePlan::features`] as a person reads them.
+    pub switches: Vec<PlannedFeature>,
     pub resources: Vec<PlannedResource>,
+    pub options: FrameOptions,
     pub left_out: Vec<String>,
     /// What was fitted to the volume and the device (scaled steps and light volume, the
     /// density format chosen), set by [`scale::fit`] and the density format's resolution.
     pub fitted: Vec<String>,
 }
 
-impl Plan {
-    /// The plan for rendering `scene` with a volume of `dims` voxels.
-    pub fn of(scene: &Scene, dims: [usize; 3]) -> Plan {
-        let f = Features::of(scene);
+impl FramePlan {
+    /// The plan for rendering `scene` with a volume of `dims` voxels, one frame at a time.
+    pub fn of(scene: &Scene, dims: [usize; 3]) -> FramePlan {
+        FramePlan::with_options(scene, dims, &FrameOptions::default())
+    }
+
+    /// The plan for rendering `scene` with a volume of `dims` voxels as `options` say.
+    pub fn with_options(scene: &Scene, dims: [usize; 3], options: &FrameOptions) -> FramePlan {
+        let mut f = Features::of(scene);
+        f.count_samples = options.count_samples;
         let mut left_out = Vec::new();
-        let light_why = match (scene.light.kind, scene.render.shadows) {
-            (LightKind::None, _) => {
-                left_out.push(
-                    "light pass and light volume: the scene has no light ([light] kind = \"none\")"
-                        .into(),
-                );
-                "no light".to_string()
-            }
-            (_, ShadowMode::None) => {
-                left_out.push("light pass and light volume: shadows = \"none\" (T_L = 1)".into());
-                "shadows = none".to_string()
-            }
-            (_, ShadowMode::Naive) => {
-                left_out.push(
-                    "light pass and light volume: naive shadows march toward the light per sample"
-                        .into(),
-                );
-                "naive shadow rays instead".to_string()
-            }
-            (_, ShadowMode::Precomputed) => {
-                let how = match scene.light_method() {
-                    LightMethod::Sweep => "the sweep, slice by slice",
-                    LightMethod::Auto | LightMethod::March => "the per-voxel march",
-                    LightMethod::Shear => "the shear, one thread per light ray",
-                };
-                format!(
-                    "precomputed shadows by {how} (skipped when the cached light volume still matches)"
-                )
-            }
-        };
-        // The profiler's name for the pass that fills the light volume.
-        let light_pass = scene.light_method().pass_name();
-        let mut passes = vec![PlannedPass {
-            name: light_pass,
-            runs: f.needs_light_volume(),
-            why: light_why,
-        }];
-        let mut resources = resources(scene, dims, &f);
+        let mut passes = vec![light_pass(scene, &f, &mut left_out)];
+        let mut resources = resources(scene, dims, &f, options);
         scatter::plan(scene, &f, &mut passes, &mut resources, &mut left_out);
-        passes.push(PlannedPass {
-            name: "march",
-            runs: true,
-            why: "primary rays into the frame".into(),
-        });
-        let features = features(scene, &f, &mut left_out);
-        Plan {
+        passes.push(march_pass(&f));
+        if options.read_back {
+            passes.push(PlannedPass {
+                name: "readback copy",
+                runs: true,
+                why: "the image to the host".into(),
+                reads: vec!["frame"],
+                writes: vec!["frame readback"],
+            });
+        }
+        for r in &mut resources {
+            if r.lifetime == Lifetime::Frame {
+                r.copies = options.frames_in_flight.max(1);
+            }
+        }
+        let switches = switches(scene, &f, &mut left_out);
+        FramePlan {
             passes,
-            features,
+            features: f,
+            switches,
             resources,
+            options: *options,
             left_out,
             fitted: Vec::new(),
         }
     }
 
+    /// The resource named `name`, if the plan has one.
+    pub fn resource(&self, name: &str) -> Option<&PlannedResource> {
+        self.resources.iter().find(|r| r.name == name)
+    }
+
+    /// The pass named `name`, if it is part of the frame.
+    pub fn runs(&self, name: &str) -> bool {
+        self.passes.iter().any(|p| p.name == name && p.runs)
+    }
+
+    /// Bytes of every resource live while frames render (staging for the upload excluded).
+    pub fn frame_bytes(&self) -> u64 {
+        self.resources
+            .iter()
+            .filter(|r| r.lifetime != Lifetime::Upload)
+            .map(PlannedResource::total_bytes)
+            .sum()
+    }
+
     /// The plan as a few aligned lines for a person.
     pub fn to_text(&self) -> String {
-        let mut out = String::from("passes:\n");
+        let mut out = String::from("passes (in order; reads -> writes):\n");
         for p in &self.passes {
             let state = if p.runs { "runs" } else { "left out" };
             out += &format!("  {:<18} {:<9} {}\n", p.name, state, p.why);
+            if p.runs {
+                out += &format!(
+                    "  {:<18} {:<9} {} -> {}\n",
+                    "",
+                    "",
+                    p.reads.join(", "),
+                    p.writes.join(", ")
+                );
+            }
         }
         out += "shader features (specialization constants):\n";
-        for f in &self.features {
+        for f in &self.switches {
             let state = if f.compiled_in {
                 "compiled in"
             } else {
@@ -119,23 +321,31 @@ impl Plan {
             };
             out += &format!("  {:<18} {:<13} {}\n", f.name, state, f.value);
         }
-        out += "resources:\n";
+        out += &format!(
+            "resources ({} frame(s) in flight):\n",
+            self.options.frames_in_flight
+        );
         for r in &self.resources {
+            let copies = if r.copies > 1 {
+                format!(" x{}", r.copies)
+            } else {
+                String::new()
+            };
             out += &format!(
-                "  {:<18} {:<16} {:<8} {:>10}\n",
+                "  {:<26} {:<16} {:<8} {:>10}{copies}  {}\n",
                 r.name,
                 r.size,
-                r.format,
-                human_bytes(r.bytes)
+                r.format.name(),
+                human_bytes(r.bytes),
+                lifetime_name(r.lifetime)
             );
         }
-        let total: u64 = self.resources.iter().map(|r| r.bytes).sum();
         out += &format!(
-            "  {:<18} {:<16} {:<8} {:>10}\n",
+            "  {:<26} {:<16} {:<8} {:>10}  while frames render\n",
             "total",
             "",
             "",
-            human_bytes(total)
+            human_bytes(self.frame_bytes())
         );
         if !self.left_out.is_empty() {
             out += "left out:\n";
@@ -153,16 +363,107 @@ impl Plan {
     }
 }
 
-fn features(scene: &Scene, f: &Features, left_out: &mut Vec<String>) -> Vec<PlannedFeature> {
+fn lifetime_name(l: Lifetime) -> &'static str {
+    match l {
+        Lifetime::Upload => "upload only",
+        Lifetime::Volume => "kept",
+        Lifetime::Cached => "cached",
+        Lifetime::Frame => "per frame",
+    }
+}
+
+/// The pass that fills the light volume, and why it runs or not.
+fn light_pass(scene: &Scene, f: &Features, left_out: &mut Vec<String>) -> PlannedPass {
+    let why = match (scene.light.kind, scene.render.shadows) {
+        (LightKind::None, _) => {
+            left_out.push(
+                "light pass and light volume: the scene has no light ([light] kind = \"none\")"
+                    .into(),
+            );
+            "no light".to_string()
+        }
+        (_, ShadowMode::None) => {
+            left_out.push("light pass and light volume: shadows = \"none\" (T_L = 1)".into());
+            "shadows = none".to_string()
+        }
+        (_, ShadowMode::Naive) => {
+            left_out.push(
+                "light pass and light volume: naive shadows march toward the light per sample"
+                    .into(),
+            );
+            "naive shadow rays instead".to_string()
+        }
+        (_, ShadowMode::Precomputed) => {
+            let how = match scene.light_method() {
+                LightMethod::Sweep => "the sweep, slice by slice",
+                LightMethod::Auto | LightMethod::March => "the per-voxel march",
+                LightMethod::Shear => "the shear, one thread per light ray",
+            };
+            format!(
+                "precomputed shadows by {how} (skipped when the cached light volume still matches)"
+            )
+        }
+    };
+    let runs = f.needs_light_volume();
+    let mut writes = vec!["light volume", "light sample counters"];
+    if scene.light_method() == LightMethod::Sweep {
+        writes.push("light sweep carry");
+    }
+    PlannedPass {
+        // The profiler's name for the pass that fills the light volume.
+        name: scene.light_method().pass_name(),
+        runs,
+        why,
+        reads: vec!["params", "density", "occupancy bricks"],
+        writes: if runs { writes } else { Vec::new() },
+    }
+}
+
+/// The primary march and what it reads: the volumes its features use, else the placeholder.
+fn march_pass(f: &Features) -> PlannedPass {
+    let mut reads = vec!["params", "density", "occupancy bricks"];
+    reads.push(if f.needs_light_volume() {
+        "light volume"
+    } else {
+        "light volume placeholder"
+    });
+    if f.needs_occlusion() {
+        reads.push("occlusion volume");
+    }
+    if f.multiple {
+        reads.push("scattering sum 0|1");
+    }
+    PlannedPass {
+        name: "march",
+        runs: true,
+        why: "primary rays into the frame".into(),
+        reads,
+        writes: vec!["frame", "march sample counters"],
+    }
+}
+
+/// The shadow mode the passes compile in: none without a light, else the scene's.
+fn shadows_of(scene: &Scene) -> ShadowMode {
+    match scene.light.kind {
+        LightKind::None => ShadowMode::None,
+        _ => scene.render.shadows,
+    }
+}
+
+fn switches(scene: &Scene, f: &Features, left_out: &mut Vec<String>) -> Vec<PlannedFeature> {
     let feature = |name, compiled_in, value: String| PlannedFeature {
         name,
         value,
         compiled_in,
     };
-    let shadows = ["none", "precomputed", "naive"][f.shadow_mode as usize];
-    let light = ["none", "directional", "point"][f.light_kind as usize];
+    let shadows = shadows_of(scene);
+    let light = match scene.light.kind {
+        LightKind::None => "none",
+        LightKind::Directional => "directional",
+        LightKind::Point => "point",
+    };
     let crust = scene.crust.shape.name();
-    if f.crust_shape == 0 {
+    if scene.crust.shape == CrustShape::None {
         left_out.push("crust code: [crust] shape = \"none\"".into());
     }
     if f.num_cuts == 0 {
@@ -188,17 +489,25 @@ fn features(scene: &Scene, f: &Features, left_out: &mut Vec<String>) -> Vec<Plan
             .push("ray clipping to cuts and crust outline: render.clip_to_material = false".into());
     }
     vec![
-        feature("shadows", f.shadow_mode != 0, shadows.into()),
+        feature(
+            "shadows",
+            shadows != ShadowMode::None,
+            shadows.name().into(),
+        ),
         feature(
             "light",
-            f.light_kind != 0,
+            scene.light.kind != LightKind::None,
             if f.cube_grid {
                 format!("{light}, its light volume on a cube grid around it")
             } else {
                 light.into()
             },
         ),
-        feature("crust", f.crust_shape != 0, crust_value(scene, crust)),
+        feature(
+            "crust",
+            scene.crust.shape != CrustShape::None,
+            crust_value(scene, crust),
+        ),
         feature("cuts", f.num_cuts != 0, f.num_cuts.to_string()),
         feature("bites", f.num_bites != 0, f.num_bites.to_string()),
         feature(
@@ -226,6 +535,11 @@ fn features(scene: &Scene, f: &Features, left_out: &mut Vec<String>) -> Vec<Plan
             f.clip,
             "rays start and end where material can be".into(),
         ),
+        feature(
+            "sample counters",
+            f.count_samples,
+            "a row of counters per image row".into(),
+        ),
     ]
 }
 
@@ -248,73 +562,88 @@ fn crust_value(scene: &Scene, shape: &str) -> String {
     }
 }
 
-fn resources(scene: &Scene, dims: [usize; 3], f: &Features) -> Vec<PlannedResource> {
-    let voxels = (dims[0] * dims[1] * dims[2]) as u64;
+/// The density, light, occupancy and per-frame resources (the scatter part adds its own).
+fn resources(
+    scene: &Scene,
+    dims: [usize; 3],
+    f: &Features,
+    options: &FrameOptions,
+) -> Vec<PlannedResource> {
+    use Lifetime::{Cached, Frame, Upload, Volume};
+    let d = dims.map(|d| d as u32);
     let bricks: u64 = dims.iter().map(|&d| d.div_ceil(BRICK) as u64).product();
-    let (w, h) = (u64::from(scene.image.width), u64::from(scene.image.height));
-    let density = scene.render.density_format;
-    let mut out = vec![PlannedResource {
-        name: "density",
-        size: format!("{}x{}x{}", dims[0], dims[1], dims[2]),
-        format: density_label(density),
-        bytes: density.texel_bytes() * voxels,
-    }];
+    let (w, h) = (scene.image.width, scene.image.height);
+    let density = Format::of_density(scene.render.density_format);
+    let slice = u64::from(d[0]) * u64::from(d[1]) * density.bytes();
+    let slab = (options.staging_bytes / slice.max(1)).clamp(1, u64::from(d[2]).max(1));
+    let mut out = vec![
+        PlannedResource::image3d("density", d, density, Volume),
+        PlannedResource::buffer("density staging", slab * slice, Format::Bytes, Upload),
+        // Passes compiled without a volume still bind one: a 1-voxel image fills the slot.
+        PlannedResource::image3d("light volume placeholder", [1; 3], Format::R16f, Volume),
+        PlannedResource::buffer("occupancy bricks", bricks, Format::U32, Cached),
+    ];
     if f.needs_light_volume() {
         // light_res³, or the shear's sheared or cube grid (wider across the light).
-        let e = crate::passes::params::LightGrid::of(scene).extent();
+        let e = LightGrid::of(scene).extent();
+        let format = match scene.render.light_format.texel_bytes() {
+            4 => Format::R32f,
+            _ => Format::R16f,
+        };
         let n = scene.render.light_res;
-        let lf = scene.render.light_format;
-        let (format, texel) = (lf.name(), lf.texel_bytes());
-        out.push(PlannedResource {
-            name: "light volume",
-            size: if e == [n; 3] {
-                format!("{n}^3")
-            } else {
-                format!("{}x{}x{}", e[0], e[1], e[2])
-            },
-            format,
-            bytes: texel * e.iter().map(|&d| u64::from(d)).product::<u64>(),
-        });
+        out.push(PlannedResource::image3d("light volume", e, format, Cached));
+        if scene.light_method() == LightMethod::Sweep {
+            let carry = u64::from(n) * u64::from(n);
+            out.push(PlannedResource::buffer(
+                "light sweep carry",
+                carry,
+                Format::Rg32f,
+                Cached,
+            ));
+        }
+        let slices = u64::from(n);
+        out.push(PlannedResource::buffer(
+            "light sample counters",
+            slices,
+            Format::U32,
+            Frame,
+        ));
+    }
+    let params = std::mem::size_of::<GpuParams>() as u64;
+    out.push(PlannedResource::buffer(
+        "params",
+        params,
+        Format::Bytes,
+        Frame,
+    ));
+    out.push(PlannedResource::image2d(
+        "frame",
+        [w, h],
+        Format::Rgba32f,
+        Frame,
+    ));
+    if options.read_back {
+        let texels = u64::from(w) * u64::from(h);
+        out.push(PlannedResource::buffer(
+            "frame readback",
+            texels,
+            Format::Rgba32f,
+            Frame,
+        ));
+    }
+    // Without counting, the shaders never touch the counters: one word fills the slot.
+    let rows = if options.count_samples {
+        2 * u64::from(h)
     } else {
-        // The march's descriptor layout has a light-volume slot; a 1-voxel image fills it.
-        out.push(PlannedResource {
-            name: "light placeholder",
-            size: "1^3".into(),
-            format: "r16f",
-            bytes: 2,
-        });
-    }
-    out.push(PlannedResource {
-        name: "occupancy",
-        size: format!("{bricks} bricks"),
-        format: "u32",
-        bytes: 4 * bricks,
-    });
-    out.push(PlannedResource {
-        name: "frame",
-        size: format!("{w}x{h}"),
-        format: "rgba32f",
-        bytes: 16 * w * h,
-    });
-    out.push(PlannedResource {
-        name: "frame readback",
-        size: format!("{w}x{h}"),
-        format: "rgba32f",
-        bytes: 16 * w * h,
-    });
+        1
+    };
+    out.push(PlannedResource::buffer(
+        "march sample counters",
+        rows,
+        Format::U32,
+        Frame,
+    ));
     out
-}
-
-/// The density resource's format as the resource table names formats (`auto` not yet
-/// resolved counts f32's bytes).
-fn density_label(f: DensityFormat) -> &'static str {
-    match f {
-        DensityFormat::Auto => "auto",
-        DensityFormat::R8 => "r8",
-        DensityFormat::R16 => "r16",
-        DensityFormat::R16f => "r16f",
-        DensityFormat::F32 => "r32f",
-    }
 }
 
 fn human_bytes(b: u64) -> String {

@@ -5,7 +5,7 @@ use super::trace::{volume_phase, TraceArgs};
 use miga::output;
 use miga::plan::limits::{self, DeviceLimits};
 use miga::plan::scale::{self, Given};
-use miga::plan::Plan;
+use miga::plan::FramePlan;
 use miga::renderer::{density, Frame, Renderer};
 use miga::scene::{DensityFormat, Scene, VolumeSource};
 use miga::trace::Trace;
@@ -67,14 +67,23 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         load_volume(&mut scene, &args.scene)
     })?;
     let chosen = choose_format(&ctx, &scene, volume.dims, given, &limits)?;
-    let plan = fitted_plan(&mut scene, volume.dims, given, &limits, Some(chosen))?;
-    if args.explain {
-        eprint!("{}", plan.to_text());
-    }
+    let checked = fitted_plan(&mut scene, volume.dims, given, &limits, Some(chosen))?;
     let debug = ctx.debug_state();
     let mut renderer = trace.time("create renderer", || {
         Renderer::with_density(&ctx, &volume, scene.render.density_format)
     })?;
+    // The plan the renderer builds the frame from, checked against the device above.
+    let mut plan = renderer.plan(&scene);
+    plan.fitted = checked.fitted.clone();
+    if plan != checked {
+        return Err(miga::Error::Internal(
+            "the renderer's frame plan differs from the plan checked against the device".into(),
+        )
+        .into());
+    }
+    if args.explain {
+        eprint!("{}", plan.to_text());
+    }
     renderer.set_trace(trace);
     eprintln!(
         "miga: rendering {}x{} on {} ({} steps, shadows {})",
@@ -182,14 +191,14 @@ fn fitted_plan(
     given: Given,
     limits: &DeviceLimits,
     chosen: Option<density::Chosen>,
-) -> miga::Result<Plan> {
+) -> miga::Result<FramePlan> {
     let mut fitted = scale::fit(scene, dims, given);
     if let Some(chosen) = chosen {
         scene.render.density_format = chosen.format;
         fitted.extend(chosen.notes);
     }
     scene.validate()?;
-    let mut plan = Plan::of(scene, dims);
+    let mut plan = FramePlan::of(scene, dims);
     plan.fitted = fitted;
     limits::check(&plan, scene, dims, limits)?;
     Ok(plan)

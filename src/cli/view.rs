@@ -85,9 +85,15 @@ fn print_report(report: &ViewReport) {
         report.swapchains, report.stale_frames
     );
     let how = if report.blitted {
-        "a GPU blit of the rendered image into the swapchain image"
+        format!(
+            "a GPU blit of the rendered image into the swapchain image, in the frame's own \
+             submission ({} frames in flight, no host copy)",
+            report.frames_in_flight
+        )
     } else {
-        "host sRGB bytes copied into the swapchain image (no blit into its format here)"
+        "host sRGB bytes copied into the swapchain image (no blit into its format here; \
+         one frame at a time)"
+            .to_string()
     };
     eprintln!("  presented by {how}");
     let mut later: Vec<f64> = report.frame_ms.iter().skip(1).copied().collect();

@@ -90,6 +90,11 @@ impl LightSweepPass {
         Ok(())
     }
 
+    /// Frees the carry buffer (the frame plan has no sweep of this pass's features).
+    pub fn release(&mut self) {
+        self.carry = None;
+    }
+
     /// Records the sweep: `light` is written whole and left ready for sampling. Does nothing
     /// when `prepare` was not called for this light volume's size.
     pub fn record(

@@ -3,7 +3,7 @@
 //! so a volume or image too large for the device fails with its size, the bytes it needs and
 //! the limit, and exit code 2, instead of a failed allocation halfway through.
 
-use super::{human_bytes, Plan};
+use super::{human_bytes, FramePlan};
 use crate::error::{Error, Result};
 use crate::passes::params::LightGrid;
 use crate::scene::Scene;
@@ -29,7 +29,12 @@ fn too_large(what: String, detail: String) -> Error {
 }
 
 /// Refuses `plan` (for `scene` with a volume of `dims` voxels) where it exceeds `limits`.
-pub fn check(plan: &Plan, scene: &Scene, dims: [usize; 3], limits: &DeviceLimits) -> Result<()> {
+pub fn check(
+    plan: &FramePlan,
+    scene: &Scene,
+    dims: [usize; 3],
+    limits: &DeviceLimits,
+) -> Result<()> {
     let dev = &limits.device;
     let bytes_of = |name: &str| {
         plan.resources
@@ -41,7 +46,7 @@ pub fn check(plan: &Plan, scene: &Scene, dims: [usize; 3], limits: &DeviceLimits
         plan.resources
             .iter()
             .find(|r| r.name == name)
-            .map_or("", |r| r.format)
+            .map_or("", |r| r.format.name())
     };
     let max3 = limits.max_image_3d as usize;
     if dims.iter().any(|&d| d > max3) {
@@ -85,7 +90,7 @@ pub fn check(plan: &Plan, scene: &Scene, dims: [usize; 3], limits: &DeviceLimits
             ),
         ));
     }
-    let occupancy = bytes_of("occupancy");
+    let occupancy = bytes_of("occupancy bricks");
     if occupancy > limits.max_storage_buffer_range {
         return Err(too_large(
             format!("occupancy buffer of {}", human_bytes(occupancy)),
@@ -96,13 +101,13 @@ pub fn check(plan: &Plan, scene: &Scene, dims: [usize; 3], limits: &DeviceLimits
         ));
     }
     for r in &plan.resources {
-        if r.bytes > limits.max_allocation {
+        if r.bytes > limits.max_allocation && r.lifetime != super::Lifetime::Upload {
             return Err(too_large(
                 format!(
                     "{} of {} ({}, {})",
                     r.name,
                     r.size,
-                    r.format,
+                    r.format.name(),
                     human_bytes(r.bytes)
                 ),
                 format!(
@@ -113,13 +118,13 @@ pub fn check(plan: &Plan, scene: &Scene, dims: [usize; 3], limits: &DeviceLimits
             ));
         }
     }
-    let total: u64 = plan.resources.iter().map(|r| r.bytes).sum();
+    let total = plan.frame_bytes();
     if total > limits.device_memory {
         let parts: Vec<String> = plan
             .resources
             .iter()
-            .filter(|r| r.bytes >= total / 20)
-            .map(|r| format!("{} {}", r.name, human_bytes(r.bytes)))
+            .filter(|r| r.lifetime != super::Lifetime::Upload && r.total_bytes() >= total / 20)
+            .map(|r| format!("{} {}", r.name, human_bytes(r.total_bytes())))
             .collect();
         return Err(too_large(
             format!(

@@ -1,7 +1,7 @@
 //! The plan's part for light inside the crumb: the occlusion and multiple-scattering passes,
 //! their volumes, and why a scene leaves them out.
 
-use super::{PlannedPass, PlannedResource};
+use super::{Format, Lifetime, PlannedPass, PlannedResource};
 use crate::passes::params::{multiple_left_out, Features};
 use crate::scene::{ScatterMethod, Scene};
 
@@ -19,6 +19,12 @@ pub(super) fn plan(
     passes.push(PlannedPass {
         name: "occlusion",
         runs: on,
+        reads: vec!["params", "density", "occupancy bricks"],
+        writes: if on {
+            vec!["occlusion volume", "scatter sample counters"]
+        } else {
+            Vec::new()
+        },
         why: if on {
             format!(
                 "the sky's visibility: mean transmittance over {dirs} directions per voxel of \
@@ -30,12 +36,13 @@ pub(super) fn plan(
         },
     });
     if on {
-        resources.push(PlannedResource {
-            name: "occlusion volume",
-            size: format!("{}^3", r.occlusion_res),
-            format: "r16f",
-            bytes: 2 * u64::from(r.occlusion_res).pow(3),
-        });
+        let n = r.occlusion_res;
+        resources.push(PlannedResource::image3d(
+            "occlusion volume",
+            [n; 3],
+            Format::R16f,
+            Lifetime::Cached,
+        ));
     } else {
         left_out
             .push("occlusion pass and volume: the scene has no sky ([sky] radiance = 0)".into());
@@ -44,6 +51,21 @@ pub(super) fn plan(
     passes.push(PlannedPass {
         name: "scatter",
         runs: why_not.is_none(),
+        reads: vec![
+            "params",
+            "density",
+            "light volume",
+            "occlusion volume",
+            "occupancy bricks",
+        ],
+        writes: if why_not.is_none() {
+            VOLUMES
+                .into_iter()
+                .chain(["scatter sample counters"])
+                .collect()
+        } else {
+            Vec::new()
+        },
         why: match (why_not, r.scatter_method) {
             (Some(why), _) => why.to_string(),
             (None, ScatterMethod::Octaves) => {
@@ -61,11 +83,27 @@ pub(super) fn plan(
     });
     match why_not {
         Some(why) => left_out.push(format!("multiple-scattering pass and volumes: {why}")),
-        None => resources.push(PlannedResource {
-            name: "multiple-scattering volumes",
-            size: format!("4 x {}^3", r.scatter_res),
-            format: "rgba16f",
-            bytes: 4 * 8 * u64::from(r.scatter_res).pow(3),
-        }),
+        None => resources.extend(VOLUMES.map(|name| {
+            let n = r.scatter_res;
+            PlannedResource::image3d(name, [n; 3], Format::Rgba16f, Lifetime::Cached)
+        })),
+    }
+    if on || why_not.is_none() {
+        // One word per slice of the larger grid, written when the passes count samples.
+        let n = r.scatter_res.max(r.occlusion_res);
+        resources.push(PlannedResource::buffer(
+            "scatter sample counters",
+            u64::from(n),
+            Format::U32,
+            Lifetime::Cached,
+        ));
     }
 }
+
+/// The scatter pass's two pairs of (order, running sum) volumes, as they are allocated.
+const VOLUMES: [&str; 4] = [
+    "scattering order 0",
+    "scattering sum 0",
+    "scattering order 1",
+    "scattering sum 1",
+];

@@ -2,24 +2,24 @@ use super::*;
 use crate::scene::{Cut, LightFormat};
 use glam::Vec3;
 
-fn runs(plan: &Plan, name: &str) -> bool {
+fn runs(plan: &FramePlan, name: &str) -> bool {
     plan.passes.iter().any(|p| p.name == name && p.runs)
 }
 
-fn compiled(plan: &Plan, name: &str) -> bool {
-    plan.features
+fn compiled(plan: &FramePlan, name: &str) -> bool {
+    plan.switches
         .iter()
         .any(|f| f.name == name && f.compiled_in)
 }
 
-fn has_resource(plan: &Plan, name: &str) -> bool {
+fn has_resource(plan: &FramePlan, name: &str) -> bool {
     plan.resources.iter().any(|r| r.name == name)
 }
 
 #[test]
 fn the_default_slice_runs_everything() {
     let s = Scene::builtin_default();
-    let plan = Plan::of(&s, [128; 3]);
+    let plan = FramePlan::of(&s, [128; 3]);
     assert!(runs(&plan, "light_shear") && runs(&plan, "march"));
     for (method, pass) in [
         (LightMethod::Sweep, "light_sweep"),
@@ -27,7 +27,7 @@ fn the_default_slice_runs_everything() {
     ] {
         let mut s = Scene::builtin_default();
         s.render.light_method = method;
-        let plan = Plan::of(&s, [128; 3]);
+        let plan = FramePlan::of(&s, [128; 3]);
         assert!(runs(&plan, pass) && !runs(&plan, "light_shear"));
     }
     for f in [
@@ -65,7 +65,7 @@ fn the_default_slice_runs_everything() {
 fn no_light_means_no_light_pass_no_light_volume_and_no_specular() {
     let mut s = Scene::builtin_default();
     s.light.kind = LightKind::None;
-    let plan = Plan::of(&s, [64; 3]);
+    let plan = FramePlan::of(&s, [64; 3]);
     assert!(!runs(&plan, "light_volume"));
     assert!(!has_resource(&plan, "light volume"));
     assert!(!compiled(&plan, "specular") && !compiled(&plan, "shadows"));
@@ -78,7 +78,7 @@ fn naive_and_none_shadows_allocate_no_light_volume() {
     for mode in [ShadowMode::Naive, ShadowMode::None] {
         let mut s = Scene::builtin_default();
         s.render.shadows = mode;
-        let plan = Plan::of(&s, [64; 3]);
+        let plan = FramePlan::of(&s, [64; 3]);
         assert!(!runs(&plan, "light_volume"));
         assert!(!has_resource(&plan, "light volume"));
         assert_eq!(compiled(&plan, "shadows"), mode == ShadowMode::Naive);
@@ -91,15 +91,15 @@ fn crust_cuts_and_backlight_are_compiled_out_when_absent() {
     s.crust.shape = CrustShape::None;
     s.cut.clear();
     s.image.background = [0.0; 3];
-    let plan = Plan::of(&s, [64; 3]);
+    let plan = FramePlan::of(&s, [64; 3]);
     assert!(!compiled(&plan, "crust") && !compiled(&plan, "cuts") && !compiled(&plan, "backlight"));
     assert_eq!(plan.left_out.len(), 7, "{:?}", plan.left_out);
     s.cut = vec![Cut::default(), Cut::default()];
     s.image.background = [0.0, 0.0, 0.1];
-    let plan = Plan::of(&s, [64; 3]);
+    let plan = FramePlan::of(&s, [64; 3]);
     assert!(compiled(&plan, "cuts") && compiled(&plan, "backlight"));
     assert_eq!(
-        plan.features
+        plan.switches
             .iter()
             .find(|f| f.name == "cuts")
             .unwrap()
@@ -112,9 +112,9 @@ fn crust_cuts_and_backlight_are_compiled_out_when_absent() {
 fn a_point_lights_plan_names_its_cube_grid() {
     let mut s = Scene::builtin_default();
     s.light.kind = LightKind::Point;
-    let plan = Plan::of(&s, [128; 3]);
+    let plan = FramePlan::of(&s, [128; 3]);
     assert!(runs(&plan, "light_shear"));
-    let light = plan.features.iter().find(|f| f.name == "light").unwrap();
+    let light = plan.switches.iter().find(|f| f.name == "light").unwrap();
     assert!(light.value.contains("cube grid"), "{}", light.value);
     let e = crate::passes::light_shear::CubeFrame::new(Vec3::splat(2.0), 128)
         .unwrap()
@@ -139,14 +139,14 @@ fn resources_are_sized_to_the_plan() {
     s.image.width = 10;
     s.image.height = 20;
     s.render.light_method = LightMethod::March;
-    let plan = Plan::of(&s, [16, 8, 4]);
+    let plan = FramePlan::of(&s, [16, 8, 4]);
     let bytes = |n: &str| plan.resources.iter().find(|r| r.name == n).unwrap().bytes;
     assert_eq!(bytes("density"), 4 * 16 * 8 * 4);
     assert_eq!(bytes("light volume"), 4 * 40 * 40 * 40);
     // The shear's grid along an axis light: 40 × 40 columns of 41 slices.
     s.light.direction = [0.0, -1.0, 0.0];
     s.render.light_method = LightMethod::Shear;
-    let plan = Plan::of(&s, [16, 8, 4]);
+    let plan = FramePlan::of(&s, [16, 8, 4]);
     let light = plan
         .resources
         .iter()
@@ -154,7 +154,7 @@ fn resources_are_sized_to_the_plan() {
         .unwrap();
     assert_eq!(light.bytes, 4 * 40 * 40 * 41);
     assert_eq!(bytes("frame"), 16 * 200);
-    assert_eq!(bytes("occupancy"), 4 * 2);
+    assert_eq!(bytes("occupancy bricks"), 4 * 2);
 }
 
 #[test]
@@ -164,9 +164,9 @@ fn bites_slices_and_the_loaf_are_listed() {
     s.slices.count = 3;
     s.crust.shape = CrustShape::Loaf;
     s.crust.browning = 0.1;
-    let plan = Plan::of(&s, [64; 3]);
+    let plan = FramePlan::of(&s, [64; 3]);
     assert!(compiled(&plan, "bites") && compiled(&plan, "slices"));
-    let crust = plan.features.iter().find(|f| f.name == "crust").unwrap();
+    let crust = plan.switches.iter().find(|f| f.name == "crust").unwrap();
     assert!(
         crust.value.contains("loaf") && crust.value.contains("lab"),
         "{}",
@@ -181,26 +181,36 @@ fn bites_slices_and_the_loaf_are_listed() {
 #[test]
 fn occlusion_and_scattering_passes_run_only_when_the_scene_needs_them() {
     let mut s = Scene::builtin_default();
-    let plan = Plan::of(&s, [64; 3]);
+    let plan = FramePlan::of(&s, [64; 3]);
     assert!(!runs(&plan, "occlusion") && !runs(&plan, "scatter"));
     assert!(!has_resource(&plan, "occlusion volume"));
     s.material.diffuse = 1.0;
     s.render.scattering = crate::scene::Scattering::Multiple;
     s.sky.radiance = [0.3; 3];
-    let plan = Plan::of(&s, [64; 3]);
+    let plan = FramePlan::of(&s, [64; 3]);
     assert!(runs(&plan, "occlusion") && runs(&plan, "scatter"));
     let order: Vec<&str> = plan.passes.iter().map(|p| p.name).collect();
-    assert_eq!(order, ["light_shear", "occlusion", "scatter", "march"]);
+    assert_eq!(
+        order,
+        [
+            "light_shear",
+            "occlusion",
+            "scatter",
+            "march",
+            "readback copy"
+        ]
+    );
     let r = &s.render;
-    let ms = plan
+    let volumes: u64 = plan
         .resources
         .iter()
-        .find(|r| r.name == "multiple-scattering volumes")
-        .unwrap();
-    assert_eq!(ms.bytes, 4 * 8 * u64::from(r.scatter_res).pow(3));
+        .filter(|r| r.name.starts_with("scattering "))
+        .map(|r| r.bytes)
+        .sum();
+    assert_eq!(volumes, 4 * 8 * u64::from(r.scatter_res).pow(3));
     // Albedo 0: nothing scatters, so the pass is left out with that reason.
     s.material.diffuse = 0.0;
-    let plan = Plan::of(&s, [64; 3]);
+    let plan = FramePlan::of(&s, [64; 3]);
     assert!(!runs(&plan, "scatter"));
     assert!(plan.left_out.iter().any(|l| l.contains("albedo")));
 }

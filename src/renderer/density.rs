@@ -22,7 +22,7 @@ use std::time::Instant;
 pub use crate::scene::DensityFormat;
 
 /// Host staging for the density upload, at most: the volume goes up in z-slabs this large.
-pub const STAGING_BYTES: u64 = 64 << 20;
+pub const STAGING_BYTES: u64 = crate::plan::STAGING_BYTES;
 
 /// Largest absolute error of a density in [0, 1] stored in `format` and read back: half a
 /// quantisation step (r8, r16), half an ulp of [0.5, 1) (r16f), none (f32).

@@ -133,6 +133,16 @@ impl ScatterVolumes {
     ) -> Result<ScatterRuns> {
         let mut runs = ScatterRuns::default();
         let res = scene.render.scatter_res;
+        // Nothing is kept that this frame's passes do not read (the frame plan's resources).
+        if !f.needs_occlusion() {
+            self.occlusion = None;
+        }
+        if !f.multiple {
+            self.scatter = None;
+        }
+        if !f.needs_occlusion() && !f.multiple {
+            self.counters = None;
+        }
         if f.needs_occlusion() {
             let key = OcclusionKey::of(scene);
             if !self.occlusion.as_ref().is_some_and(|(k, _)| *k == key) {

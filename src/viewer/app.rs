@@ -1,6 +1,8 @@
 //! The viewer's event loop: a winit window, the device opened for it, and a frame rendered
 //! whenever the scene or the window changed (the renderer reuses its light volume when only
-//! the camera or colours changed).
+//! the camera or colours changed). Where the swapchain takes blits, each frame is rendered
+//! and blitted into the swapchain image in one submission, two frames in flight; elsewhere
+//! the frame is read back and its sRGB bytes copied in, one frame at a time.
 
 use super::controls::{self, Action, ScriptEvent};
 use super::pixels;
@@ -59,6 +61,8 @@ pub struct ViewReport {
     /// The last frame reached the swapchain by a GPU blit of the rendered image (not by
     /// copying host bytes).
     pub blitted: bool,
+    /// Sets of per-frame resources the renderer kept (frames that could be in flight).
+    pub frames_in_flight: usize,
     pub validation_errors: u32,
     /// The timeline given in [`ViewOptions::trace`], with the session's frames.
     pub trace: Option<crate::trace::Trace>,
@@ -159,6 +163,9 @@ impl App {
             .ok_or_else(|| Error::Window("the window was opened twice".into()))?;
         // The density is stored as `miga render` stores it (`[render] density_format`).
         let mut renderer = Renderer::with_density(&ctx, &volume, self.scene.render.density_format)?;
+        // Frame N+1 records while frame N runs (blit path; the host path waits per frame).
+        renderer.set_frames_in_flight(FRAMES_IN_FLIGHT)?;
+        self.report.frames_in_flight = FRAMES_IN_FLIGHT;
         if let Some(trace) = self.options.trace.take() {
             renderer.set_trace(trace);
         }
@@ -184,26 +191,30 @@ impl App {
         let Some(extent) = gpu.presenter.prepare(size.width, size.height)? else {
             return Ok(()); // minimised: nothing to draw into
         };
-        let rendered = render_if_needed(
-            gpu,
-            &mut self.scene,
-            &mut self.shown,
-            &mut self.report,
-            self.dirty || self.options.frames.is_some(),
-            extent,
-        )?;
+        let last = self.options.frames == Some(self.report.frames + 1);
+        // A screenshot from a swapchain that cannot be read back is the host bytes.
+        let blit = gpu.presenter.blits(extent) && (!last || gpu.presenter.reads_back());
+        let shown = if blit {
+            self.scene.image.width = extent.width;
+            self.scene.image.height = extent.height;
+            self.shown = None;
+            blit_frame(gpu, &self.scene, last)?
+        } else {
+            let rendered = render_if_needed(
+                gpu,
+                &mut self.scene,
+                &mut self.shown,
+                &mut self.report,
+                self.dirty || self.options.frames.is_some(),
+                extent,
+            )?;
+            host_frame(gpu, self.shown.as_ref(), rendered, last)?
+        };
         self.dirty = false;
-        let Some((_, _, bytes)) = &self.shown else {
+        collect(gpu, &mut self.report);
+        let Some(presented) = shown else {
             return Ok(());
         };
-        let last = self.options.frames == Some(self.report.frames + 1);
-        let presenting = Instant::now();
-        let presented = gpu
-            .presenter
-            .present(bytes, gpu.renderer.last_frame_image(), last)?;
-        if let (true, Some(trace)) = (rendered, gpu.renderer.trace_mut()) {
-            trace.in_frame("present", presenting, Instant::now());
-        }
         match presented {
             Presented::Stale => {
                 self.report.stale_frames += 1;
@@ -324,6 +335,11 @@ impl App {
     /// Drops the device objects, keeping the renderer's timeline in the report.
     fn release_gpu(&mut self) {
         if let Some(gpu) = &mut self.gpu {
+            // The frames still in flight finish into the report and the timeline.
+            if let Err(e) = gpu.renderer.wait_all() {
+                self.error.get_or_insert(e);
+            }
+            collect(gpu, &mut self.report);
             self.report.trace = gpu.renderer.take_trace();
         }
         self.gpu = None;
@@ -332,6 +348,67 @@ impl App {
     fn fail(&mut self, event_loop: &ActiveEventLoop, error: Error) {
         self.error.get_or_insert(error);
         event_loop.exit();
+    }
+}
+
+/// Frames the viewer keeps in flight on the blit path.
+const FRAMES_IN_FLIGHT: usize = 2;
+
+/// Renders `scene` and blits it into an acquired swapchain image in one submission, then
+/// presents it, without waiting for it (unless it is the `last`, whose screenshot is read).
+/// `None` when there was no swapchain image to draw into.
+fn blit_frame(gpu: &mut Gpu, scene: &Scene, last: bool) -> Result<Option<Presented>> {
+    let Gpu {
+        presenter,
+        renderer,
+    } = gpu;
+    let slot = renderer.wait_next_slot()?;
+    let Some(acquired) = presenter.acquire_for(slot, last)? else {
+        return Ok(Some(Presented::Stale));
+    };
+    let mut record = |cmd, image: &crate::vk::memory::Image| {
+        presenter.record_blit(cmd, &acquired, image, last);
+    };
+    let epilogue = Presenter::epilogue(&acquired, &mut record);
+    renderer.submit(scene, false, Some(epilogue))?;
+    let presenting = Instant::now();
+    presenter.queue_present(&acquired)?;
+    renderer.note_in_frame("present", presenting, Instant::now());
+    let captured = if last {
+        renderer.wait_all()?;
+        presenter.captured()?
+    } else {
+        None
+    };
+    Ok(Some(Presented::Shown { captured }))
+}
+
+/// Presents the host bytes in `shown` (rendered and read back when `rendered`).
+fn host_frame(
+    gpu: &mut Gpu,
+    shown: Option<&(u32, u32, Vec<u8>)>,
+    rendered: bool,
+    last: bool,
+) -> Result<Option<Presented>> {
+    let Some((_, _, bytes)) = shown else {
+        return Ok(None);
+    };
+    let presenting = Instant::now();
+    let presented = gpu.presenter.present(bytes, last)?;
+    if rendered {
+        gpu.renderer
+            .note_in_frame("present", presenting, Instant::now());
+    }
+    Ok(Some(presented))
+}
+
+/// Moves the frames the renderer completed into the report (the first's timings, the last).
+fn collect(gpu: &mut Gpu, report: &mut ViewReport) {
+    for frame in gpu.renderer.take_completed() {
+        if report.last.is_none() {
+            report.first_timings = frame.timings.clone();
+        }
+        report.last = Some(frame);
     }
 }
 
@@ -354,6 +431,7 @@ fn render_if_needed(
     scene.image.width = extent.width;
     scene.image.height = extent.height;
     let frame = gpu.renderer.render(scene)?;
+    collect(gpu, report);
     if report.last.is_none() {
         report.first_timings = frame.timings.clone();
     }

@@ -3,6 +3,7 @@
 //! runs the window's event loop.
 
 pub mod app;
+pub mod blit;
 pub mod controls;
 pub mod pixels;
 pub mod present;

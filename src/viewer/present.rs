@@ -1,8 +1,9 @@
-//! Presenting frames: the renderer's linear RGBA32F image is blitted into the acquired sRGB
-//! swapchain image (the blit encodes sRGB) and presented. Where the device cannot blit into
-//! the swapchain's format, host sRGB bytes go through a staging buffer instead. On request the
-//! presented image is copied back for a screenshot. One frame in flight (the renderer waits on
-//! its own work anyway).
+//! Presenting frames. Where the device can, the renderer's linear RGBA32F image is blitted
+//! into the acquired sRGB swapchain image (the blit encodes sRGB) inside the frame's own
+//! submission, with two frames in flight and no host round trip (`blit.rs`). Where it cannot
+//! blit into the swapchain's format, host sRGB bytes go through a staging buffer instead, one
+//! frame at a time (this file). On request the presented image is copied back for a
+//! screenshot.
 
 use crate::error::{Error, Result, VkContext};
 use crate::vk::commands::{barrier, Access};
@@ -39,21 +40,24 @@ pub enum Presented {
 
 /// The window's surface and swapchain, and what copying frames into it needs.
 pub struct Presenter {
-    ctx: Arc<Context>,
+    pub(super) ctx: Arc<Context>,
     // Declared before `surface`: a swapchain is destroyed before its surface.
-    swapchain: Option<Swapchain>,
+    pub(super) swapchain: Option<Swapchain>,
     surface: Surface,
     staging: Option<Buffer>,
-    readback: Option<Buffer>,
+    pub(super) readback: Option<Buffer>,
     cmd: vk::CommandBuffer,
     fence: vk::Fence,
     acquired: vk::Semaphore,
+    /// The blit path's acquire semaphores, one per renderer frame slot (reused once that
+    /// slot's fence was waited for).
+    pub(super) slot_acquired: Vec<vk::Semaphore>,
     /// One per swapchain image: a present may still wait on it until the image comes back.
-    finished: Vec<vk::Semaphore>,
+    pub(super) finished: Vec<vk::Semaphore>,
     vsync: bool,
-    stale: bool,
+    pub(super) stale: bool,
     created: u32,
-    blitted: bool,
+    pub(super) blitted: bool,
 }
 
 impl Presenter {
@@ -86,6 +90,7 @@ impl Presenter {
             cmd,
             fence: vk::Fence::null(),
             acquired: vk::Semaphore::null(),
+            slot_acquired: Vec::new(),
             finished: Vec::new(),
             vsync,
             stale: true,
@@ -161,12 +166,7 @@ impl Presenter {
 
     /// Copies `pixels` (the swapchain's extent, 4 bytes each in its byte order) into the next
     /// image and presents it; with `capture`, also reads the image back before presenting.
-    pub fn present(
-        &mut self,
-        pixels: &[u8],
-        source: Option<&Image>,
-        capture: bool,
-    ) -> Result<Presented> {
+    pub fn present(&mut self, pixels: &[u8], capture: bool) -> Result<Presented> {
         let ctx = Arc::clone(&self.ctx);
         let Some(sc) = &self.swapchain else {
             return Ok(Presented::Stale);
@@ -191,14 +191,8 @@ impl Presenter {
         };
         let image = sc.images[index as usize];
         let read_back = capture && readable;
-        // The frame's own image, blitted (with the sRGB encoding done by the swapchain
-        // format) when the device can; else the host bytes, copied.
-        let blit = source.filter(|src| {
-            self.can_blit(sc.format)
-                && (src.extent.width, src.extent.height) == (extent.width, extent.height)
-        });
-        self.blitted = blit.is_some();
-        self.record(image, extent, read_back, blit)?;
+        self.blitted = false;
+        self.record(image, extent, read_back)?;
         let finished = self.finished[index as usize];
         self.submit(finished)?;
         let presented = sc.present(index, finished)?;
@@ -235,14 +229,8 @@ impl Presenter {
                 MemoryLocation::CpuToGpu,
             )?);
         }
-        if read_back && self.readback.is_none() {
-            self.readback = Some(Buffer::new(
-                ctx,
-                "present readback",
-                bytes,
-                vk::BufferUsageFlags::TRANSFER_DST,
-                MemoryLocation::GpuToCpu,
-            )?);
+        if read_back {
+            self.ensure_readback(bytes)?;
         }
         if let Some(staging) = &mut self.staging {
             staging.write(pixels)?;
@@ -250,9 +238,24 @@ impl Presenter {
         Ok(())
     }
 
+    /// Makes sure a readback buffer of `bytes` exists for a screenshot.
+    pub(super) fn ensure_readback(&mut self, bytes: u64) -> Result<()> {
+        if self.readback.is_none() {
+            self.readback = Some(Buffer::new(
+                &self.ctx,
+                "present readback",
+                bytes,
+                vk::BufferUsageFlags::TRANSFER_DST,
+                MemoryLocation::GpuToCpu,
+            )?);
+        }
+        Ok(())
+    }
+
     /// Whether frames can be blitted from RGBA32F into swapchain images of `format`: only
-    /// into an sRGB format (so the blit encodes) and where both formats support blits.
-    fn can_blit(&self, format: vk::Format) -> bool {
+    /// into an sRGB format (so the blit encodes) and where both formats support blits
+    /// (vkGetPhysicalDeviceFormatProperties: BLIT_SRC on RGBA32F, BLIT_DST on `format`).
+    pub(super) fn can_blit(&self, format: vk::Format) -> bool {
         let srgb = matches!(
             format,
             vk::Format::B8G8R8A8_SRGB | vk::Format::R8G8B8A8_SRGB
@@ -273,13 +276,7 @@ impl Presenter {
         self.blitted
     }
 
-    fn record(
-        &self,
-        image: vk::Image,
-        extent: vk::Extent2D,
-        read_back: bool,
-        blit: Option<&Image>,
-    ) -> Result<()> {
+    fn record(&self, image: vk::Image, extent: vk::Extent2D, read_back: bool) -> Result<()> {
         let (ctx, cmd) = (&self.ctx, self.cmd);
         let device = &ctx.device;
         let begin = vk::CommandBufferBeginInfo::default()
@@ -289,6 +286,25 @@ impl Presenter {
             .vk("vkResetCommandBuffer")?;
         // SAFETY: as above.
         unsafe { device.begin_command_buffer(cmd, &begin) }.vk("vkBeginCommandBuffer")?;
+        self.record_into(cmd, image, extent, read_back, None);
+        // SAFETY: recording.
+        unsafe { device.end_command_buffer(cmd) }.vk("vkEndCommandBuffer")
+    }
+
+    /// Records into `cmd` the write of swapchain image `image`: a blit of `blit` (the
+    /// renderer's image, in TRANSFER_SRC_OPTIMAL with its writes visible to transfers) or a
+    /// copy of the staged host bytes; then the copy back for a screenshot, and the hand-over
+    /// to the presentation engine.
+    pub(super) fn record_into(
+        &self,
+        cmd: vk::CommandBuffer,
+        image: vk::Image,
+        extent: vk::Extent2D,
+        read_back: bool,
+        blit: Option<&Image>,
+    ) {
+        let ctx = &self.ctx;
+        let device = &ctx.device;
         ctx.labels.begin(cmd, "present");
         // The copy overwrites the whole image, once the acquire semaphore has been waited on.
         barrier(ctx, cmd, Some(image), ACQUIRED, Access::TRANSFER_WRITE);
@@ -309,10 +325,10 @@ impl Presenter {
                 .src_offsets([vk::Offset3D::default(), corner])
                 .dst_subresource(layers)
                 .dst_offsets([vk::Offset3D::default(), corner]);
-            // SAFETY: recording; the renderer left `src` in TRANSFER_SRC_OPTIMAL with its
-            // writes visible to transfers, and keeps it alive until this copy has finished
-            // (the fence is waited on before the next present, two renders before it is
-            // dropped); the swapchain image is in TRANSFER_DST_OPTIMAL.
+            // SAFETY: recording into the frame's own command buffer, after the march left
+            // `src` in TRANSFER_SRC_OPTIMAL with its writes visible to transfers; the frame's
+            // fence is waited for before `src` is reused or dropped. The swapchain image is in
+            // TRANSFER_DST_OPTIMAL.
             unsafe {
                 device.cmd_blit_image(
                     cmd,
@@ -337,24 +353,23 @@ impl Presenter {
             };
         }
         let last = match self.readback.as_ref().filter(|_| read_back) {
-            Some(readback) => self.record_read_back(image, region, readback),
+            Some(readback) => self.record_read_back(cmd, image, region, readback),
             None => Access::TRANSFER_WRITE,
         };
         // The presentation engine reads the image after the present's semaphore wait.
         barrier(ctx, cmd, Some(image), last, PRESENT);
         ctx.labels.end(cmd);
-        // SAFETY: recording.
-        unsafe { device.end_command_buffer(cmd) }.vk("vkEndCommandBuffer")
     }
 
     /// Copies the image just written into `readback`; returns the image's last access.
     fn record_read_back(
         &self,
+        cmd: vk::CommandBuffer,
         image: vk::Image,
         region: vk::BufferImageCopy,
         readback: &Buffer,
     ) -> Access {
-        let (ctx, cmd) = (&self.ctx, self.cmd);
+        let ctx = &self.ctx;
         // The copy back reads what was just written.
         barrier(
             ctx,
@@ -415,6 +430,9 @@ impl Drop for Presenter {
         // SAFETY: the device is idle, so nothing uses these any more; null handles are
         // ignored by the destroy calls.
         unsafe {
+            for s in self.slot_acquired.drain(..) {
+                device.destroy_semaphore(s, None);
+            }
             device.destroy_semaphore(self.acquired, None);
             device.destroy_fence(self.fence, None);
             device.free_command_buffers(self.ctx.command_pool, &[self.cmd]);
@@ -423,7 +441,7 @@ impl Drop for Presenter {
     }
 }
 
-fn semaphore(ctx: &Context, name: &str) -> Result<vk::Semaphore> {
+pub(super) fn semaphore(ctx: &Context, name: &str) -> Result<vk::Semaphore> {
     // SAFETY: valid device.
     let s = unsafe {
         ctx.device

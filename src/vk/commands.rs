@@ -1,8 +1,132 @@
-//! One-shot command submission and the one barrier helper.
+//! One-shot command submission, a reusable command buffer with its fence (one per frame in
+//! flight), and the one barrier helper.
 
 use super::context::Context;
 use crate::error::{Result, VkContext};
 use ash::vk;
+use std::sync::Arc;
+
+/// A primary command buffer and the fence of its last submission, reused frame after frame:
+/// [`Recorder::begin`] waits for the previous submission, so recording frame N+1 into another
+/// recorder can overlap frame N on the GPU.
+pub struct Recorder {
+    ctx: Arc<Context>,
+    pub cmd: vk::CommandBuffer,
+    fence: vk::Fence,
+    /// Submitted and not yet waited for.
+    pending: bool,
+}
+
+impl Recorder {
+    /// Allocates the command buffer and a signalled fence, both named `name`.
+    pub fn new(ctx: &Arc<Context>, name: &str) -> Result<Self> {
+        let device = &ctx.device;
+        let info = vk::CommandBufferAllocateInfo::default()
+            .command_pool(ctx.command_pool)
+            .level(vk::CommandBufferLevel::PRIMARY)
+            .command_buffer_count(1);
+        // SAFETY: the pool belongs to this device and is only used from this thread.
+        let cmd =
+            unsafe { device.allocate_command_buffers(&info) }.vk("vkAllocateCommandBuffers")?[0];
+        let signalled = vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED);
+        // SAFETY: valid device.
+        let fence = match unsafe { device.create_fence(&signalled, None) } {
+            Ok(f) => f,
+            Err(r) => {
+                // SAFETY: never submitted.
+                unsafe { device.free_command_buffers(ctx.command_pool, &[cmd]) };
+                return Err(crate::error::Error::Vulkan {
+                    call: "vkCreateFence",
+                    result: r,
+                });
+            }
+        };
+        ctx.labels.name(cmd, name);
+        ctx.labels.name(fence, &format!("{name} fence"));
+        Ok(Recorder {
+            ctx: Arc::clone(ctx),
+            cmd,
+            fence,
+            pending: false,
+        })
+    }
+
+    /// True while a submission has not been waited for.
+    pub fn pending(&self) -> bool {
+        self.pending
+    }
+
+    /// Waits for the last submission (if it was not waited for yet).
+    pub fn wait(&mut self) -> Result<()> {
+        if self.pending {
+            // SAFETY: the fence was submitted with the last batch.
+            unsafe {
+                self.ctx
+                    .device
+                    .wait_for_fences(&[self.fence], true, u64::MAX)
+            }
+            .vk("vkWaitForFences")?;
+            self.pending = false;
+        }
+        Ok(())
+    }
+
+    /// Waits for the last submission, then starts recording anew.
+    pub fn begin(&mut self) -> Result<vk::CommandBuffer> {
+        self.wait()?;
+        let device = &self.ctx.device;
+        // SAFETY: the GPU is done with `cmd` (fence waited); the pool allows resets.
+        unsafe { device.reset_command_buffer(self.cmd, vk::CommandBufferResetFlags::empty()) }
+            .vk("vkResetCommandBuffer")?;
+        let begin = vk::CommandBufferBeginInfo::default()
+            .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+        // SAFETY: as above.
+        unsafe { device.begin_command_buffer(self.cmd, &begin) }.vk("vkBeginCommandBuffer")?;
+        Ok(self.cmd)
+    }
+
+    /// Ends recording and submits, waiting on `wait` (a semaphore and the stage that waits)
+    /// and signalling `signal`; does not wait for the GPU.
+    pub fn submit(
+        &mut self,
+        wait: Option<(vk::Semaphore, vk::PipelineStageFlags)>,
+        signal: Option<vk::Semaphore>,
+    ) -> Result<()> {
+        let device = &self.ctx.device;
+        // SAFETY: `cmd` is recording (begun by `begin`).
+        unsafe { device.end_command_buffer(self.cmd) }.vk("vkEndCommandBuffer")?;
+        let waits: Vec<vk::Semaphore> = wait.iter().map(|w| w.0).collect();
+        let stages: Vec<vk::PipelineStageFlags> = wait.iter().map(|w| w.1).collect();
+        let signals: Vec<vk::Semaphore> = signal.into_iter().collect();
+        let cmds = [self.cmd];
+        let submit = [vk::SubmitInfo::default()
+            .wait_semaphores(&waits)
+            .wait_dst_stage_mask(&stages)
+            .command_buffers(&cmds)
+            .signal_semaphores(&signals)];
+        // SAFETY: the fence is signalled (waited in `begin`) and unused by the GPU.
+        unsafe { device.reset_fences(&[self.fence]) }.vk("vkResetFences")?;
+        // SAFETY: `cmd` is executable; the queue is used from this thread only.
+        unsafe { device.queue_submit(self.ctx.queue, &submit, self.fence) }.vk("vkQueueSubmit")?;
+        self.pending = true;
+        Ok(())
+    }
+}
+
+impl Drop for Recorder {
+    fn drop(&mut self) {
+        if self.wait().is_err() {
+            let _ = self.ctx.wait_idle();
+        }
+        // SAFETY: the GPU is done with both (fence waited or device idle).
+        unsafe {
+            self.ctx.device.destroy_fence(self.fence, None);
+            self.ctx
+                .device
+                .free_command_buffers(self.ctx.command_pool, &[self.cmd]);
+        }
+    }
+}
 
 /// Records commands with `record`, submits them, and waits for the GPU to finish.
 pub fn one_shot<T>(

@@ -65,6 +65,8 @@ pub struct Context {
     pub command_pool: vk::CommandPool,
     pub labels: Labels,
     pub allocator: ManuallyDrop<Mutex<Allocator>>,
+    /// Allocations made through [`crate::vk::memory`] since the context was created.
+    pub(crate) allocations_made: std::sync::atomic::AtomicU64,
     validation: bool,
 }
 
@@ -213,6 +215,7 @@ impl Context {
             command_pool,
             labels,
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
+            allocations_made: std::sync::atomic::AtomicU64::new(0),
             validation,
         })
     }

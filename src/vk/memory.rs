@@ -1,5 +1,6 @@
 //! Named RAII buffers and images on gpu-allocator. Drop frees the allocation and destroys
-//! the handle; callers wait for the GPU (one-shot fences) before dropping.
+//! the handle; callers wait for the GPU (fences) before dropping. [`live_allocations`] is the
+//! allocator's own report of what is allocated, [`allocations_made`] counts allocations.
 
 use super::context::Context;
 use crate::error::{Error, Result, VkContext};
@@ -19,6 +20,8 @@ fn allocate(
         .allocator
         .lock()
         .map_err(|_| Error::Internal("GPU allocator lock poisoned".into()))?;
+    ctx.allocations_made
+        .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     allocator
         .allocate(&AllocationCreateDesc {
             name,
@@ -31,6 +34,38 @@ fn allocate(
             name: name.to_string(),
             source,
         })
+}
+
+/// One live allocation, as the allocator reports it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LiveAllocation {
+    /// The name it was allocated with (the buffer's or image's name).
+    pub name: String,
+    /// Bytes the allocator set aside: the resource's memory requirements, alignment included.
+    pub size: u64,
+}
+
+/// Every allocation live now, from the allocator's own report, in no particular order.
+pub fn live_allocations(ctx: &Context) -> Result<Vec<LiveAllocation>> {
+    let allocator = ctx
+        .allocator
+        .lock()
+        .map_err(|_| Error::Internal("GPU allocator lock poisoned".into()))?;
+    Ok(allocator
+        .generate_report()
+        .allocations
+        .into_iter()
+        .map(|a| LiveAllocation {
+            name: a.name,
+            size: a.size,
+        })
+        .collect())
+}
+
+/// How many allocations were made on `ctx` so far (freed ones included).
+pub fn allocations_made(ctx: &Context) -> u64 {
+    ctx.allocations_made
+        .load(std::sync::atomic::Ordering::Relaxed)
 }
 
 fn free(ctx: &Context, allocation: Allocation) {

@@ -13,7 +13,7 @@ fn roomy() -> DeviceLimits {
 }
 
 fn checked(s: &Scene, dims: [usize; 3], limits: &DeviceLimits) -> Result<()> {
-    check(&Plan::of(s, dims), s, dims, limits)
+    check(&FramePlan::of(s, dims), s, dims, limits)
 }
 
 fn message(r: Result<()>) -> String {
@@ -108,11 +108,7 @@ fn the_plans_total_over_the_heap_lists_what_takes_the_memory() {
         ..roomy()
     };
     checked(&s, [128; 3], &limits).unwrap();
-    let total: u64 = Plan::of(&s, [512; 3])
-        .resources
-        .iter()
-        .map(|r| r.bytes)
-        .sum();
+    let total = FramePlan::of(&s, [512; 3]).frame_bytes();
     let err = message(checked(&s, [512; 3], &limits));
     assert!(err.contains(&human_bytes(total)), "{err}");
     assert!(
