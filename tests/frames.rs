@@ -7,7 +7,7 @@ mod common;
 
 use common::gpu::with_validated_context;
 use common::scenes::smooth_volume;
-use miga::plan::{FramePlan, Lifetime};
+use miga::plan::{FramePlan, Lifetime, PlannedResource};
 use miga::renderer::{Frame, Renderer};
 use miga::scene::{LightKind, LightMethod, Scattering, Scene, ShadowMode};
 use miga::vk::memory::{allocations_made, live_allocations};
@@ -72,6 +72,7 @@ fn live(ctx: &Context) -> BTreeMap<String, (u32, u64)> {
 fn assert_matches(name: &str, plan: &FramePlan, ctx: &Context) {
     let live = live(ctx);
     let mut planned: BTreeMap<String, (u32, u64)> = BTreeMap::new();
+    let mut padded: BTreeMap<String, u64> = BTreeMap::new();
     for r in plan
         .resources
         .iter()
@@ -80,6 +81,7 @@ fn assert_matches(name: &str, plan: &FramePlan, ctx: &Context) {
         let e = planned.entry(r.name.to_string()).or_insert((0, 0));
         e.0 += r.copies;
         e.1 += r.total_bytes();
+        *padded.entry(r.name.to_string()).or_default() += u64::from(r.copies) * aligned(r);
     }
     let names = |m: &BTreeMap<String, (u32, u64)>| {
         m.iter().map(|(k, v)| (k.clone(), v.0)).collect::<Vec<_>>()
@@ -89,13 +91,13 @@ fn assert_matches(name: &str, plan: &FramePlan, ctx: &Context) {
         names(&planned),
         "{name}: allocated vs planned"
     );
-    for (resource, &(copies, bytes)) in &planned {
+    for (resource, &(_, bytes)) in &planned {
         let allocated = live[resource].1;
-        // Images round rows and slices up to the device's tiling; a few KiB per copy at most.
-        let slack = u64::from(copies) * (4096 + bytes / 4);
+        let most = padded[resource];
         assert!(
-            allocated >= bytes && allocated <= bytes + slack,
-            "{name}: {resource} planned {bytes} B, allocated {allocated} B"
+            allocated >= bytes && allocated <= most,
+            "{name}: {resource} planned {bytes} B (at most {most} B aligned), allocated \
+             {allocated} B"
         );
     }
     let total: u64 = live.values().map(|v| v.1).sum();
@@ -104,6 +106,13 @@ fn assert_matches(name: &str, plan: &FramePlan, ctx: &Context) {
         "{name}: {total} < {}",
         plan.frame_bytes()
     );
+}
+
+/// The most a device may set aside for `r`: rows padded to 256 bytes, plus 4 KiB of
+/// allocation alignment (lavapipe pads rows to 64 bytes: a 24³ r32f volume takes 72 KiB).
+fn aligned(r: &PlannedResource) -> u64 {
+    let row = (u64::from(r.extent[0]) * r.format.bytes()).div_ceil(256) * 256;
+    row * u64::from(r.extent[1]) * u64::from(r.extent[2]) + 4096
 }
 
 #[test]
