@@ -308,8 +308,8 @@ pub fn grow(cfg: &GrowConfig, dir: &mut Director, progress: &mut dyn FnMut(f32))
     let cells = cfg.n.pow(3);
     let mut g = Grower {
         cfg,
-        zone: vec![0; cells],
-        tag: vec![0; cells],
+        zone: super::grid::zeroed(cells),
+        tag: super::grid::zeroed(cells),
         rng: ChaCha8Rng::seed_from_u64(cfg.seed),
         occupied: 0,
     };

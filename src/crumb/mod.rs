@@ -22,6 +22,7 @@
 pub mod compress;
 pub mod face;
 pub mod flows;
+mod grid;
 pub mod grow;
 pub mod ode;
 mod params;

@@ -177,7 +177,7 @@ impl Buckets {
         Buckets {
             edge,
             per_axis,
-            slot: vec![0; per_axis.pow(3)],
+            slot: super::grid::zeroed(per_axis.pow(3)),
         }
     }
 
@@ -261,7 +261,7 @@ pub fn grow_rounds(
     let cells = cfg.n.pow(3);
     let f = Field {
         cfg,
-        zone: (0..cells).map(|_| AtomicU32::new(0)).collect(),
+        zone: super::grid::zeroed_atomic(cells),
         tag: if cfg.separation == 0 {
             (0..cells).map(|_| AtomicU16::new(0)).collect()
         } else {
