@@ -44,3 +44,19 @@ fn advise_huge(ptr: *const u8, len: usize) {
     #[cfg(not(target_os = "linux"))]
     let _ = (ptr, len);
 }
+
+/// Asks the CPU to fetch the cache line holding `r` (no effect on x86_64's results, none at
+/// all elsewhere): the grower's phases touch scattered cells, and issuing the fetches for
+/// the next few particles ahead of time lets their misses overlap.
+#[inline(always)]
+pub(crate) fn prefetch<T>(r: &T) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        // SAFETY: SSE is part of x86_64's baseline; a prefetch never faults and changes
+        // no memory, and `r` is a live reference anyway.
+        unsafe { _mm_prefetch::<_MM_HINT_T0>((r as *const T).cast::<i8>()) };
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = r;
+}

@@ -13,22 +13,31 @@
 //!    is exactly when the sequential algorithm would have found it no longer free. The loser
 //!    loses its turn this round (the sequential algorithm would have popped on to its next
 //!    free candidate in the same iteration); the candidate is dropped, as it is no longer free
-//!    for it anyway. A proposal lookup grid of (s+1)³-voxel buckets holds the kept proposals,
-//!    at most one per bucket, so each test reads the 8 (s = 1) to 27 buckets the cube meets.
+//!    for it anyway. The kept proposals are looked up by (s+1)³-voxel bucket, at most one
+//!    per bucket, in a table that stays in cache ([`resolve`]), so each test reads the 8
+//!    (s = 1) to 27 buckets the cube meets.
 //! 3. **Stamp** (parallel): kept proposals are ≥ s+1 apart, so no stamp covers another's
 //!    cell; the zone of a cell only ever moves 0 → i → CROWDED, which compare-and-swap reaches
 //!    in any order, so the field after the stamps does not depend on their order.
-//! 4. **Queue** (parallel, fused with the next round's propose): each winner takes its flow
-//!    step and adds neighbours to its contour. With s ≥ 1, a neighbour that is free for i
-//!    after the stamps is reached by i alone, so marking it queued (bit [`QUEUED`] of its
-//!    zone, in place of the sequential run's tag grid) touches a cell no other particle reads
-//!    as free. With s = 0 two particles may queue the same cell, and rounds run on one thread.
+//! 4. **Queue** (parallel, right after each winner's stamp, while its cube is in cache):
+//!    each winner takes its flow step and adds neighbours to its contour. With s ≥ 1 every
+//!    neighbour of a winner h lies in h's cube, so after i's own stamp it is i's (maybe
+//!    queued), occupied or CROWDED; i queues one that is i's by compare-and-swap to
+//!    `QUEUED | i` (bit [`QUEUED`] of its zone, in place of the sequential run's tag grid),
+//!    which no other particle reads as free. Another winner's stamp in the same phase may
+//!    still turn it CROWDED, before or after: then it is never free again, and propose drops
+//!    it unread either way, so the contour's free candidates, and the bytes, are the same in
+//!    any order. With s = 0 two particles may queue the same cell, and rounds run on one
+//!    thread, stamping in phase 2 and queueing after all stamps.
 //!
 //! Random numbers come from one ChaCha8 stream per particle (seeded from the run's seed and
 //! the particle's id) instead of one shared stream, so a particle's draws do not depend on
 //! who else drew first. Seeding (positions and lifetime classes) uses the run's own stream in
 //! particle order, as the sequential run does.
 
+mod resolve;
+
+use super::grid::prefetch;
 use super::grow::{
     draw_lifetime, joining_neighbours, EndedBy, GrowConfig, GrowReport, Grown, CROWDED, OCCUPIED,
 };
@@ -46,6 +55,9 @@ pub const QUEUED: u32 = 1 << 30;
 /// Fewest live particles for which a phase is split across threads.
 const PAR_MIN: usize = 64;
 
+/// How many particles ahead a phase fetches the memory the next particles will touch.
+const AHEAD: usize = 6;
+
 /// The growth direction at a voxel, callable from every thread.
 pub type SyncDirector<'a> = dyn Fn([usize; 3]) -> Result<Option<[f64; 3]>> + Sync + 'a;
 
@@ -57,7 +69,7 @@ struct Particle {
     rng: Box<ChaCha8Rng>,
     /// The free candidate proposed this round.
     pick: Option<u32>,
-    /// The cell won last round, whose neighbours are still to queue.
+    /// The cell won this round, to stamp and whose neighbours to queue.
     won: Option<u32>,
     err: Option<Box<Error>>,
 }
@@ -104,6 +116,14 @@ impl Field<'_> {
         let (lo, hi) = self
             .cfg
             .stamp_box(h, |i| self.zone[i].load(Relaxed) == OCCUPIED | id);
+        // Fetch every row first: compare-and-swap waits for each miss in turn.
+        for cz in lo[2]..=hi[2] {
+            for cy in lo[1]..=hi[1] {
+                let row = ((cz * n + cy) * n) as usize;
+                prefetch(&self.zone[row + lo[0] as usize]);
+                prefetch(&self.zone[row + hi[0] as usize]);
+            }
+        }
         for cz in lo[2]..=hi[2] {
             for cy in lo[1]..=hi[1] {
                 let row = ((cz * n + cy) * n) as usize;
@@ -136,13 +156,50 @@ impl Field<'_> {
                 }
             } else {
                 let z = &self.zone[w as usize];
-                if z.load(Relaxed) == id {
-                    z.store(QUEUED | id, Relaxed);
+                let mine = z.load(Relaxed) == id
+                    && z.compare_exchange(id, QUEUED | id, Relaxed, Relaxed)
+                        .is_ok();
+                if mine {
                     p.contour.push_back(w);
                 }
             }
         });
         Ok(())
+    }
+}
+
+impl Field<'_> {
+    /// Fetches what proposing will read for `p`: the oldest candidate's zone.
+    fn ahead_propose(&self, p: &Particle) {
+        if let Some(&c) = p.contour.front() {
+            prefetch(&self.zone[c as usize]);
+        }
+    }
+
+    /// Fetches what stamping and queueing `p`'s won cell will touch: the rows of its cube,
+    /// its random stream and the end of its contour.
+    fn ahead_stamp(&self, p: &Particle) {
+        let Some(h) = p.won else { return };
+        let n = self.cfg.n;
+        let s = self.cfg.separation as usize;
+        let [x, y, z] = self.cfg.coords(h);
+        for cz in z.saturating_sub(s)..=(z + s).min(n - 1) {
+            for cy in y.saturating_sub(s)..=(y + s).min(n - 1) {
+                let row = (cz * n + cy) * n;
+                prefetch(&self.zone[row + x.saturating_sub(s)]);
+                prefetch(&self.zone[row + (x + s).min(n - 1)]);
+            }
+        }
+        let rng: &ChaCha8Rng = &p.rng;
+        let bytes = std::mem::size_of::<ChaCha8Rng>();
+        let base = (rng as *const ChaCha8Rng).cast::<u8>();
+        for off in (0..bytes).step_by(64) {
+            // SAFETY: `off` < the stream's size, so the byte lies inside it.
+            prefetch(unsafe { &*base.add(off) });
+        }
+        if let Some(back) = p.contour.back() {
+            prefetch(back);
+        }
     }
 }
 
@@ -162,59 +219,27 @@ fn reach(cell: &AtomicU32, id: u32) {
     }
 }
 
-/// Phase 2's lookup: the proposals kept this round, one per bucket of edge s + 1 (two cells
-/// in one bucket are within s of each other), each slot tagged with its round.
-struct Buckets {
-    edge: usize,
-    per_axis: usize,
-    slot: Vec<u64>,
-}
-
-impl Buckets {
-    fn new(n: usize, s: u32) -> Self {
-        let edge = s as usize + 1;
-        let per_axis = if s == 0 { 0 } else { n.div_ceil(edge) };
-        Buckets {
-            edge,
-            per_axis,
-            slot: super::grid::zeroed(per_axis.pow(3)),
-        }
-    }
-
-    /// Keeps `h` in round `round` unless a proposal kept this round lies within `s` of it.
-    fn keep(&mut self, f: &Field, h: u32, round: u32) -> bool {
-        let s = f.cfg.separation as usize;
-        let c = f.cfg.coords(h);
-        let e = self.edge;
-        let lo = c.map(|v| v.saturating_sub(s) / e);
-        let hi = c.map(|v| (v + s).min(f.cfg.n - 1) / e);
-        let pa = self.per_axis;
-        for bz in lo[2]..=hi[2] {
-            for by in lo[1]..=hi[1] {
-                for bx in lo[0]..=hi[0] {
-                    let o = self.slot[(bz * pa + by) * pa + bx];
-                    if (o >> 32) as u32 == round {
-                        let q = f.cfg.coords(o as u32);
-                        if (0..3).all(|a| c[a].abs_diff(q[a]) <= s) {
-                            return false;
-                        }
-                    }
-                }
+/// Runs `f` on every item, split across `pool`'s threads when there is one and enough work,
+/// calling `ahead` on the item [`AHEAD`] places on first (to fetch its memory).
+fn each<T: Send>(
+    pool: Option<&ThreadPool>,
+    items: &mut [T],
+    ahead: impl Fn(&T) + Sync + Send,
+    f: impl Fn(&mut T) + Sync + Send,
+) {
+    let run = |chunk: &mut [T]| {
+        for k in 0..chunk.len() {
+            if let Some(next) = chunk.get(k + AHEAD) {
+                ahead(next);
             }
+            f(&mut chunk[k]);
         }
-        let b = c.map(|v| v / e);
-        self.slot[(b[2] * pa + b[1]) * pa + b[0]] = (u64::from(round) << 32) | u64::from(h);
-        true
-    }
-}
-
-/// Runs `f` on every item, split across `pool`'s threads when there is one and enough work.
-fn each<T: Send>(pool: Option<&ThreadPool>, items: &mut [T], f: impl Fn(&mut T) + Sync + Send) {
+    };
     match pool {
         Some(pool) if items.len() >= PAR_MIN => pool.install(|| {
-            items.par_iter_mut().with_min_len(16).for_each(f);
+            items.par_chunks_mut(64).for_each(run);
         }),
-        _ => items.iter_mut().for_each(f),
+        _ => run(items),
     }
 }
 
@@ -278,31 +303,12 @@ pub fn grow_rounds(
         .map(|p| p.left + 1)
         .sum::<u64>()
         .clamp(1, cells as u64) as f64;
-    let mut buckets = Buckets::new(cfg.n, cfg.separation);
+    let mut kept = resolve::Kept::new(cfg.n, cfg.separation, parts.len());
     let mut ended_by = EndedBy::MaxIterations;
     let mut iterations = 0;
     let failed = AtomicBool::new(false);
-    loop {
-        let finishing = iterations >= cfg.max_iterations;
-        each(pool, &mut parts, |p| {
-            if let Some(h) = p.won.take() {
-                if let Err(e) = f.queue(p, h, dir) {
-                    p.err = Some(Box::new(e));
-                    failed.store(true, Relaxed);
-                }
-            }
-            if !finishing {
-                f.propose(p);
-            }
-        });
-        if failed.load(Relaxed) {
-            if let Some(e) = parts.iter_mut().find_map(|p| p.err.take()) {
-                return Err(*e);
-            }
-        }
-        if finishing {
-            break;
-        }
+    while iterations < cfg.max_iterations {
+        each(pool, &mut parts, |p| f.ahead_propose(p), |p| f.propose(p));
         iterations += 1;
         let round = iterations as u32;
         // Phase 2, in particle order; the dead (no proposal) leave the list.
@@ -310,17 +316,17 @@ pub fn grow_rounds(
             let Some(h) = p.pick.take() else {
                 return false;
             };
-            let kept = if cfg.separation == 0 {
-                // No bucket grid: a proposal loses to an earlier one on the same cell.
+            let won = if cfg.separation == 0 {
+                // No bucket table: a proposal loses to an earlier one on the same cell.
                 let free = f.zone[h as usize].load(Relaxed) & OCCUPIED == 0;
                 if free {
                     f.stamp(h, p.id);
                 }
                 free
             } else {
-                buckets.keep(&f, h, round)
+                kept.keep(cfg, h, round)
             };
-            if kept {
+            if won {
                 p.won = Some(h);
                 occupied += 1;
             }
@@ -330,12 +336,26 @@ pub fn grow_rounds(
             ended_by = EndedBy::AllDead;
             break;
         }
-        if cfg.separation > 0 {
-            each(pool, &mut parts, |p| {
-                if let Some(h) = p.won {
+        // Phases 3 and 4: each winner stamps (s ≥ 1; s = 0 stamped above) and queues.
+        each(
+            pool,
+            &mut parts,
+            |p| f.ahead_stamp(p),
+            |p| {
+                let Some(h) = p.won.take() else { return };
+                if cfg.separation > 0 {
                     f.stamp(h, p.id);
                 }
-            });
+                if let Err(e) = f.queue(p, h, dir) {
+                    p.err = Some(Box::new(e));
+                    failed.store(true, Relaxed);
+                }
+            },
+        );
+        if failed.load(Relaxed) {
+            if let Some(e) = parts.iter_mut().find_map(|p| p.err.take()) {
+                return Err(*e);
+            }
         }
         if iterations % 32 == 0 {
             progress((occupied as f64 / budget).min(1.0) as f32);
