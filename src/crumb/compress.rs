@@ -123,6 +123,7 @@ impl Profile {
 
 /// Where an output point samples the grown field, and the directions (unit, volume space)
 /// along which the map compresses, with the compression factor (> 1).
+#[derive(Clone, Copy)]
 struct Footprint {
     src: [f64; 3],
     dirs: [([f64; 3], f64); 3],
@@ -146,7 +147,10 @@ fn loaf_top(dome: f64, x: f64) -> f64 {
     1.0 - dome + dome * (1.0 - e * e).sqrt()
 }
 
-fn footprint(outline: &Outline, prof: &Profile, p: [f64; 3]) -> Footprint {
+/// The footprint of point `p`. A box's and a loaf's z map depends on z alone and is pushed
+/// last, so `with_z` false leaves it out, for [`z_axis`] to add ([`press`] reuses the rest
+/// along a column of constant x and y); a cylinder's does not depend on z.
+fn footprint(outline: &Outline, prof: &Profile, p: [f64; 3], with_z: bool) -> Footprint {
     let mut f = Footprint {
         src: p,
         dirs: [([0.0; 3], 1.0); 3],
@@ -171,17 +175,30 @@ fn footprint(outline: &Outline, prof: &Profile, p: [f64; 3]) -> Footprint {
             }
         }
         CrustShape::Box => {
-            for k in 0..3 {
-                axis(&mut f, k, 0.0, 1.0);
+            axis(&mut f, 0, 0.0, 1.0);
+            axis(&mut f, 1, 0.0, 1.0);
+            if with_z {
+                axis(&mut f, 2, 0.0, 1.0);
             }
         }
         CrustShape::Loaf => {
             axis(&mut f, 0, 0.0, 1.0);
             axis(&mut f, 1, 0.0, loaf_top(outline.dome, p[0]));
-            axis(&mut f, 2, 0.0, 1.0);
+            if with_z {
+                axis(&mut f, 2, 0.0, 1.0);
+            }
         }
     }
     f
+}
+
+/// The z map of a box or loaf at `z` (source z, compression), what [`footprint`] with
+/// `with_z` adds; None for shapes without one.
+fn z_axis(outline: &Outline, prof: &Profile, z: f64) -> Option<(f64, f64)> {
+    match outline.shape {
+        CrustShape::Box | CrustShape::Loaf => Some(prof.two_sided(z, 0.0, 1.0)),
+        CrustShape::None | CrustShape::Cylinder => None,
+    }
 }
 
 /// A grown field to press: a float volume, or the grower's dough mask.
@@ -224,30 +241,37 @@ fn trilinear<F: Field>(v: &F, q: [f64; 3]) -> f64 {
     let mut w = [0.0; 3];
     for a in 0..3 {
         let c = q[a].clamp(0.0, (n[a] - 1) as f64);
-        let f = c.floor();
-        i0[a] = f as usize;
+        // c ≥ 0, so truncation is the floor (without a call into libm).
+        i0[a] = c as usize;
         i1[a] = (i0[a] + 1).min(n[a] - 1);
-        w[a] = c - f;
+        w[a] = c - i0[a] as f64;
     }
-    let at = |x: usize, y: usize, z: usize| v.at(x + n[0] * (y + n[1] * z));
+    let (r00, r10) = (n[0] * (i0[1] + n[1] * i0[2]), n[0] * (i1[1] + n[1] * i0[2]));
+    let (r01, r11) = (n[0] * (i0[1] + n[1] * i1[2]), n[0] * (i1[1] + n[1] * i1[2]));
+    let c = [
+        v.at(r00 + i0[0]),
+        v.at(r00 + i1[0]),
+        v.at(r10 + i0[0]),
+        v.at(r10 + i1[0]),
+        v.at(r01 + i0[0]),
+        v.at(r01 + i1[0]),
+        v.at(r11 + i0[0]),
+        v.at(r11 + i1[0]),
+    ];
+    // Inside dough or inside a cell every corner is the same, and every lerp below would
+    // return it exactly (a + (a − a)·t = a): skip them.
+    if c[1..].iter().all(|&x| x == c[0]) {
+        return c[0];
+    }
     let lerp = |a: f64, b: f64, t: f64| a + (b - a) * t;
-    let y0 = lerp(
-        lerp(at(i0[0], i0[1], i0[2]), at(i1[0], i0[1], i0[2]), w[0]),
-        lerp(at(i0[0], i1[1], i0[2]), at(i1[0], i1[1], i0[2]), w[0]),
-        w[1],
-    );
-    let y1 = lerp(
-        lerp(at(i0[0], i0[1], i1[2]), at(i1[0], i0[1], i1[2]), w[0]),
-        lerp(at(i0[0], i1[1], i1[2]), at(i1[0], i1[1], i1[2]), w[0]),
-        w[1],
-    );
+    let y0 = lerp(lerp(c[0], c[1], w[0]), lerp(c[2], c[3], w[0]), w[1]);
+    let y1 = lerp(lerp(c[4], c[5], w[0]), lerp(c[6], c[7], w[0]), w[1]);
     lerp(y0, y1, w[2])
 }
 
 /// The output density at volume-space point `p`: the grown field averaged over the
 /// footprint, times the compression, in [0, 1].
-fn density<F: Field>(v: &F, outline: &Outline, prof: &Profile, p: [f64; 3]) -> f32 {
-    let f = footprint(outline, prof, p);
+fn density<F: Field>(v: &F, f: &Footprint) -> f32 {
     let n = v.dims()[0] as f64;
     let centre = f.src.map(|c| c * n - 0.5);
     // Samples per compressed direction, at most one source voxel apart over the footprint's
@@ -312,12 +336,31 @@ fn press<F: Field>(v: &F, outline: &Outline, g: f64, b: f64) -> Vec<f32> {
         t: outline.thickness,
     };
     let n = v.dims()[0];
+    let at = |c: usize| (c as f64 + 0.5) / n as f64;
+    let z_maps: Vec<_> = (0..n).map(|z| z_axis(outline, &prof, at(z))).collect();
     let mut out = vec![0.0f32; n * n * n];
-    out.par_chunks_mut(n).enumerate().for_each(|(row, data)| {
-        for (x, o) in data.iter_mut().enumerate() {
-            let ijk = [x, row % n, row / n];
-            let p = ijk.map(|c| (c as f64 + 0.5) / n as f64);
-            *o = density(v, outline, &prof, p);
+    // Output rows by y, then z: a column of constant (x, y) shares its footprint but for the
+    // z map, so each y's n footprints are found once and reused over all z.
+    let mut by_y: Vec<Vec<&mut [f32]>> = (0..n).map(|_| Vec::with_capacity(n)).collect();
+    for (row, data) in out.chunks_mut(n).enumerate() {
+        by_y[row % n].push(data);
+    }
+    by_y.into_par_iter().enumerate().for_each(|(y, rows)| {
+        let plane: Vec<Footprint> = (0..n)
+            .map(|x| footprint(outline, &prof, [at(x), at(y), 0.5], false))
+            .collect();
+        for (z, data) in rows.into_iter().enumerate() {
+            for (o, base) in data.iter_mut().zip(&plane) {
+                let mut f = *base;
+                match z_maps[z] {
+                    Some((t, j)) => {
+                        f.src[2] = t;
+                        f.push(AXES[2], j);
+                    }
+                    None => f.src[2] = at(z),
+                }
+                *o = density(v, &f);
+            }
         }
     });
     out
