@@ -169,8 +169,15 @@ impl Field<'_> {
 }
 
 impl Field<'_> {
-    /// Fetches what proposing will read for `p`: the oldest candidate's zone.
-    fn ahead_propose(&self, p: &Particle) {
+    /// Fetches the oldest candidate of `p`, which proposing reads first.
+    fn far_propose(p: &Particle) {
+        if let Some(c) = p.contour.front() {
+            prefetch(c);
+        }
+    }
+
+    /// Fetches the zone of the oldest candidate of `p` (fetched by [`Self::far_propose`]).
+    fn near_propose(&self, p: &Particle) {
         if let Some(&c) = p.contour.front() {
             prefetch(&self.zone[c as usize]);
         }
@@ -186,8 +193,12 @@ impl Field<'_> {
         for cz in z.saturating_sub(s)..=(z + s).min(n - 1) {
             for cy in y.saturating_sub(s)..=(y + s).min(n - 1) {
                 let row = (cz * n + cy) * n;
-                prefetch(&self.zone[row + x.saturating_sub(s)]);
-                prefetch(&self.zone[row + (x + s).min(n - 1)]);
+                let (a, b) = (row + x.saturating_sub(s), row + (x + s).min(n - 1));
+                prefetch(&self.zone[a]);
+                // 16 zones a cache line.
+                if a / 16 != b / 16 {
+                    prefetch(&self.zone[b]);
+                }
             }
         }
         let rng: &ChaCha8Rng = &p.rng;
@@ -220,17 +231,22 @@ fn reach(cell: &AtomicU32, id: u32) {
 }
 
 /// Runs `f` on every item, split across `pool`'s threads when there is one and enough work,
-/// calling `ahead` on the item [`AHEAD`] places on first (to fetch its memory).
+/// calling `far` on the item 2·[`AHEAD`] places on and `near` on the one [`AHEAD`] places on
+/// first (to fetch their memory, in two steps where one address is read from another).
 fn each<T: Send>(
     pool: Option<&ThreadPool>,
     items: &mut [T],
-    ahead: impl Fn(&T) + Sync + Send,
+    far: impl Fn(&T) + Sync + Send,
+    near: impl Fn(&T) + Sync + Send,
     f: impl Fn(&mut T) + Sync + Send,
 ) {
     let run = |chunk: &mut [T]| {
         for k in 0..chunk.len() {
+            if let Some(next) = chunk.get(k + 2 * AHEAD) {
+                far(next);
+            }
             if let Some(next) = chunk.get(k + AHEAD) {
-                ahead(next);
+                near(next);
             }
             f(&mut chunk[k]);
         }
@@ -308,7 +324,13 @@ pub fn grow_rounds(
     let mut iterations = 0;
     let failed = AtomicBool::new(false);
     while iterations < cfg.max_iterations {
-        each(pool, &mut parts, |p| f.ahead_propose(p), |p| f.propose(p));
+        each(
+            pool,
+            &mut parts,
+            Field::far_propose,
+            |p| f.near_propose(p),
+            |p| f.propose(p),
+        );
         iterations += 1;
         let round = iterations as u32;
         // Phase 2, in particle order; the dead (no proposal) leave the list.
@@ -341,6 +363,7 @@ pub fn grow_rounds(
             pool,
             &mut parts,
             |p| f.ahead_stamp(p),
+            |_| {},
             |p| {
                 let Some(h) = p.won.take() else { return };
                 if cfg.separation > 0 {
