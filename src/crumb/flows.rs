@@ -56,6 +56,15 @@ impl Flow {
         }
     }
 
+    /// True when x' and the Jacobian do not depend on z and z' = 0: a step from (x, y, z)
+    /// moves (x, y) alike for every z and leaves z exactly where it was.
+    pub fn planar(self) -> bool {
+        matches!(
+            self,
+            Flow::None | Flow::Paper | Flow::Pendulum | Flow::Cycles
+        )
+    }
+
     /// The flow's own frame: flow coordinates of the volume centre, and the flow-space
     /// length of the unit cube's edge along x, y, z. Chosen so the volume shows the flow's
     /// characteristic structure: both fixed points of "paper", a swing of the pendulum, the

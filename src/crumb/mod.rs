@@ -146,12 +146,11 @@ pub fn generate_with(
     let cfg = scaled_config(params, size, seed, flow);
     let solver_name = method.name();
     let dt = params.dt;
-    let dir = |v: [usize; 3]| -> Result<Option<[f64; 3]>> {
+    let step = |v: [usize; 3]| -> std::result::Result<[f64; 3], Failure> {
         let p = map.to_flow(v);
-        let (q, _) = ode::integrate(&flow, method, p, dt, Some(dt), 100_000)
-            .map_err(|f| ode_error(flow, solver_name, dt, v, &f))?;
+        let (q, _) = ode::integrate(&flow, method, p, dt, Some(dt), 100_000)?;
         let d = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
-        Ok(Some(map.to_voxels(&d)))
+        Ok(map.to_voxels(&d))
     };
     check_memory(
         size,
@@ -163,6 +162,26 @@ pub fn generate_with(
         .num_threads(threads)
         .build()
         .map_err(|e| Error::Internal(format!("starting {threads} generator threads: {e}")))?;
+    // A planar flow's fixed RK4 step at (x, y, z) is the step at (x, y, 0), bit for bit (z'
+    // = 0 adds exact zeros to z; nothing else reads z), so it is taken once per column
+    // rather than once per occupied cell.
+    let planar = !cfg.all_neighbours && flow.planar() && matches!(method, Method::Rk4 { .. });
+    let columns: Option<Vec<_>> = planar.then(|| {
+        pool.install(|| {
+            (0..size * size)
+                .into_par_iter()
+                .map(|i| step([i % size, i / size, 0]))
+                .collect()
+        })
+    });
+    let dir = |v: [usize; 3]| -> Result<Option<[f64; 3]>> {
+        let d = match &columns {
+            Some(c) => c[v[0] + size * v[1]].clone(),
+            None => step(v),
+        };
+        d.map(Some)
+            .map_err(|f| ode_error(flow, solver_name, dt, v, &f))
+    };
     let grown = if opts.sequential {
         grow::grow(&cfg, &mut |v| dir(v), progress)?
     } else {

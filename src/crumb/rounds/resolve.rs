@@ -1,9 +1,12 @@
 //! Phase 2's lookup: the proposals kept this round, in a small open-addressing table keyed
-//! by bucket (edge s + 1, so two cells in one bucket are within s of each other and a bucket
-//! holds at most one kept proposal). Each slot carries its round, so nothing is cleared
-//! between rounds. The table has twice as many slots as there are particles (at most half
-//! full), a few MiB at most, so it stays in cache where a grid of buckets over the whole
-//! volume (128 MiB at 512³) missed on nearly every probe.
+//! by bucket, a cube of 4(s + 1) voxels on a side. The cube of radius s around a proposal
+//! meets one or two buckets along each axis (1.95 on average at s = 1, against 8 with
+//! buckets of edge s + 1), and a bucket holds few proposals (tens of thousands of particles
+//! in 512³ voxels: 0.2 per bucket), so a test probes two or three slots. Each slot carries
+//! its round, so nothing is cleared between rounds. The table has at least twice as many
+//! slots as there are particles (at most half full), a few MiB at most, so it stays in cache
+//! where a grid of buckets over the whole volume (128 MiB at 512³) missed on nearly every
+//! probe.
 
 use super::super::grow::GrowConfig;
 
@@ -12,14 +15,24 @@ pub(super) struct Kept {
     edge: usize,
     per_axis: usize,
     mask: usize,
-    /// [round, bucket, cell]; round 0 (never a round) marks a slot never used.
+    /// [round, bucket, x | y << 10 | z << 20]; round 0 (never a round) marks a slot unused.
     slot: Vec<[u32; 3]>,
+}
+
+/// Voxel coordinates in one word (a grid edge is at most 1024).
+fn pack(c: [usize; 3]) -> u32 {
+    (c[0] | c[1] << 10 | c[2] << 20) as u32
+}
+
+fn unpack(p: u32) -> [usize; 3] {
+    [0, 10, 20].map(|shift| (p >> shift) as usize & 1023)
 }
 
 impl Kept {
     /// A table for rounds of at most `particles` proposals on an n³ grid at separation s.
     pub(super) fn new(n: usize, s: u32, particles: usize) -> Self {
-        let edge = s as usize + 1;
+        debug_assert!(n <= 1024, "coordinates are packed in 10 bits");
+        let edge = 4 * (s as usize + 1);
         let (per_axis, cap) = if s == 0 {
             (0, 0)
         } else {
@@ -40,6 +53,11 @@ impl Kept {
         (u64::from(bucket).wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 32) as usize & self.mask
     }
 
+    fn bucket(&self, b: [usize; 3]) -> u32 {
+        let pa = self.per_axis;
+        ((b[2] * pa + b[1]) * pa + b[0]) as u32
+    }
+
     /// Keeps `h` in round `round` unless a proposal kept this round lies within `s` of it.
     pub(super) fn keep(&mut self, cfg: &GrowConfig, h: u32, round: u32) -> bool {
         let s = cfg.separation as usize;
@@ -47,40 +65,39 @@ impl Kept {
         let e = self.edge;
         let lo = c.map(|v| v.saturating_sub(s) / e);
         let hi = c.map(|v| (v + s).min(cfg.n - 1) / e);
-        let pa = self.per_axis;
         for bz in lo[2]..=hi[2] {
             for by in lo[1]..=hi[1] {
                 for bx in lo[0]..=hi[0] {
-                    let bucket = ((bz * pa + by) * pa + bx) as u32;
-                    if let Some(o) = self.find(bucket, round) {
-                        let q = cfg.coords(o);
-                        if (0..3).all(|a| c[a].abs_diff(q[a]) <= s) {
-                            return false;
-                        }
+                    if self.near(self.bucket([bx, by, bz]), round, c, s) {
+                        return false;
                     }
                 }
             }
         }
-        let b = c.map(|v| v / e);
-        let bucket = ((b[2] * pa + b[1]) * pa + b[0]) as u32;
+        let bucket = self.bucket(c.map(|v| v / e));
         let mut i = self.home(bucket);
         while self.slot[i][0] == round {
             i = (i + 1) & self.mask;
         }
-        self.slot[i] = [round, bucket, h];
+        self.slot[i] = [round, bucket, pack(c)];
         true
     }
 
-    /// The cell kept in `bucket` this round, if any.
-    fn find(&self, bucket: u32, round: u32) -> Option<u32> {
+    /// Whether a proposal kept this round in `bucket` lies within `s` of `c`. A bucket's
+    /// entries all lie between its home slot and the next slot not of this round (nothing
+    /// is removed within a round).
+    fn near(&self, bucket: u32, round: u32, c: [usize; 3], s: usize) -> bool {
         let mut i = self.home(bucket);
         loop {
-            let [r, b, h] = self.slot[i];
+            let [r, b, q] = self.slot[i];
             if r != round {
-                return None;
+                return false;
             }
             if b == bucket {
-                return Some(h);
+                let q = unpack(q);
+                if (0..3).all(|a| c[a].abs_diff(q[a]) <= s) {
+                    return true;
+                }
             }
             i = (i + 1) & self.mask;
         }
