@@ -7,11 +7,11 @@ mod common;
 
 use common::gpu::with_validated_context;
 use common::scenes::smooth_volume;
-use miga::plan::{FramePlan, Lifetime, PlannedResource};
-use miga::renderer::{Frame, Renderer};
-use miga::scene::{LightKind, LightMethod, Scattering, Scene, ShadowMode};
-use miga::vk::memory::{allocations_made, live_allocations};
-use miga::vk::Context;
+use miga::gpu::plan::{FramePlan, Lifetime, PlannedResource};
+use miga::gpu::renderer::{Frame, Renderer};
+use miga::model::scene::{LightKind, LightMethod, Scattering, Scene, ShadowMode};
+use miga::gpu::vk::memory::{allocations_made, live_allocations};
+use miga::gpu::vk::Context;
 use std::collections::BTreeMap;
 
 const N: usize = 24;

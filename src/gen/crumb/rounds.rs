@@ -1,0 +1,415 @@
+//! Parallel growth in rounds: the paper's Algorithms 1 and 2 with each iteration run as one
+//! round of propose, resolve, stamp, queue; the same bytes for every thread count.
+//!
+//! The sequential algorithm ([`super::grow`]) lets particle i see, within an iteration, the
+//! cells particles 1..i−1 occupied in that same iteration. A round keeps that order where it
+//! matters and gives up the rest:
+//!
+//! 1. **Propose** (parallel over particles): each live particle pops candidates from its
+//!    contour, oldest first, until one is free against the field as it stood at the start of
+//!    the round. A particle that finds none, or whose lifetime is spent, dies.
+//! 2. **Resolve** (one thread, particle order): a proposal is kept unless a proposal kept
+//!    earlier in the round lies within the separation (Chebyshev distance ≤ s) of it, which
+//!    is exactly when the sequential algorithm would have found it no longer free. The loser
+//!    loses its turn this round (the sequential algorithm would have popped on to its next
+//!    free candidate in the same iteration); the candidate is dropped, as it is no longer free
+//!    for it anyway. The kept proposals are looked up by (s+1)³-voxel bucket, at most one
+//!    per bucket, in a table that stays in cache ([`resolve`]), so each test reads the 8
+//!    (s = 1) to 27 buckets the cube meets.
+//! 3. **Stamp** (parallel): kept proposals are ≥ s+1 apart, so no stamp covers another's
+//!    cell; the zone of a cell only ever moves 0 → i → CROWDED, which compare-and-swap reaches
+//!    in any order, so the field after the stamps does not depend on their order.
+//! 4. **Queue** (parallel, right after each winner's stamp, while its cube is in cache):
+//!    each winner takes its flow step and adds neighbours to its contour. With s ≥ 1 every
+//!    neighbour of a winner h lies in h's cube, so after i's own stamp it is i's (maybe
+//!    queued), occupied or CROWDED; i queues one that is i's by compare-and-swap to
+//!    `QUEUED | i` (bit [`QUEUED`] of its zone, in place of the sequential run's tag grid),
+//!    which no other particle reads as free. Another winner's stamp in the same phase may
+//!    still turn it CROWDED, before or after: then it is never free again, and propose drops
+//!    it unread either way, so the contour's free candidates, and the bytes, are the same in
+//!    any order. With s = 0 two particles may queue the same cell, and rounds run on one
+//!    thread, stamping in phase 2 and queueing after all stamps.
+//!
+//! Random numbers come from one ChaCha8 stream per particle (seeded from the run's seed and
+//! the particle's id) instead of one shared stream, so a particle's draws do not depend on
+//! who else drew first. Seeding (positions and lifetime classes) uses the run's own stream in
+//! particle order, as the sequential run does.
+
+mod resolve;
+
+use super::grid::prefetch;
+use super::grow::{
+    draw_lifetime, joining_neighbours, EndedBy, GrowConfig, GrowReport, Grown, CROWDED, OCCUPIED,
+};
+use crate::error::{Error, Result};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use rayon::ThreadPool;
+use std::collections::VecDeque;
+use std::sync::atomic::{AtomicBool, AtomicU16, AtomicU32, Ordering::Relaxed};
+
+/// Zone bit of a free cell already in its (only) particle's contour.
+pub const QUEUED: u32 = 1 << 30;
+
+/// Fewest live particles for which a phase is split across threads.
+const PAR_MIN: usize = 64;
+
+/// How many particles ahead a phase fetches the memory the next particles will touch.
+const AHEAD: usize = 6;
+
+/// The growth direction at a voxel, callable from every thread.
+pub type SyncDirector<'a> = dyn Fn([usize; 3]) -> Result<Option<[f64; 3]>> + Sync + 'a;
+
+/// A particle. Small (its stream and any error are boxed), so the live list stays compact.
+struct Particle {
+    id: u32,
+    contour: VecDeque<u32>,
+    left: u64,
+    rng: Box<ChaCha8Rng>,
+    /// The free candidate proposed this round.
+    pick: Option<u32>,
+    /// The cell won this round, to stamp and whose neighbours to queue.
+    won: Option<u32>,
+    err: Option<Box<Error>>,
+}
+
+/// The shared field: zone grid (see [`super::grow`]) and, for separation 0 only, the tags.
+struct Field<'a> {
+    cfg: &'a GrowConfig,
+    zone: Vec<AtomicU32>,
+    tag: Vec<AtomicU16>,
+}
+
+/// A stream of its own for particle `id`: SplitMix64 of the seed and the id.
+fn particle_rng(seed: u64, id: u32) -> ChaCha8Rng {
+    let mut z = seed ^ (u64::from(id)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    ChaCha8Rng::seed_from_u64(z ^ (z >> 31))
+}
+
+impl Field<'_> {
+    fn free(&self, c: u32, id: u32) -> bool {
+        let z = self.zone[c as usize].load(Relaxed) & !QUEUED;
+        z == 0 || z == id
+    }
+
+    /// Phase 1: the oldest free candidate of `p`, or death.
+    fn propose(&self, p: &mut Particle) {
+        p.pick = None;
+        if p.left > 0 {
+            while let Some(c) = p.contour.pop_front() {
+                if self.free(c, p.id) {
+                    p.pick = Some(c);
+                    return;
+                }
+            }
+        }
+        p.contour = VecDeque::new();
+    }
+
+    /// Phase 3: marks the cube of radius s around `h` as reached by `id` and occupies h;
+    /// as in the sequential run, only the far slab when a face neighbour is already id's.
+    fn stamp(&self, h: u32, id: u32) {
+        let n = self.cfg.n as i64;
+        let (lo, hi) = self
+            .cfg
+            .stamp_box(h, |i| self.zone[i].load(Relaxed) == OCCUPIED | id);
+        // Fetch every row first: compare-and-swap waits for each miss in turn.
+        for cz in lo[2]..=hi[2] {
+            for cy in lo[1]..=hi[1] {
+                let row = ((cz * n + cy) * n) as usize;
+                prefetch(&self.zone[row + lo[0] as usize]);
+                prefetch(&self.zone[row + hi[0] as usize]);
+            }
+        }
+        for cz in lo[2]..=hi[2] {
+            for cy in lo[1]..=hi[1] {
+                let row = ((cz * n + cy) * n) as usize;
+                for cx in lo[0]..=hi[0] {
+                    reach(&self.zone[row + cx as usize], id);
+                }
+            }
+        }
+        self.zone[h as usize].store(OCCUPIED | id, Relaxed);
+    }
+
+    /// Phase 4: `p` occupied `h`; one flow step picks the neighbour that always joins the
+    /// contour, the others join with probability `randomness` (Algorithm 2).
+    fn queue(&self, p: &mut Particle, h: u32, dir: &SyncDirector) -> Result<()> {
+        p.left = p.left.saturating_sub(1);
+        let v = self.cfg.coords(h);
+        let d = if self.cfg.all_neighbours {
+            None
+        } else {
+            dir(v)?
+        };
+        let id = p.id;
+        joining_neighbours(self.cfg, v, d, &mut p.rng, |w| {
+            if self.cfg.separation == 0 {
+                let t = super::grow::tag_of(id);
+                let tag = &self.tag[w as usize];
+                if self.free(w, id) && tag.load(Relaxed) != t {
+                    tag.store(t, Relaxed);
+                    p.contour.push_back(w);
+                }
+            } else {
+                let z = &self.zone[w as usize];
+                let mine = z.load(Relaxed) == id
+                    && z.compare_exchange(id, QUEUED | id, Relaxed, Relaxed)
+                        .is_ok();
+                if mine {
+                    p.contour.push_back(w);
+                }
+            }
+        });
+        Ok(())
+    }
+}
+
+impl Field<'_> {
+    /// Fetches the oldest candidate of `p`, which proposing reads first.
+    fn far_propose(p: &Particle) {
+        if let Some(c) = p.contour.front() {
+            prefetch(c);
+        }
+    }
+
+    /// Fetches the zone of the oldest candidate of `p` (fetched by [`Self::far_propose`]).
+    fn near_propose(&self, p: &Particle) {
+        if let Some(&c) = p.contour.front() {
+            prefetch(&self.zone[c as usize]);
+        }
+    }
+
+    /// Fetches what stamping and queueing `p`'s won cell will touch: the rows of its cube,
+    /// its random stream and the end of its contour.
+    fn ahead_stamp(&self, p: &Particle) {
+        let Some(h) = p.won else { return };
+        let n = self.cfg.n;
+        let s = self.cfg.separation as usize;
+        let [x, y, z] = self.cfg.coords(h);
+        for cz in z.saturating_sub(s)..=(z + s).min(n - 1) {
+            for cy in y.saturating_sub(s)..=(y + s).min(n - 1) {
+                let row = (cz * n + cy) * n;
+                let (a, b) = (row + x.saturating_sub(s), row + (x + s).min(n - 1));
+                prefetch(&self.zone[a]);
+                // 16 zones a cache line.
+                if a / 16 != b / 16 {
+                    prefetch(&self.zone[b]);
+                }
+            }
+        }
+        let rng: &ChaCha8Rng = &p.rng;
+        let bytes = std::mem::size_of::<ChaCha8Rng>();
+        let base = (rng as *const ChaCha8Rng).cast::<u8>();
+        for off in (0..bytes).step_by(64) {
+            // SAFETY: `off` < the stream's size, so the byte lies inside it.
+            prefetch(unsafe { &*base.add(off) });
+        }
+        if let Some(back) = p.contour.back() {
+            prefetch(back);
+        }
+    }
+}
+
+/// Adds `id` to the particles reaching a free cell: 0 → id, another id → CROWDED.
+fn reach(cell: &AtomicU32, id: u32) {
+    let mut v = cell.load(Relaxed);
+    loop {
+        let owner = v & !QUEUED;
+        if v & OCCUPIED != 0 || v == CROWDED || owner == id {
+            return;
+        }
+        let new = if owner == 0 { id } else { CROWDED };
+        match cell.compare_exchange_weak(v, new, Relaxed, Relaxed) {
+            Ok(_) => return,
+            Err(now) => v = now,
+        }
+    }
+}
+
+/// Runs `f` on every item, split across `pool`'s threads when there is one and enough work,
+/// calling `far` on the item 2·[`AHEAD`] places on and `near` on the one [`AHEAD`] places on
+/// first (to fetch their memory, in two steps where one address is read from another).
+fn each<T: Send>(
+    pool: Option<&ThreadPool>,
+    items: &mut [T],
+    far: impl Fn(&T) + Sync + Send,
+    near: impl Fn(&T) + Sync + Send,
+    f: impl Fn(&mut T) + Sync + Send,
+) {
+    let run = |chunk: &mut [T]| {
+        for k in 0..chunk.len() {
+            if let Some(next) = chunk.get(k + 2 * AHEAD) {
+                far(next);
+            }
+            if let Some(next) = chunk.get(k + AHEAD) {
+                near(next);
+            }
+            f(&mut chunk[k]);
+        }
+    };
+    match pool {
+        Some(pool) if items.len() >= PAR_MIN => pool.install(|| {
+            items.par_chunks_mut(64).for_each(run);
+        }),
+        _ => run(items),
+    }
+}
+
+/// Places the particles at random free cells (a few tries each), in id order, and occupies
+/// their seeds.
+fn seed(f: &Field, dir: &SyncDirector, occupied: &mut u64) -> Result<Vec<Particle>> {
+    let cfg = f.cfg;
+    let cells = (cfg.n as u64).pow(3);
+    let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
+    let mut parts = Vec::with_capacity(cfg.particles as usize);
+    for id in 1..=cfg.particles {
+        let left = draw_lifetime(&cfg.lifetimes, &mut rng);
+        for _ in 0..16 {
+            let c = rng.random_range(0..cells) as u32;
+            if f.zone[c as usize].load(Relaxed) == 0 {
+                let mut p = Particle {
+                    id,
+                    contour: VecDeque::new(),
+                    left,
+                    rng: Box::new(particle_rng(cfg.seed, id)),
+                    pick: None,
+                    won: None,
+                    err: None,
+                };
+                f.stamp(c, id);
+                *occupied += 1;
+                f.queue(&mut p, c, dir)?;
+                parts.push(p);
+                break;
+            }
+        }
+    }
+    Ok(parts)
+}
+
+/// Grows the crumb in rounds on `pool` (one thread when `None`). The result is the same
+/// for every pool size. `progress` receives the fraction of the lifetime budget used.
+pub fn grow_rounds(
+    cfg: &GrowConfig,
+    dir: &SyncDirector,
+    pool: Option<&ThreadPool>,
+    progress: &mut dyn FnMut(f32),
+) -> Result<Grown> {
+    let cells = cfg.n.pow(3);
+    let f = Field {
+        cfg,
+        zone: super::grid::zeroed_atomic(cells),
+        tag: if cfg.separation == 0 {
+            (0..cells).map(|_| AtomicU16::new(0)).collect()
+        } else {
+            Vec::new()
+        },
+    };
+    // Separation 0 lets two particles queue one cell in a round: one thread keeps the order.
+    let pool = pool.filter(|_| cfg.separation > 0);
+    let mut occupied = 0u64;
+    let mut parts = seed(&f, dir, &mut occupied)?;
+    let placed = parts.len() as u32;
+    let budget = parts
+        .iter()
+        .map(|p| p.left + 1)
+        .sum::<u64>()
+        .clamp(1, cells as u64) as f64;
+    let mut kept = resolve::Kept::new(cfg.n, cfg.separation, parts.len());
+    let mut ended_by = EndedBy::MaxIterations;
+    let mut iterations = 0;
+    let failed = AtomicBool::new(false);
+    while iterations < cfg.max_iterations {
+        each(
+            pool,
+            &mut parts,
+            Field::far_propose,
+            |p| f.near_propose(p),
+            |p| f.propose(p),
+        );
+        iterations += 1;
+        let round = iterations as u32;
+        // Phase 2, in particle order; the dead (no proposal) leave the list.
+        parts.retain_mut(|p| {
+            let Some(h) = p.pick.take() else {
+                return false;
+            };
+            let won = if cfg.separation == 0 {
+                // No bucket table: a proposal loses to an earlier one on the same cell.
+                let free = f.zone[h as usize].load(Relaxed) & OCCUPIED == 0;
+                if free {
+                    f.stamp(h, p.id);
+                }
+                free
+            } else {
+                kept.keep(cfg, h, round)
+            };
+            if won {
+                p.won = Some(h);
+                occupied += 1;
+            }
+            true
+        });
+        if parts.is_empty() {
+            ended_by = EndedBy::AllDead;
+            break;
+        }
+        // Phases 3 and 4: each winner stamps (s ≥ 1; s = 0 stamped above) and queues.
+        each(
+            pool,
+            &mut parts,
+            |p| f.ahead_stamp(p),
+            |_| {},
+            |p| {
+                let Some(h) = p.won.take() else { return };
+                if cfg.separation > 0 {
+                    f.stamp(h, p.id);
+                }
+                if let Err(e) = f.queue(p, h, dir) {
+                    p.err = Some(Box::new(e));
+                    failed.store(true, Relaxed);
+                }
+            },
+        );
+        if failed.load(Relaxed) {
+            if let Some(e) = parts.iter_mut().find_map(|p| p.err.take()) {
+                return Err(*e);
+            }
+        }
+        if iterations % 32 == 0 {
+            progress((occupied as f64 / budget).min(1.0) as f32);
+        }
+    }
+    progress(1.0);
+    let report = GrowReport {
+        particles_placed: placed,
+        iterations,
+        cells_occupied: occupied,
+        porosity: occupied as f64 / cells as f64,
+        ended_by,
+    };
+    let zone = f
+        .zone
+        .into_iter()
+        .map(|z| {
+            let v = z.into_inner();
+            if v == CROWDED || v & OCCUPIED != 0 {
+                v
+            } else {
+                v & !QUEUED
+            }
+        })
+        .collect();
+    Ok(Grown {
+        n: cfg.n,
+        zone,
+        report,
+    })
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,109 @@
+//! The plan's part for light inside the crumb: the occlusion and multiple-scattering passes,
+//! their volumes, and why a scene leaves them out.
+
+use super::{Format, Lifetime, PlannedPass, PlannedResource};
+use crate::gpu::passes::params::{multiple_left_out, Features};
+use crate::model::scene::{ScatterMethod, Scene};
+
+/// The two passes (in the order they run, before the march), their volumes, and what was
+/// left out; appended to the plan by [`super::Plan::of`].
+pub(super) fn plan(
+    scene: &Scene,
+    f: &Features,
+    passes: &mut Vec<PlannedPass>,
+    resources: &mut Vec<PlannedResource>,
+    left_out: &mut Vec<String>,
+) {
+    let r = &scene.render;
+    let (on, dirs) = (f.needs_occlusion(), r.scatter_dirs);
+    passes.push(PlannedPass {
+        name: "occlusion",
+        runs: on,
+        reads: vec!["params", "density", "occupancy bricks"],
+        writes: if on {
+            vec!["occlusion volume", "scatter sample counters"]
+        } else {
+            Vec::new()
+        },
+        why: if on {
+            format!(
+                "the sky's visibility: mean transmittance over {dirs} directions per voxel of \
+                 {}³ (skipped when the cached volume still matches)",
+                r.occlusion_res
+            )
+        } else {
+            "no sky".into()
+        },
+    });
+    if on {
+        let n = r.occlusion_res;
+        resources.push(PlannedResource::image3d(
+            "occlusion volume",
+            [n; 3],
+            Format::R16f,
+            Lifetime::Cached,
+        ));
+    } else {
+        left_out
+            .push("occlusion pass and volume: the scene has no sky ([sky] radiance = 0)".into());
+    }
+    let why_not = multiple_left_out(scene);
+    passes.push(PlannedPass {
+        name: "scatter",
+        runs: why_not.is_none(),
+        reads: vec![
+            "params",
+            "density",
+            "light volume",
+            "occlusion volume",
+            "occupancy bricks",
+        ],
+        writes: if why_not.is_none() {
+            VOLUMES
+                .into_iter()
+                .chain(["scatter sample counters"])
+                .collect()
+        } else {
+            Vec::new()
+        },
+        why: match (why_not, r.scatter_method) {
+            (Some(why), _) => why.to_string(),
+            (None, ScatterMethod::Octaves) => {
+                format!(
+                    "orders >= 2 by octaves from the light volume, {}³",
+                    r.scatter_res
+                )
+            }
+            (None, ScatterMethod::Transfer) => format!(
+                "orders 2..{} propagated over {dirs} directions per voxel of {}³, then the \
+                 transfer's geometric tail (skipped when the cached volume still matches)",
+                r.scatter_orders, r.scatter_res
+            ),
+        },
+    });
+    match why_not {
+        Some(why) => left_out.push(format!("multiple-scattering pass and volumes: {why}")),
+        None => resources.extend(VOLUMES.map(|name| {
+            let n = r.scatter_res;
+            PlannedResource::image3d(name, [n; 3], Format::Rgba16f, Lifetime::Cached)
+        })),
+    }
+    if on || why_not.is_none() {
+        // One word per slice of the larger grid, written when the passes count samples.
+        let n = r.scatter_res.max(r.occlusion_res);
+        resources.push(PlannedResource::buffer(
+            "scatter sample counters",
+            u64::from(n),
+            Format::U32,
+            Lifetime::Cached,
+        ));
+    }
+}
+
+/// The scatter pass's two pairs of (order, running sum) volumes, as they are allocated.
+const VOLUMES: [&str; 4] = [
+    "scattering order 0",
+    "scattering sum 0",
+    "scattering order 1",
+    "scattering sum 1",
+];
