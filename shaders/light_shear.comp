@@ -19,11 +19,9 @@ layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
 #include "params.glsl"
 
-layout(set = 0, binding = 1) uniform sampler3D density_tex;
-layout(set = 0, binding = 2) uniform writeonly image3D light_img;
+layout(set = PASS_SET, binding = DENSITY_BINDING) uniform sampler3D density_tex;
+layout(set = PASS_SET, binding = LIGHT_BINDING) uniform writeonly image3D light_img;
 
-#define OCCUPANCY_BINDING 3
-#define COUNTERS_BINDING 4
 #include "model.glsl"
 
 // Volume point of the light grid's texture coordinate t.
@@ -73,7 +71,7 @@ void cube_column() {
     dir[b] = uv.x;
     dir[c] = uv.y;
     // World length per unit depth, and the ray in volume units per world length.
-    float lambda = length(dir * P.vol_size.xyz);
+    float lambda = length(dir * P.vol_size);
     vec3 w = dir / lambda;
     // Slice 0's point p = r + q: q_a = slice0 − r_a, q_bc = D_r·(u − u_r) + sign·q_a·u; and
     // its depth (0 when the light is inside the box's slab: slice 0 is the light).
@@ -91,12 +89,12 @@ void cube_column() {
     for (int k = 0; k < slices; ++k) {
         float s = float(k) * step_s;
         samples += add_segment_depth(tau, o, w, max(prev, span.x), min(s, span.y));
-        tau = min(tau, P.shadow.y);
+        tau = min(tau, P.tau_cap);
         imageStore(light_img, ivec3(g2.xyz) + ivec3(ivec2(id), k), vec4(tau));
         prev = s;
     }
     if (COUNT_SAMPLES) {
-        atomicAdd(counters.rows[(id.y + f * 131u) % P.dims.z], samples);
+        atomicAdd(counters.rows[(id.y + f * 131u) % P.light_res], samples);
     }
 }
 
@@ -112,7 +110,7 @@ void main() {
     }
     int n = size.z;
     // Toward the light, volume units per world length (as in optical_depth_to_light).
-    vec3 w = P.light_dir.xyz / P.vol_size.xyz;
+    vec3 w = P.light_dir / P.vol_size;
     vec2 uv = (vec2(id) + 0.5) / vec2(size.xy);
     // World length along the light from one texel of the column to the next (positive when
     // higher slices lie toward the light).
@@ -131,11 +129,11 @@ void main() {
     for (int m = 0; m < n; ++m) {
         float lo = -float(m) * delta;
         samples += add_segment_depth(tau, o, w, max(lo, span.x), min(hi, span.y));
-        tau = min(tau, P.shadow.y);
+        tau = min(tau, P.tau_cap);
         imageStore(light_img, ivec3(ivec2(id), first + m * dir), vec4(tau));
         hi = lo;
     }
     if (COUNT_SAMPLES) {
-        atomicAdd(counters.rows[id.y % P.dims.z], samples);
+        atomicAdd(counters.rows[id.y % P.light_res], samples);
     }
 }

@@ -15,17 +15,15 @@ layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
 #include "params.glsl"
 
-layout(set = 0, binding = 1) uniform sampler3D density_tex;
-layout(set = 0, binding = 2) uniform writeonly image3D light_img;
-layout(std430, set = 0, binding = 3) buffer Carry {
+layout(set = PASS_SET, binding = DENSITY_BINDING) uniform sampler3D density_tex;
+layout(set = PASS_SET, binding = LIGHT_BINDING) uniform writeonly image3D light_img;
+layout(std430, set = PASS_SET, binding = CARRY_BINDING) buffer Carry {
     float tau[]; // two slices of n * n, ping-pong by the step's parity
 } carry;
 layout(push_constant) uniform Sweep {
     uint step; // 0 = the slice nearest the light
 } S;
 
-#define OCCUPANCY_BINDING 4
-#define COUNTERS_BINDING 5
 #include "model.glsl"
 
 // Catmull–Rom weights of the four taps around fraction f.
@@ -67,13 +65,13 @@ float resample(uint prev, uint n, vec2 u) {
 }
 
 void main() {
-    uint n = P.dims.z;
+    uint n = P.light_res;
     uvec2 id = gl_GlobalInvocationID.xy;
     if (any(greaterThanEqual(id, uvec2(n)))) {
         return;
     }
     // Toward the light, volume units per world length (as in optical_depth_to_light).
-    vec3 w = P.light_dir.xyz / P.vol_size.xyz;
+    vec3 w = P.light_dir / P.vol_size;
     vec3 aw = abs(w);
     int a = aw.x >= aw.y && aw.x >= aw.z ? 0 : (aw.y >= aw.z ? 1 : 2);
     int b = (a + 1) % 3;
@@ -98,7 +96,7 @@ void main() {
         // The segment p -> q, clipped to the material (cut faces, cylinder) like the march.
         vec2 span = material_interval(p, w);
         add_segment_depth(tau, p, w, max(span.x, 0.0), min(span.y, delta));
-        tau = min(tau, P.shadow.y);
+        tau = min(tau, P.tau_cap);
     }
     carry.tau[cur + id.y * n + id.x] = tau;
     imageStore(light_img, voxel, vec4(tau));

@@ -8,11 +8,9 @@ layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
 #include "params.glsl"
 
-layout(set = 0, binding = 1) uniform sampler3D density_tex;
-layout(set = 0, binding = 2) uniform writeonly image3D light_img;
+layout(set = PASS_SET, binding = DENSITY_BINDING) uniform sampler3D density_tex;
+layout(set = PASS_SET, binding = LIGHT_BINDING) uniform writeonly image3D light_img;
 
-#define OCCUPANCY_BINDING 3
-#define COUNTERS_BINDING 4
 #include "model.glsl"
 
 // The march samples the light volume only where material can be, and a trilinear sample
@@ -35,7 +33,7 @@ bool never_read(vec3 p, float margin) {
 
 void main() {
     uvec3 id = gl_GlobalInvocationID;
-    uint n = P.dims.z;
+    uint n = P.light_res;
     if (any(greaterThanEqual(id, uvec3(n)))) {
         return;
     }

@@ -6,18 +6,16 @@ layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
 #include "params.glsl"
 
-layout(set = 0, binding = 1) uniform sampler3D density_tex;
-layout(set = 0, binding = 2) uniform sampler3D light_tex;
-layout(set = 0, binding = 3, rgba32f) uniform writeonly image2D out_img;
+layout(set = PASS_SET, binding = DENSITY_BINDING) uniform sampler3D density_tex;
+layout(set = PASS_SET, binding = LIGHT_BINDING) uniform sampler3D light_tex;
+layout(set = PASS_SET, binding = TARGET_BINDING, rgba32f) uniform writeonly image2D out_img;
 
-#define OCCUPANCY_BINDING 4
-#define COUNTERS_BINDING 5
 #include "model.glsl"
 #include "light.glsl"
 #include "phase.glsl"
 
-layout(set = 0, binding = 6) uniform sampler3D occlusion_tex;
-layout(set = 0, binding = 7) uniform sampler3D scatter_tex;
+layout(set = PASS_SET, binding = OCCLUSION_BINDING) uniform sampler3D occlusion_tex;
+layout(set = PASS_SET, binding = SCATTER_BINDING) uniform sampler3D scatter_tex;
 
 // Faint specular from the density gradient (the surface normal of the crumb's walls), by the
 // tetrahedral difference: four taps at p + e·v over the alternate corners v of the cube of
@@ -40,26 +38,26 @@ vec3 specular_term(vec3 p, vec3 view_dir, float tl) {
     vec3 l = toward_light(p, dist);
     vec3 h = normalize(l - view_dir);
     float s = pow(max(dot(-g / len, h), 0.0), 32.0);
-    return P.light_dir.w * s * tl * P.light_color.rgb;
+    return P.specular * s * tl * P.light_color;
 }
 
 void main() {
     uvec2 px = gl_GlobalInvocationID.xy;
-    if (px.x >= P.dims.x || px.y >= P.dims.y) {
+    if (px.x >= P.width || px.y >= P.height) {
         return;
     }
-    vec2 ndc = (vec2(px) + 0.5) / vec2(P.dims.xy) * 2.0 - 1.0;
-    float tan_half = P.cam_pos.w;
-    vec3 dir = normalize(P.cam_fwd.xyz + ndc.x * tan_half * P.cam_right.w * P.cam_right.xyz
-                         - ndc.y * tan_half * P.cam_up.xyz);
-    vec3 o = (P.cam_pos.xyz - P.vol_min.xyz) / P.vol_size.xyz;
-    vec3 d = dir / P.vol_size.xyz;
+    vec2 ndc = (vec2(px) + 0.5) / vec2(P.width, P.height) * 2.0 - 1.0;
+    float tan_half = P.tan_half_fov;
+    vec3 dir = normalize(P.cam_fwd + ndc.x * tan_half * P.aspect * P.cam_right
+                         - ndc.y * tan_half * P.cam_up);
+    vec3 o = (P.cam_pos - P.vol_min) / P.vol_size;
+    vec3 d = dir / P.vol_size;
     vec2 span = material_interval(o, d);
     float t0 = max(span.x, 0.0);
     float t1 = span.y;
-    float h = P.vol_size.w;
-    float min_t = P.background.w;
-    float k = P.vol_min.w;
+    float h = P.primary_step;
+    float min_t = P.min_transmittance;
+    float k = P.extinction;
     float tau = 0.0;
     vec3 radiance = vec3(0.0);
     uint primary = 0u;
@@ -94,14 +92,14 @@ void main() {
         float phase = 1.0;
         if (PHASE_HG && LIGHT_KIND != LIGHT_NONE) {
             float dist;
-            phase = phase_hg_4pi(dot(dir, toward_light(q, dist)), P.scatter.x);
+            phase = phase_hg_4pi(dot(dir, toward_light(q, dist)), P.phase_g);
         }
-        vec3 c = albedo * (P.crumb_color.w + P.crust_color.w * tl * phase * P.light_color.rgb);
+        vec3 c = albedo * (P.ambient + P.diffuse * tl * phase * P.light_color);
         if (SKY) {
-            c += albedo * (P.crust_color.w * texture(occlusion_tex, q).r) * P.sky.rgb;
+            c += albedo * (P.diffuse * texture(occlusion_tex, q).r) * P.sky;
         }
         if (MULTIPLE) {
-            c += albedo * P.crust_color.w * texture(scatter_tex, q).rgb;
+            c += albedo * P.diffuse * texture(scatter_tex, q).rgb;
         }
         if (SPECULAR && LIGHT_KIND != LIGHT_NONE) {
             c += specular_term(q, dir, tl);
@@ -114,7 +112,7 @@ void main() {
     }
     float t_cam = exp(-tau);
     if (BACKLIGHT) {
-        radiance += t_cam * P.background.rgb;
+        radiance += t_cam * P.background;
     }
     imageStore(out_img, ivec2(px), vec4(radiance, 1.0 - t_cam));
     if (COUNT_SAMPLES) {

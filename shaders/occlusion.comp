@@ -10,11 +10,9 @@ layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
 #include "params.glsl"
 
-layout(set = 0, binding = 1) uniform sampler3D density_tex;
-layout(set = 0, binding = 2) uniform writeonly image3D occlusion_img;
+layout(set = PASS_SET, binding = DENSITY_BINDING) uniform sampler3D density_tex;
+layout(set = PASS_SET, binding = OCCLUSION_BINDING) uniform writeonly image3D occlusion_img;
 
-#define OCCUPANCY_BINDING 3
-#define COUNTERS_BINDING 4
 #include "model.glsl"
 #include "phase.glsl"
 
@@ -23,15 +21,15 @@ const float TAU_OPAQUE = 9.2;
 
 void main() {
     uvec3 id = gl_GlobalInvocationID;
-    uint n = P.scatter_dims.z;
+    uint n = P.occlusion_res;
     if (any(greaterThanEqual(id, uvec3(n)))) {
         return;
     }
     vec3 p = (vec3(id) + 0.5) / float(n);
-    uint dirs = P.scatter_dims.y;
+    uint dirs = P.scatter_dirs;
     float v = 0.0;
     for (uint j = 0u; j < dirs; ++j) {
-        float tau = optical_depth_along(p, fibonacci_dir(j, dirs), 3.0e38, TAU_OPAQUE, P.scatter.y);
+        float tau = optical_depth_along(p, fibonacci_dir(j, dirs), 3.0e38, TAU_OPAQUE, P.scatter_step);
         v += exp(-tau);
     }
     imageStore(occlusion_img, ivec3(id), vec4(v / float(dirs)));

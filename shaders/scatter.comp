@@ -28,16 +28,14 @@ layout(push_constant) uniform Stage {
 
 #include "params.glsl"
 
-layout(set = 0, binding = 1) uniform sampler3D density_tex;
-layout(set = 0, binding = 2) uniform sampler3D light_tex;
-layout(set = 0, binding = 3) uniform sampler3D occlusion_tex;
-layout(set = 0, binding = 4) uniform sampler3D prev_order_tex;
-layout(set = 0, binding = 5) uniform sampler3D prev_sum_tex;
-layout(set = 0, binding = 6) uniform writeonly image3D order_img;
-layout(set = 0, binding = 7) uniform writeonly image3D sum_img;
+layout(set = PASS_SET, binding = DENSITY_BINDING) uniform sampler3D density_tex;
+layout(set = PASS_SET, binding = LIGHT_BINDING) uniform sampler3D light_tex;
+layout(set = PASS_SET, binding = OCCLUSION_BINDING) uniform sampler3D occlusion_tex;
+layout(set = PASS_SET, binding = PREV_ORDER_BINDING) uniform sampler3D prev_order_tex;
+layout(set = PASS_SET, binding = PREV_SUM_BINDING) uniform sampler3D prev_sum_tex;
+layout(set = PASS_SET, binding = ORDER_BINDING) uniform writeonly image3D order_img;
+layout(set = PASS_SET, binding = SUM_BINDING) uniform writeonly image3D sum_img;
 
-#define OCCUPANCY_BINDING 8
-#define COUNTERS_BINDING 9
 #include "model.glsl"
 #include "light.glsl"
 #include "phase.glsl"
@@ -50,12 +48,12 @@ const float MIN_ESCAPE = 0.05;
 
 // Ψ₂ and f along one direction, accumulated into `psi` and `f`.
 void march_direction(vec3 x, vec3 w, inout vec3 psi, inout vec3 f) {
-    vec3 dv = w / P.vol_size.xyz;
+    vec3 dv = w / P.vol_size;
     vec2 span = material_interval(x, dv);
     float t_start = max(span.x, 0.0);
     float t_end = span.y;
-    float h = P.scatter.y;
-    float diffuse = P.crust_color.w;
+    float h = P.scatter_step;
+    float diffuse = P.diffuse;
     float tau = 0.0;
     uint n = t_end > t_start ? uint(ceil((t_end - t_start) / h)) : 0u;
     for (uint i = 0u; i < n; ++i) {
@@ -69,7 +67,7 @@ void march_direction(vec3 x, vec3 w, inout vec3 psi, inout vec3 f) {
         }
         g_shadow_samples += 1u;
         float crust;
-        float sigma = P.vol_min.w * material_density(q, crust);
+        float sigma = P.extinction * material_density(q, crust);
         if (sigma <= 0.0) {
             continue;
         }
@@ -79,9 +77,9 @@ void march_direction(vec3 x, vec3 w, inout vec3 psi, inout vec3 f) {
         vec3 weight = exp(-tau) * a * (1.0 - exp(-x_seg));
         vec3 src;
         if (S.stage == 0u) {
-            src = light_transmittance(q) * P.light_color.rgb;
+            src = light_transmittance(q) * P.light_color;
             if (SKY) {
-                src += texture(occlusion_tex, q).r * P.sky.rgb;
+                src += texture(occlusion_tex, q).r * P.sky;
             }
         } else {
             src = texture(prev_order_tex, q).rgb;
@@ -110,14 +108,14 @@ vec3 octaves(vec3 x) {
     for (uint i = 1u; i < OCTAVE_COUNT; ++i) {
         a *= OCTAVE_A;
         b *= OCTAVE_B;
-        ms += a * (pow(tl, b) * P.light_color.rgb + pow(v, b) * P.sky.rgb);
+        ms += a * (pow(tl, b) * P.light_color + pow(v, b) * P.sky);
     }
     return ms;
 }
 
 void main() {
     uvec3 id = gl_GlobalInvocationID;
-    uint n = P.scatter_dims.x;
+    uint n = P.scatter_res;
     if (any(greaterThanEqual(id, uvec3(n)))) {
         return;
     }
@@ -128,7 +126,7 @@ void main() {
         imageStore(sum_img, ivec3(id), vec4(ms, 1.0));
         return;
     }
-    uint dirs = P.scatter_dims.y;
+    uint dirs = P.scatter_dirs;
     vec3 psi = vec3(0.0);
     vec3 f = vec3(0.0);
     for (uint j = 0u; j < dirs; ++j) {

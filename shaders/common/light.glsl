@@ -9,7 +9,7 @@
 // touches a texel of another face or one no face wrote (not even with weight 0: unwritten
 // memory may hold NaNs).
 float cube_grid_depth(vec3 p) {
-    vec3 d = p - (P.light_pos.xyz - P.vol_min.xyz) / P.vol_size.xyz;
+    vec3 d = p - (P.light_pos - P.vol_min) / P.vol_size;
     vec3 ad = abs(d);
     uint a = ad.x >= ad.y && ad.x >= ad.z ? 0u : (ad.y >= ad.z ? 1u : 2u);
     uint f = 2u * a + (d[a] < 0.0 ? 1u : 0u);

@@ -1,17 +1,17 @@
 // The render model shared by the light pass and the march: density with crust and cuts,
 // ray-box clipping, and the optical depth of a ray toward the light.
-// Needs: params.glsl, `layout(binding = 1) uniform sampler3D density_tex;`, and
-// OCCUPANCY_BINDING / COUNTERS_BINDING defined to free binding numbers.
+// Needs: params.glsl (whose pass has OCCUPANCY and COUNTERS slots) and
+// `layout(set = PASS_SET, binding = DENSITY_BINDING) uniform sampler3D density_tex;`.
 
-// One flag per brick of dims.w³ voxels: 0 where density is certainly 0 (src/occupancy.rs).
-layout(std430, set = 0, binding = OCCUPANCY_BINDING) readonly buffer Occupancy {
+// One flag per brick of P.brick³ voxels: 0 where density is certainly 0 (src/occupancy.rs).
+layout(std430, set = PASS_SET, binding = OCCUPANCY_BINDING) readonly buffer Occupancy {
     uint occupied[];
 };
 
 // Samples taken, for measuring work (only touched when COUNT_SAMPLES): per image row
 // (march: primary then shadow samples) or per light-volume slice (light pass), so that no
 // 32-bit counter can overflow at the sizes miga allows.
-layout(std430, set = 0, binding = COUNTERS_BINDING) buffer Counters {
+layout(std430, set = PASS_SET, binding = COUNTERS_BINDING) buffer Counters {
     uint rows[];
 } counters;
 
@@ -52,7 +52,7 @@ float crust_depth(vec3 p) {
         return min(d.x, min(d.y, d.z));
     } else if (CRUST_SHAPE == CRUST_LOAF) {
         // Flat bottom, straight sides, a half-ellipse dome of height `dome`, crust on the ends.
-        float dome = P.crust_extra.y;
+        float dome = P.dome;
         // The box's six planes (y = 1 counts only in the core, below the dome's base), then
         // the dome's offset-ellipse depth above its base.
         vec3 box = min(p, vec3(1.0) - p);
@@ -75,11 +75,11 @@ bool carved(vec3 p) {
         }
     }
     if (SLICES) {
-        float count = P.slice_plane.w;
-        float len = P.slice_range.y;
-        float u = (dot(P.slice_plane.xyz, p) - P.slice_range.x) / len * count;
+        float count = P.slice_count;
+        float len = P.slice_len;
+        float u = (dot(P.slice_normal, p) - P.slice_lo) / len * count;
         float k = round(u);
-        if (k >= 1.0 && k <= count - 1.0 && abs(u - k) * len / count < 0.5 * P.slice_range.z) {
+        if (k >= 1.0 && k <= count - 1.0 && abs(u - k) * len / count < 0.5 * P.slice_gap) {
             return true;
         }
     }
@@ -89,11 +89,11 @@ bool carved(vec3 p) {
 // Browning at `depth` inside the crust outline: 1 in the crust layer (depth < thickness),
 // falling to 0 over the browning depth into the crumb.
 float browning_at_depth(float depth) {
-    float thickness = P.light_pos.w;
+    float thickness = P.crust_thickness;
     if (depth < thickness) {
         return 1.0;
     }
-    float browning = P.crust_extra.x;
+    float browning = P.browning;
     return browning > 0.0 ? 1.0 - smoothstep(thickness, thickness + browning, depth) : 0.0;
 }
 
@@ -120,7 +120,7 @@ float material_density(vec3 p, out float crust) {
         return 0.0;
     }
     crust = browning_at_depth(depth);
-    return depth < P.light_pos.w ? max(rho, P.light_color.w) : rho;
+    return depth < P.crust_thickness ? max(rho, P.crust_density) : rho;
 }
 
 // Browning at p in [0, 1] as material_density reports it, without the density fetch (and
@@ -143,7 +143,7 @@ vec3 albedo_at(float crust) {
 
 float extinction_at(vec3 p) {
     float crust;
-    return P.vol_min.w * material_density(p, crust);
+    return P.extinction * material_density(p, crust);
 }
 
 // Parametric interval [t0, t1] where o + t d lies in the unit cube; t0 > t1 when it misses.
@@ -190,11 +190,11 @@ vec2 material_interval(vec3 o, vec3 d) {
             span.x = max(span.x, s0 / dn);
         }
     }
-    if (CRUST_SHAPE == CRUST_LOAF && P.crust_extra.y > 0.0) {
+    if (CRUST_SHAPE == CRUST_LOAF && P.dome > 0.0) {
         // Inside the box the loaf is the part below the dome's base (y <= yc) joined with the
         // dome's elliptic cylinder: a convex set, so the ray's interval in it is the hull of
         // its intervals in the two parts.
-        float dome = P.crust_extra.y;
+        float dome = P.dome;
         float yc = 1.0 - dome;
         vec2 below = vec2(-3.0e38, 3.0e38);
         if (d.y > 0.0) {
@@ -257,7 +257,7 @@ bool in_empty_brick(vec3 p, vec3 o, vec3 d, out float t_exit) {
         return false;
     }
     ivec3 n = textureSize(density_tex, 0);
-    int edge = int(P.dims.w);
+    int edge = int(P.brick);
     ivec3 grid = (n + edge - 1) / edge;
     ivec3 b = clamp(ivec3(floor(p * vec3(n) / float(edge))), ivec3(0), grid - 1);
     if (occupied[b.x + grid.x * (b.y + grid.y * b.z)] != 0u) {
@@ -291,10 +291,10 @@ uint add_segment_depth(inout float tau, vec3 o, vec3 w, float s0, float s1) {
     // fraction of one step's optical depth, and it is what is left where a cut face
     // coincides with a slice of the grid, where rounding alone would decide whether a whole
     // substep is taken.
-    if (s1 - s0 <= 1e-4 * P.shadow.x) {
+    if (s1 - s0 <= 1e-4 * P.shadow_step) {
         return 0u;
     }
-    uint m = max(1u, uint(ceil((s1 - s0) / P.shadow.x)));
+    uint m = max(1u, uint(ceil((s1 - s0) / P.shadow_step)));
     float hs = (s1 - s0) / float(m);
     for (uint k = 0u; k < m; ++k) {
         tau += extinction_at(o + w * (s0 + (float(k) + 0.5) * hs)) * hs;
@@ -303,18 +303,18 @@ uint add_segment_depth(inout float tau, vec3 o, vec3 w, float s0, float s1) {
 }
 
 vec3 to_world(vec3 p) {
-    return P.vol_min.xyz + p * P.vol_size.xyz;
+    return P.vol_min + p * P.vol_size;
 }
 
 // Direction toward the light (world, unit) and the distance to it from volume point p.
 vec3 toward_light(vec3 p, out float dist) {
     if (LIGHT_KIND == LIGHT_POINT) {
-        vec3 d = P.light_pos.xyz - to_world(p);
+        vec3 d = P.light_pos - to_world(p);
         dist = length(d);
         return dist > 0.0 ? d / dist : vec3(0.0, 0.0, 1.0);
     }
     dist = 3.0e38;
-    return P.light_dir.xyz;
+    return P.light_dir;
 }
 
 // Optical depth from volume point p along the unit world direction w out to world distance
@@ -322,7 +322,7 @@ vec3 toward_light(vec3 p, out float dist) {
 // exit; stops at `cap`. Shared by the light pass and naive shadows (the shadow step) and the
 // occlusion pass (its own step), so all march the same way.
 float optical_depth_along(vec3 p, vec3 w, float dist, float cap, float h) {
-    vec3 dv = w / P.vol_size.xyz;
+    vec3 dv = w / P.vol_size;
     vec2 span = material_interval(p, dv);
     float t_start = max(span.x, 0.0);
     float t_end = min(span.y, dist);
@@ -351,5 +351,5 @@ float optical_depth_along(vec3 p, vec3 w, float dist, float cap, float h) {
 float optical_depth_to_light(vec3 p) {
     float dist;
     vec3 w = toward_light(p, dist);
-    return optical_depth_along(p, w, dist, P.shadow.y, P.shadow.x);
+    return optical_depth_along(p, w, dist, P.tau_cap, P.shadow_step);
 }

@@ -13,9 +13,10 @@
 //! per-voxel march).
 //! Voxels within a voxel of the box's faces take clamped (edge) values of the previous slice.
 
+use super::abi::{LIGHT_SWEEP, MARCH};
+use super::bindings::{descriptor_types, PassBindings, Resource, Usage};
 use super::params::Features;
 use crate::error::Result;
-use crate::vk::commands::{barrier, Access};
 use crate::vk::memory::{Buffer, Image, Sampler};
 use crate::vk::pipeline::ComputePipeline;
 use crate::vk::Context;
@@ -32,36 +33,19 @@ pub struct LightSweepPass {
     carry: Option<(u32, Buffer)>,
 }
 
-/// Written or read by a compute shader as a storage buffer (memory barrier: no layout).
-const COMPUTE_BUFFER_WRITE: Access = Access {
-    stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-    access: vk::AccessFlags::SHADER_WRITE,
-    layout: vk::ImageLayout::UNDEFINED,
-};
-const COMPUTE_BUFFER_READ_WRITE: Access = Access {
-    stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-    access: vk::AccessFlags::from_raw(
-        vk::AccessFlags::SHADER_READ.as_raw() | vk::AccessFlags::SHADER_WRITE.as_raw(),
-    ),
-    layout: vk::ImageLayout::UNDEFINED,
-};
+/// How the march reads the light volume.
+const MARCH_READS_LIGHT: Usage = Usage::of(&MARCH.slot("LIGHT"));
+/// How every slice uses the carry.
+const CARRY: Usage = Usage::of(&LIGHT_SWEEP.slot("CARRY"));
 
 impl LightSweepPass {
     /// Compiles the pass with `features` as specialization constants.
     pub fn new(ctx: &Arc<Context>, features: &Features) -> Result<Self> {
-        let bindings = [
-            vk::DescriptorType::UNIFORM_BUFFER,
-            vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-            vk::DescriptorType::STORAGE_IMAGE,
-            vk::DescriptorType::STORAGE_BUFFER,
-            vk::DescriptorType::STORAGE_BUFFER,
-            vk::DescriptorType::STORAGE_BUFFER,
-        ];
         let pipeline = ComputePipeline::with_push_constants(
             ctx,
             "light_sweep",
             SPIRV,
-            &bindings,
+            &descriptor_types(&LIGHT_SWEEP),
             &features.constants(),
             [8, 8, 1],
             4,
@@ -105,40 +89,27 @@ impl LightSweepPass {
         let Some((_, carry)) = self.carry.as_ref().filter(|(m, _)| *m == n) else {
             return;
         };
-        self.pipeline.bind_uniform(0, params);
-        self.pipeline
-            .bind_image(1, density.0.view, Some(density.1.handle));
-        self.pipeline.bind_image(2, light.view, None);
-        self.pipeline.bind_storage(3, carry.handle);
-        self.pipeline.bind_storage(4, buffers.0.handle);
-        self.pipeline.bind_storage(5, buffers.1.handle);
-        // The light volume is rewritten whole: discard old contents, make it writable.
-        barrier(
-            ctx,
-            cmd,
-            Some(light.handle),
-            Access::UNDEFINED,
-            Access::COMPUTE_WRITE,
+        let bindings = PassBindings::new(
+            &LIGHT_SWEEP,
+            &[
+                ("PARAMS", Resource::Buffer(params)),
+                ("DENSITY", Resource::Sampled(density.0, density.1)),
+                ("LIGHT", Resource::Storage(light)),
+                ("CARRY", Resource::Buffer(carry.handle)),
+                ("OCCUPANCY", Resource::Buffer(buffers.0.handle)),
+                ("COUNTERS", Resource::Buffer(buffers.1.handle)),
+            ],
         );
+        bindings.write(ctx, self.pipeline.set);
+        // The light volume is rewritten whole: discard old contents, make it writable.
+        bindings.acquire(ctx, cmd, "LIGHT", None);
         for step in 0..n {
             self.pipeline.push(cmd, &step.to_le_bytes());
             self.pipeline.dispatch(cmd, [n, n, 1]);
             // The next slice reads the carry this slice wrote (and overwrites the other half).
-            barrier(
-                ctx,
-                cmd,
-                None,
-                COMPUTE_BUFFER_WRITE,
-                COMPUTE_BUFFER_READ_WRITE,
-            );
+            bindings.release(ctx, cmd, "CARRY", CARRY);
         }
         // The march samples what this pass wrote.
-        barrier(
-            ctx,
-            cmd,
-            Some(light.handle),
-            Access::COMPUTE_WRITE,
-            Access::COMPUTE_SAMPLE,
-        );
+        bindings.release(ctx, cmd, "LIGHT", MARCH_READS_LIGHT);
     }
 }

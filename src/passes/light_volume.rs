@@ -3,10 +3,11 @@
 //! (`shaders/light_shear.comp`), one thread per column of the sheared grid
 //! ([`super::light_shear`]). Both have the same bindings.
 
+use super::abi::{LIGHT_VOLUME, MARCH};
+use super::bindings::{descriptor_types, PassBindings, Resource, Usage};
 use super::params::Features;
 use crate::error::Result;
 use crate::scene::LightMethod;
-use crate::vk::commands::{barrier, Access};
 use crate::vk::memory::{Buffer, Image, Sampler};
 use crate::vk::pipeline::ComputePipeline;
 use crate::vk::Context;
@@ -33,18 +34,11 @@ impl LightVolumePass {
         } else {
             ("light_volume", MARCH_SPIRV)
         };
-        let bindings = [
-            vk::DescriptorType::UNIFORM_BUFFER,
-            vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-            vk::DescriptorType::STORAGE_IMAGE,
-            vk::DescriptorType::STORAGE_BUFFER,
-            vk::DescriptorType::STORAGE_BUFFER,
-        ];
         let pipeline = ComputePipeline::new(
             ctx,
             name,
             spirv,
-            &bindings,
+            &descriptor_types(&LIGHT_VOLUME),
             &features.constants(),
             [8, 8, 1],
         )?;
@@ -64,20 +58,19 @@ impl LightVolumePass {
         buffers: (&Buffer, &Buffer),
     ) {
         let (light, columns) = light;
-        self.pipeline.bind_uniform(0, params);
-        self.pipeline
-            .bind_image(1, density.0.view, Some(density.1.handle));
-        self.pipeline.bind_image(2, light.view, None);
-        self.pipeline.bind_storage(3, buffers.0.handle);
-        self.pipeline.bind_storage(4, buffers.1.handle);
-        // The light volume is rewritten whole: discard old contents, make it writable.
-        barrier(
-            ctx,
-            cmd,
-            Some(light.handle),
-            Access::UNDEFINED,
-            Access::COMPUTE_WRITE,
+        let bindings = PassBindings::new(
+            &LIGHT_VOLUME,
+            &[
+                ("PARAMS", Resource::Buffer(params)),
+                ("DENSITY", Resource::Sampled(density.0, density.1)),
+                ("LIGHT", Resource::Storage(light)),
+                ("OCCUPANCY", Resource::Buffer(buffers.0.handle)),
+                ("COUNTERS", Resource::Buffer(buffers.1.handle)),
+            ],
         );
+        bindings.write(ctx, self.pipeline.set);
+        // The light volume is rewritten whole: discard old contents, make it writable.
+        bindings.acquire(ctx, cmd, "LIGHT", None);
         let e = light.extent;
         let size = if self.columns {
             [columns[0], columns[1], 1]
@@ -85,13 +78,10 @@ impl LightVolumePass {
             [e.width, e.height, e.depth]
         };
         self.pipeline.dispatch(cmd, size);
-        // The march samples what this pass wrote.
-        barrier(
-            ctx,
-            cmd,
-            Some(light.handle),
-            Access::COMPUTE_WRITE,
-            Access::COMPUTE_SAMPLE,
-        );
+        // The march (and the scattering pass, alike) samples what this pass wrote.
+        bindings.release(ctx, cmd, "LIGHT", MARCH_READS_LIGHT);
     }
 }
+
+/// How the march reads the light volume.
+const MARCH_READS_LIGHT: Usage = Usage::of(&MARCH.slot("LIGHT"));

@@ -1,8 +1,9 @@
 //! Pass 2 (`shaders/march.comp`): primary rays into a linear RGBA storage image.
 
+use super::abi::MARCH;
+use super::bindings::{descriptor_types, PassBindings, Resource, Usage};
 use super::params::Features;
 use crate::error::Result;
-use crate::vk::commands::{barrier, Access};
 use crate::vk::memory::{Buffer, Image, Sampler};
 use crate::vk::pipeline::ComputePipeline;
 use crate::vk::Context;
@@ -37,21 +38,11 @@ pub struct MarchPass {
 impl MarchPass {
     /// Compiles the pass with `features` as specialization constants.
     pub fn new(ctx: &Arc<Context>, features: &Features) -> Result<Self> {
-        let bindings = [
-            vk::DescriptorType::UNIFORM_BUFFER,
-            vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-            vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-            vk::DescriptorType::STORAGE_IMAGE,
-            vk::DescriptorType::STORAGE_BUFFER,
-            vk::DescriptorType::STORAGE_BUFFER,
-            vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-            vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-        ];
         let pipeline = ComputePipeline::new(
             ctx,
             "march",
             SPIRV,
-            &bindings,
+            &descriptor_types(&MARCH),
             &features.constants(),
             [8, 8, 1],
         )?;
@@ -71,35 +62,25 @@ impl MarchPass {
             occlusion,
             scatter,
         } = *inputs;
-        self.pipeline.bind_uniform(0, params);
-        self.pipeline
-            .bind_image(1, density.view, Some(sampler.handle));
-        self.pipeline
-            .bind_image(2, light.view, Some(sampler.handle));
-        self.pipeline.bind_image(3, target.view, None);
-        self.pipeline.bind_storage(4, occupancy.handle);
-        self.pipeline.bind_storage(5, counters.handle);
-        self.pipeline
-            .bind_image(6, occlusion.view, Some(sampler.handle));
-        self.pipeline
-            .bind_image(7, scatter.view, Some(sampler.handle));
-        // Every pixel is written: discard old contents, make the image writable.
-        barrier(
-            ctx,
-            cmd,
-            Some(target.handle),
-            Access::UNDEFINED,
-            Access::COMPUTE_WRITE,
+        let bindings = PassBindings::new(
+            &MARCH,
+            &[
+                ("PARAMS", Resource::Buffer(params)),
+                ("DENSITY", Resource::Sampled(density, sampler)),
+                ("LIGHT", Resource::Sampled(light, sampler)),
+                ("TARGET", Resource::Storage(target)),
+                ("OCCUPANCY", Resource::Buffer(occupancy.handle)),
+                ("COUNTERS", Resource::Buffer(counters.handle)),
+                ("OCCLUSION", Resource::Sampled(occlusion, sampler)),
+                ("SCATTER", Resource::Sampled(scatter, sampler)),
+            ],
         );
+        bindings.write(ctx, self.pipeline.set);
+        // Every pixel is written: discard old contents, make the image writable.
+        bindings.acquire(ctx, cmd, "TARGET", None);
         self.pipeline
             .dispatch(cmd, [target.extent.width, target.extent.height, 1]);
         // The copy to the readback buffer reads what the march wrote.
-        barrier(
-            ctx,
-            cmd,
-            Some(target.handle),
-            Access::COMPUTE_WRITE,
-            Access::TRANSFER_READ,
-        );
+        bindings.release(ctx, cmd, "TARGET", Usage::TransferRead);
     }
 }

@@ -1,5 +1,7 @@
 //! The compute passes, one file each, named after what they produce.
 
+pub mod abi;
+pub mod bindings;
 pub mod light_shear;
 pub mod light_sweep;
 pub mod light_volume;

@@ -2,9 +2,10 @@
 //! transmittance to the outside over a fixed set of directions at every voxel of an
 //! `occlusion_res`³ grid, through which the march and the multiple-scattering pass see the sky.
 
+use super::abi::{MARCH, OCCLUSION};
+use super::bindings::{descriptor_types, PassBindings, Resource, Usage};
 use super::params::Features;
 use crate::error::Result;
-use crate::vk::commands::{barrier, Access};
 use crate::vk::memory::{Buffer, Image, Sampler};
 use crate::vk::pipeline::ComputePipeline;
 use crate::vk::Context;
@@ -21,18 +22,11 @@ pub struct OcclusionPass {
 impl OcclusionPass {
     /// Compiles the pass with `features` as specialization constants.
     pub fn new(ctx: &Arc<Context>, features: &Features) -> Result<Self> {
-        let bindings = [
-            vk::DescriptorType::UNIFORM_BUFFER,
-            vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-            vk::DescriptorType::STORAGE_IMAGE,
-            vk::DescriptorType::STORAGE_BUFFER,
-            vk::DescriptorType::STORAGE_BUFFER,
-        ];
         let pipeline = ComputePipeline::new(
             ctx,
             "occlusion",
             SPIRV,
-            &bindings,
+            &descriptor_types(&OCCLUSION),
             &features.constants(),
             [8, 8, 1],
         )?;
@@ -50,29 +44,25 @@ impl OcclusionPass {
         target: &Image,
         buffers: (&Buffer, &Buffer),
     ) {
-        self.pipeline.bind_uniform(0, params);
-        self.pipeline
-            .bind_image(1, density.0.view, Some(density.1.handle));
-        self.pipeline.bind_image(2, target.view, None);
-        self.pipeline.bind_storage(3, buffers.0.handle);
-        self.pipeline.bind_storage(4, buffers.1.handle);
-        // The volume is rewritten whole: discard old contents, make it writable.
-        barrier(
-            ctx,
-            cmd,
-            Some(target.handle),
-            Access::UNDEFINED,
-            Access::COMPUTE_WRITE,
+        let bindings = PassBindings::new(
+            &OCCLUSION,
+            &[
+                ("PARAMS", Resource::Buffer(params)),
+                ("DENSITY", Resource::Sampled(density.0, density.1)),
+                ("OCCLUSION", Resource::Storage(target)),
+                ("OCCUPANCY", Resource::Buffer(buffers.0.handle)),
+                ("COUNTERS", Resource::Buffer(buffers.1.handle)),
+            ],
         );
+        bindings.write(ctx, self.pipeline.set);
+        // The volume is rewritten whole: discard old contents, make it writable.
+        bindings.acquire(ctx, cmd, "OCCLUSION", None);
         let e = target.extent;
         self.pipeline.dispatch(cmd, [e.width, e.height, e.depth]);
-        // The scattering pass and the march sample what this pass wrote.
-        barrier(
-            ctx,
-            cmd,
-            Some(target.handle),
-            Access::COMPUTE_WRITE,
-            Access::COMPUTE_SAMPLE,
-        );
+        // The scattering pass and the march sample what this pass wrote (alike).
+        bindings.release(ctx, cmd, "OCCLUSION", MARCH_READS_OCCLUSION);
     }
 }
+
+/// How the march reads the occlusion volume.
+const MARCH_READS_OCCLUSION: Usage = Usage::of(&MARCH.slot("OCCLUSION"));

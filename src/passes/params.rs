@@ -1,8 +1,8 @@
 //! The uniform block every pass reads (`Params` in shaders/common/params.glsl) and the
 //! specialization constants, derived from a scene. Pure conversion, no device calls.
 
-use super::light_shear::{Affine, CubeFrame, ShearFrame, CUBE_FACES, FACE_VECS, IDENTITY};
-use crate::color::{gradient, GRADIENT_LEN};
+use super::light_shear::{CubeFrame, ShearFrame, CUBE_FACES, FACE_VECS, IDENTITY};
+use crate::color::gradient;
 use crate::scene::{
     CrustShape, LightFormat, LightKind, LightMethod, ScatterMethod, Scattering, Scene, ShadowMode,
     MAX_CUTS,
@@ -10,109 +10,11 @@ use crate::scene::{
 use crate::shape::MAX_BITES;
 use glam::Vec3;
 
-/// std140 mirror of `Params`: every member a 16-byte vector.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct GpuParams {
-    pub cam_pos: [f32; 4],
-    pub cam_right: [f32; 4],
-    pub cam_up: [f32; 4],
-    pub cam_fwd: [f32; 4],
-    pub vol_min: [f32; 4],
-    pub vol_size: [f32; 4],
-    pub background: [f32; 4],
-    pub crumb_color: [f32; 4],
-    pub crust_color: [f32; 4],
-    pub light_dir: [f32; 4],
-    pub light_pos: [f32; 4],
-    pub light_color: [f32; 4],
-    pub shadow: [f32; 4],
-    pub dims: [u32; 4],
-    pub cuts: [[f32; 4]; MAX_CUTS],
-    /// x = browning depth, y = loaf dome height.
-    pub crust_extra: [f32; 4],
-    /// xyz unit normal of the slices, w = slice count.
-    pub slice_plane: [f32; 4],
-    /// x = lowest dot(normal, p) over the cube, y = its range, z = gap width.
-    pub slice_range: [f32; 4],
-    /// Bite i: `bites[2i]` xyz centre, `bites[2i + 1]` xyz reciprocal radii.
-    pub bites: [[f32; 4]; 2 * MAX_BITES],
-    /// Crumb (entry 0) to crust (last) colour, linear RGB, interpolated in a perceptual space.
-    pub gradient: [[f32; 4]; GRADIENT_LEN],
-    /// Volume point → light-volume texture coordinate (the identity but for the shear).
-    pub light_map: Affine,
-    /// Its inverse.
-    pub light_unmap: Affine,
-    /// The cube grid's faces, for a point light's shear ([`CubeFrame::params`]); zeros
-    /// otherwise.
-    pub light_faces: [[f32; 4]; FACE_VECS * CUBE_FACES],
-    /// The cube grid's tiles of columns, face after face ([`CubeFrame::column_table`]).
-    pub light_columns: [[u32; 4]; 4],
-    /// x = Henyey–Greenstein g, y = the occlusion and scatter passes' step (world units).
-    pub scatter: [f32; 4],
-    /// rgb = sky radiance.
-    pub sky: [f32; 4],
-    /// x = resolution of the multiple-scattering volume, y = directions, z = resolution of
-    /// the occlusion volume.
-    pub scatter_dims: [u32; 4],
-}
+use super::abi::spec_id;
+pub use super::abi::GpuParams;
 
-impl GpuParams {
-    /// The block's bytes as the shader reads them.
-    pub fn to_bytes(&self) -> Vec<u8> {
-        let mut out = Vec::with_capacity(std::mem::size_of::<Self>());
-        let vecs = [
-            self.cam_pos,
-            self.cam_right,
-            self.cam_up,
-            self.cam_fwd,
-            self.vol_min,
-            self.vol_size,
-            self.background,
-            self.crumb_color,
-            self.crust_color,
-            self.light_dir,
-            self.light_pos,
-            self.light_color,
-            self.shadow,
-        ];
-        for v in vecs {
-            v.iter()
-                .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
-        }
-        self.dims
-            .iter()
-            .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
-        let tail = [self.crust_extra, self.slice_plane, self.slice_range];
-        for c in self
-            .cuts
-            .iter()
-            .chain(&tail)
-            .chain(&self.bites)
-            .chain(&self.gradient)
-            .chain(&self.light_map)
-            .chain(&self.light_unmap)
-            .chain(&self.light_faces)
-        {
-            c.iter()
-                .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
-        }
-        for c in &self.light_columns {
-            c.iter()
-                .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
-        }
-        for c in [self.scatter, self.sky] {
-            c.iter()
-                .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
-        }
-        self.scatter_dims
-            .iter()
-            .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
-        out
-    }
-}
-
-/// Feature switches compiled into the shaders (specialization constants 0..=15).
+/// Feature switches compiled into the shaders as specialization constants (the table in
+/// shaders/abi.rs).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Features {
     pub shadow_mode: u32,
@@ -179,26 +81,26 @@ impl Features {
         }
     }
 
-    /// The values of specialization constants 0..=15.
-    pub fn constants(&self) -> [u32; 16] {
-        [
-            self.shadow_mode,
-            self.light_kind,
-            self.crust_shape,
-            self.num_cuts,
-            self.specular as u32,
-            self.skip_empty as u32,
-            self.count_samples as u32,
-            self.backlight as u32,
-            self.num_bites,
-            self.slices as u32,
-            self.clip as u32,
-            self.cube_grid as u32,
-            self.phase_hg as u32,
-            self.multiple as u32,
-            self.sky as u32,
-            self.octaves as u32,
-        ]
+    /// The values of the specialization constants, by `constant_id` ([`spec_id`]).
+    pub fn constants(&self) -> [u32; spec_id::COUNT] {
+        let mut c = [0; spec_id::COUNT];
+        c[spec_id::SHADOW_MODE] = self.shadow_mode;
+        c[spec_id::LIGHT_KIND] = self.light_kind;
+        c[spec_id::CRUST_SHAPE] = self.crust_shape;
+        c[spec_id::NUM_CUTS] = self.num_cuts;
+        c[spec_id::SPECULAR] = self.specular.into();
+        c[spec_id::SKIP_EMPTY] = self.skip_empty.into();
+        c[spec_id::COUNT_SAMPLES] = self.count_samples.into();
+        c[spec_id::BACKLIGHT] = self.backlight.into();
+        c[spec_id::NUM_BITES] = self.num_bites;
+        c[spec_id::SLICES] = self.slices.into();
+        c[spec_id::CLIP_TO_MATERIAL] = self.clip.into();
+        c[spec_id::CUBE_GRID] = self.cube_grid.into();
+        c[spec_id::PHASE_HG] = self.phase_hg.into();
+        c[spec_id::MULTIPLE] = self.multiple.into();
+        c[spec_id::SKY] = self.sky.into();
+        c[spec_id::OCTAVES] = self.octaves.into();
+        c
     }
 
     /// True when the occlusion pass must fill an occlusion volume.
@@ -341,7 +243,6 @@ pub fn box_diagonal(scene: &Scene) -> f32 {
 /// Builds the uniform block for `scene`.
 pub fn gpu_params(scene: &Scene) -> GpuParams {
     let (right, up, fwd) = camera_basis(scene);
-    let v4 = |v: Vec3, w: f32| [v.x, v.y, v.z, w];
     let c3 = |c: [f32; 3], w: f32| [c[0], c[1], c[2], w];
     let extent = Vec3::from(scene.volume.extent);
     let vol_min = Vec3::from(scene.volume.center) - 0.5 * extent;
@@ -380,41 +281,55 @@ pub fn gpu_params(scene: &Scene) -> GpuParams {
         _ => ([[0.0; 4]; FACE_VECS * CUBE_FACES], [[0; 4]; 4]),
     };
     GpuParams {
-        cam_pos: c3(
-            scene.camera.position,
-            (0.5 * scene.camera.fov_deg.to_radians()).tan(),
-        ),
-        cam_right: v4(right, aspect),
-        cam_up: v4(up, 0.0),
-        cam_fwd: v4(fwd, 0.0),
-        vol_min: v4(vol_min, m.extinction),
-        vol_size: v4(extent, diag / r.steps as f32),
-        background: c3(scene.image.background, r.min_transmittance),
-        crumb_color: c3(m.crumb_color, m.ambient),
-        crust_color: c3(m.crust_color, m.diffuse),
-        light_dir: v4(toward_light(l), m.specular),
-        light_pos: c3(l.position, scene.crust.thickness),
-        light_color: c3(light_rgb, scene.crust.density),
-        shadow: [diag / r.shadow_steps as f32, tau_cap, 0.0, 0.0],
-        dims: [
-            scene.image.width,
-            scene.image.height,
-            r.light_res,
-            crate::occupancy::BRICK as u32,
-        ],
+        cam_pos: scene.camera.position,
+        tan_half_fov: (0.5 * scene.camera.fov_deg.to_radians()).tan(),
+        cam_right: right.to_array(),
+        aspect,
+        cam_up: up.to_array(),
+        cam_fwd: fwd.to_array(),
+        vol_min: vol_min.to_array(),
+        extinction: m.extinction,
+        vol_size: extent.to_array(),
+        primary_step: diag / r.steps as f32,
+        background: scene.image.background,
+        min_transmittance: r.min_transmittance,
+        crumb_color: m.crumb_color,
+        ambient: m.ambient,
+        crust_color: m.crust_color,
+        diffuse: m.diffuse,
+        light_dir: toward_light(l).to_array(),
+        specular: m.specular,
+        light_pos: l.position,
+        crust_thickness: scene.crust.thickness,
+        light_color: light_rgb,
+        crust_density: scene.crust.density,
+        shadow_step: diag / r.shadow_steps as f32,
+        tau_cap,
+        width: scene.image.width,
+        height: scene.image.height,
+        light_res: r.light_res,
+        brick: crate::occupancy::BRICK as u32,
         cuts,
-        crust_extra: [scene.crust.browning, scene.crust.dome, 0.0, 0.0],
-        slice_plane: c3(slice_n, scene.slices.count as f32),
-        slice_range: [slice_lo, slice_len, scene.slices.gap, 0.0],
+        browning: scene.crust.browning,
+        dome: scene.crust.dome,
+        slice_normal: slice_n,
+        slice_count: scene.slices.count as f32,
+        slice_lo,
+        slice_len,
+        slice_gap: scene.slices.gap,
         bites,
         gradient: ramp.map(|c| c3(c, 0.0)),
         light_map: map,
         light_unmap: unmap,
         light_faces: faces,
         light_columns: columns,
-        scatter: [m.phase_g, diag / r.scatter_steps as f32, 0.0, 0.0],
-        sky: c3(scene.sky.radiance, 0.0),
-        scatter_dims: [r.scatter_res, r.scatter_dirs, r.occlusion_res, 0],
+        phase_g: m.phase_g,
+        scatter_step: diag / r.scatter_steps as f32,
+        sky: scene.sky.radiance,
+        scatter_res: r.scatter_res,
+        scatter_dirs: r.scatter_dirs,
+        occlusion_res: r.occlusion_res,
+        ..GpuParams::default()
     }
 }
 

@@ -3,9 +3,10 @@
 //! from the light volume (and the occlusion volume, for the sky): the second order over a
 //! fixed set of directions, continued to all orders by its transfer factor.
 
+use super::abi::SCATTER;
+use super::bindings::{descriptor_types, PassBindings, Resource, Usage};
 use super::params::Features;
 use crate::error::Result;
-use crate::vk::commands::{barrier, Access};
 use crate::vk::memory::{Buffer, Image, Sampler};
 use crate::vk::pipeline::ComputePipeline;
 use crate::vk::Context;
@@ -59,7 +60,7 @@ impl ScatterPass {
                 ctx,
                 "scatter",
                 SPIRV,
-                &BINDINGS,
+                &descriptor_types(&SCATTER),
                 &self.constants,
                 [8, 8, 1],
                 8,
@@ -76,85 +77,68 @@ impl ScatterPass {
     /// Records every stage: the last stage's sum volume is left ready for sampling.
     pub fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, inputs: &ScatterInputs<'_>) {
         let i = *inputs;
-        let s = Some(i.sampler.handle);
         // Without its second pipeline (see `ensure`) the pass runs its first stage only.
         let stages = if self.pipelines.len() >= 2 {
             i.stages.max(1)
         } else {
             1
         };
+        let bindings: Vec<_> = (0..self.pipelines.len().min(stages as usize))
+            .map(|n| {
+                let (order, sum) = i.volumes[n];
+                let (prev_order, prev_sum) = i.volumes[1 - n];
+                PassBindings::new(
+                    &SCATTER,
+                    &[
+                        ("PARAMS", Resource::Buffer(i.params)),
+                        ("DENSITY", Resource::Sampled(i.density, i.sampler)),
+                        ("LIGHT", Resource::Sampled(i.light, i.sampler)),
+                        ("OCCLUSION", Resource::Sampled(i.occlusion, i.sampler)),
+                        ("PREV_ORDER", Resource::Sampled(prev_order, i.sampler)),
+                        ("PREV_SUM", Resource::Sampled(prev_sum, i.sampler)),
+                        ("ORDER", Resource::Storage(order)),
+                        ("SUM", Resource::Storage(sum)),
+                        ("OCCUPANCY", Resource::Buffer(i.occupancy.handle)),
+                        ("COUNTERS", Resource::Buffer(i.counters.handle)),
+                    ],
+                )
+            })
+            .collect();
+        for (pipeline, b) in self.pipelines.iter().zip(&bindings) {
+            b.write(ctx, pipeline.set);
+        }
         // Stage 0 binds the second pair as its (unread) previous order: give it a defined
         // layout first. Its contents are never read before a stage writes them.
-        for image in [i.volumes[1].0, i.volumes[1].1] {
-            barrier(
-                ctx,
-                cmd,
-                Some(image.handle),
-                Access::UNDEFINED,
-                Access::COMPUTE_SAMPLE,
-            );
-        }
-        for (n, pipeline) in self.pipelines.iter().enumerate().take(stages as usize) {
-            let (order, sum) = i.volumes[n];
-            let (prev_order, prev_sum) = i.volumes[1 - n];
-            pipeline.bind_uniform(0, i.params);
-            pipeline.bind_image(1, i.density.view, s);
-            pipeline.bind_image(2, i.light.view, s);
-            pipeline.bind_image(3, i.occlusion.view, s);
-            pipeline.bind_image(4, prev_order.view, s);
-            pipeline.bind_image(5, prev_sum.view, s);
-            pipeline.bind_image(6, order.view, None);
-            pipeline.bind_image(7, sum.view, None);
-            pipeline.bind_storage(8, i.occupancy.handle);
-            pipeline.bind_storage(9, i.counters.handle);
+        for (_, read, _) in STAGES {
+            bindings[0].acquire(ctx, cmd, read, None);
         }
         for k in 0..stages {
             let n = k as usize % 2;
             let pipeline = &self.pipelines[n];
-            let (order, sum) = i.volumes[n];
-            for image in [order, sum] {
+            for (written, _, next) in STAGES {
                 // Rewritten whole, after the stage before sampled it: wait for those reads
                 // (write after read), discard, make it writable.
-                let read_before = Access {
-                    layout: vk::ImageLayout::UNDEFINED,
-                    ..Access::COMPUTE_SAMPLE
-                };
-                barrier(
-                    ctx,
-                    cmd,
-                    Some(image.handle),
-                    read_before,
-                    Access::COMPUTE_WRITE,
-                );
+                bindings[n].acquire(ctx, cmd, written, Some(next));
             }
             let push = [k, u32::from(k + 1 == stages)];
             let bytes: Vec<u8> = push.iter().flat_map(|w| w.to_le_bytes()).collect();
             pipeline.push(cmd, &bytes);
-            let e = order.extent;
+            let e = i.volumes[n].0.extent;
             pipeline.dispatch(cmd, [e.width, e.height, e.depth]);
-            for image in [order, sum] {
-                // The next stage (or the march) samples what this stage wrote.
-                barrier(
-                    ctx,
-                    cmd,
-                    Some(image.handle),
-                    Access::COMPUTE_WRITE,
-                    Access::COMPUTE_SAMPLE,
-                );
+            for (written, _, next) in STAGES {
+                // The next stage (or the march, alike) samples what this stage wrote.
+                bindings[n].release(ctx, cmd, written, next);
             }
         }
     }
 }
 
-const BINDINGS: [vk::DescriptorType; 10] = [
-    vk::DescriptorType::UNIFORM_BUFFER,
-    vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-    vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-    vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-    vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-    vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-    vk::DescriptorType::STORAGE_IMAGE,
-    vk::DescriptorType::STORAGE_IMAGE,
-    vk::DescriptorType::STORAGE_BUFFER,
-    vk::DescriptorType::STORAGE_BUFFER,
+/// Each stage's written slot, the slot through which the next stage reads it, and how.
+const STAGES: [(&str, &str, Usage); 2] = [
+    (
+        "ORDER",
+        "PREV_ORDER",
+        Usage::of(&SCATTER.slot("PREV_ORDER")),
+    ),
+    ("SUM", "PREV_SUM", Usage::of(&SCATTER.slot("PREV_SUM"))),
 ];

@@ -2,13 +2,14 @@
 //! volume, march), reads the image back and keeps the GPU time of every pass.
 
 use crate::error::{Error, Result};
+use crate::passes::bindings::{barrier_between, Usage};
 use crate::passes::light_sweep::LightSweepPass;
 use crate::passes::light_volume::LightVolumePass;
 use crate::passes::march::{MarchInputs, MarchPass};
 use crate::passes::params::{gpu_params, Features, LightGrid, LightKey};
 use crate::scene::{LightFormat, LightMethod, Scene};
 use crate::trace::{Submission, Trace};
-use crate::vk::commands::{barrier, one_shot, Access};
+use crate::vk::commands::one_shot;
 use crate::vk::memory::{Buffer, Image, Sampler};
 use crate::vk::profiler::{PassTiming, Profiler};
 use crate::vk::Context;
@@ -207,7 +208,7 @@ impl Renderer {
             vk::BufferUsageFlags::UNIFORM_BUFFER,
             MemoryLocation::CpuToGpu,
         )?;
-        ubo.write(&params.to_bytes())?;
+        ubo.write(params.as_bytes())?;
         let pixel_bytes = 16 * u64::from(width) * u64::from(height);
         check_memory(&ctx, "output image", 2 * pixel_bytes)?;
         let target = Image::new(
@@ -493,12 +494,8 @@ impl Renderer {
             copy_to_buffer(ctx, cmd, &out.target, &out.readback)
         });
         // The host reads the sample counters after the fence.
-        let from = Access {
-            stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-            access: vk::AccessFlags::SHADER_WRITE,
-            layout: vk::ImageLayout::UNDEFINED,
-        };
-        barrier(ctx, cmd, None, from, Access::HOST_READ);
+        const COUNTERS: Usage = Usage::of(&crate::passes::abi::MARCH.slot("COUNTERS"));
+        barrier_between(ctx, cmd, None, Some(COUNTERS), Usage::HostRead);
     }
 }
 

@@ -61,7 +61,7 @@ unsafe fn record_and_submit<T>(
 }
 
 /// One side of a barrier: the pipeline stage, the memory access, and the image layout.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Access {
     pub stage: vk::PipelineStageFlags,
     pub access: vk::AccessFlags,

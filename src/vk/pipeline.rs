@@ -19,8 +19,9 @@ pub struct ComputePipeline {
 }
 
 impl ComputePipeline {
-    /// Builds a pipeline from SPIR-V, with `bindings[i]` the type of binding i and `spec[i]`
-    /// the value of specialization constant i.
+    /// Builds a pipeline from SPIR-V, with `bindings[i]` the type of binding i (a pass's
+    /// declared slots, `crate::passes::bindings::descriptor_types`) and `spec[i]` the value
+    /// of specialization constant i.
     pub fn new(
         ctx: &Arc<Context>,
         name: &str,
@@ -156,31 +157,6 @@ impl ComputePipeline {
         Ok(())
     }
 
-    /// Points binding `binding` at a uniform buffer.
-    pub fn bind_uniform(&self, binding: u32, buffer: vk::Buffer) {
-        self.bind_buffer(binding, buffer, vk::DescriptorType::UNIFORM_BUFFER);
-    }
-
-    /// Points binding `binding` at a whole storage buffer.
-    pub fn bind_storage(&self, binding: u32, buffer: vk::Buffer) {
-        self.bind_buffer(binding, buffer, vk::DescriptorType::STORAGE_BUFFER);
-    }
-
-    fn bind_buffer(&self, binding: u32, buffer: vk::Buffer, ty: vk::DescriptorType) {
-        let info = [vk::DescriptorBufferInfo {
-            buffer,
-            offset: 0,
-            range: vk::WHOLE_SIZE,
-        }];
-        let w = vk::WriteDescriptorSet::default()
-            .dst_set(self.set)
-            .dst_binding(binding)
-            .descriptor_type(ty)
-            .buffer_info(&info);
-        // SAFETY: the set is not in use by a pending command buffer.
-        unsafe { self.ctx.device.update_descriptor_sets(&[w], &[]) };
-    }
-
     /// Records push constants (at most the `push_bytes` the pipeline was built with).
     pub fn push(&self, cmd: vk::CommandBuffer, bytes: &[u8]) {
         debug_assert!(bytes.len() as u32 <= self.push_bytes);
@@ -194,29 +170,6 @@ impl ComputePipeline {
                 bytes,
             )
         };
-    }
-
-    /// Points binding `binding` at an image view: sampled (with `sampler`) or storage.
-    pub fn bind_image(&self, binding: u32, view: vk::ImageView, sampler: Option<vk::Sampler>) {
-        let (ty, layout) = match sampler {
-            Some(_) => (
-                vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-                vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-            ),
-            None => (vk::DescriptorType::STORAGE_IMAGE, vk::ImageLayout::GENERAL),
-        };
-        let info = [vk::DescriptorImageInfo {
-            sampler: sampler.unwrap_or_default(),
-            image_view: view,
-            image_layout: layout,
-        }];
-        let w = vk::WriteDescriptorSet::default()
-            .dst_set(self.set)
-            .dst_binding(binding)
-            .descriptor_type(ty)
-            .image_info(&info);
-        // SAFETY: the set is not in use by a pending command buffer.
-        unsafe { self.ctx.device.update_descriptor_sets(&[w], &[]) };
     }
 
     /// Binds the pipeline and its set and dispatches enough groups to cover `size` threads.

@@ -1,4 +1,5 @@
 use super::*;
+use crate::color::GRADIENT_LEN;
 
 #[test]
 fn block_size_matches_std140() {
@@ -7,7 +8,7 @@ fn block_size_matches_std140() {
     // 16 bytes each.
     let vec4s =
         13 + 1 + MAX_CUTS + 3 + 2 * MAX_BITES + GRADIENT_LEN + 6 + FACE_VECS * CUBE_FACES + 4 + 3;
-    assert_eq!(gpu_params(&Scene::default()).to_bytes().len(), vec4s * 16);
+    assert_eq!(gpu_params(&Scene::default()).as_bytes().len(), vec4s * 16);
     assert_eq!(std::mem::size_of::<GpuParams>(), vec4s * 16);
 }
 
