@@ -51,8 +51,18 @@ fn main() {
             .unwrap_or_else(|| panic!("shader {stem} belongs to no pass layout in shaders/abi.rs"));
         let bindings = glsl_dir.join(stem.as_ref()).join("bindings.glsl");
         write(&bindings, &glsl_bindings(layout));
-        match compile(&compiler, path, &common_dir, &glsl_dir, &bindings) {
-            Ok(spirv) => write(&out_dir.join(format!("{stem}.spv")), &spirv),
+        // The shipped SPIR-V, and an unoptimized twin that keeps the names (the optimizer
+        // strips them) for the reflection tests.
+        let compiled =
+            compile(&compiler, path, &common_dir, &glsl_dir, &bindings, true).and_then(|shipped| {
+                compile(&compiler, path, &common_dir, &glsl_dir, &bindings, false)
+                    .map(|named| (shipped, named))
+            });
+        match compiled {
+            Ok((shipped, named)) => {
+                write(&out_dir.join(format!("{stem}.spv")), &shipped);
+                write(&out_dir.join(format!("named/{stem}.spv")), &named);
+            }
             Err(e) => {
                 eprintln!("{e}");
                 println!(
@@ -81,6 +91,7 @@ fn compile(
     common: &Path,
     generated: &Path,
     bindings: &Path,
+    optimize: bool,
 ) -> Result<Vec<u8>, shaderc::Error> {
     let source = std::fs::read_to_string(path).expect("shader source is unreadable");
     let mut options = shaderc::CompileOptions::new().expect("shaderc options");
@@ -88,7 +99,11 @@ fn compile(
         shaderc::TargetEnv::Vulkan,
         shaderc::EnvVersion::Vulkan1_2 as u32,
     );
-    options.set_optimization_level(shaderc::OptimizationLevel::Performance);
+    options.set_optimization_level(if optimize {
+        shaderc::OptimizationLevel::Performance
+    } else {
+        shaderc::OptimizationLevel::Zero
+    });
     let (common, generated, bindings) = (
         common.to_path_buf(),
         generated.to_path_buf(),

@@ -6,7 +6,7 @@
 // include (`abi.glsl`, and one `bindings.glsl` per shader), both into OUT_DIR; and by the
 // crate (src/passes/abi.rs), which builds descriptor set layouts, descriptor writes and
 // barriers from the same tables. Adding, removing or reordering an entry here changes both
-// sides at once. The reflection test in src/passes/params/tests.rs checks the compiled
+// sides at once. The reflection test in src/passes/abi/tests.rs checks the compiled
 // SPIR-V against these tables independently.
 
 /// The GLSL type of a `Params` member. Arrays are of 16-byte vectors only, so that their

@@ -8,7 +8,7 @@ layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
 layout(set = PASS_SET, binding = DENSITY_BINDING) uniform sampler3D density_tex;
 layout(set = PASS_SET, binding = LIGHT_BINDING) uniform sampler3D light_tex;
-layout(set = PASS_SET, binding = TARGET_BINDING, rgba32f) uniform writeonly image2D out_img;
+layout(set = PASS_SET, binding = TARGET_BINDING, rgba32f) uniform writeonly image2D target_img;
 
 #include "model.glsl"
 #include "light.glsl"
@@ -114,7 +114,7 @@ void main() {
     if (BACKLIGHT) {
         radiance += t_cam * P.background;
     }
-    imageStore(out_img, ivec2(px), vec4(radiance, 1.0 - t_cam));
+    imageStore(target_img, ivec2(px), vec4(radiance, 1.0 - t_cam));
     if (COUNT_SAMPLES) {
         atomicAdd(counters.rows[2u * px.y], primary);
         atomicAdd(counters.rows[2u * px.y + 1u], g_shadow_samples);

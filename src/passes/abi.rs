@@ -13,3 +13,6 @@ impl GpuParams {
         bytemuck::bytes_of(self)
     }
 }
+
+#[cfg(test)]
+mod tests;

@@ -142,7 +142,7 @@ fn write_after_read_waits_for_the_reads_and_a_first_write_discards() {
 
 #[test]
 fn every_layout_names_its_slots_once_and_binds_the_parameters_first() {
-    let mut shaders = Vec::new();
+    let mut shaders: Vec<&str> = Vec::new();
     for layout in PASS_LAYOUTS {
         assert_eq!(layout.slots[0].name, "PARAMS", "{}", layout.name);
         assert_eq!(layout.slots[0].descriptor, Descriptor::Uniform);

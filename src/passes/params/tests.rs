@@ -129,9 +129,12 @@ fn scattering_features_follow_the_scene() {
     assert!(f.phase_hg && f.multiple && f.sky && f.needs_occlusion());
     assert_eq!(multiple_left_out(&s), None);
     let p = gpu_params(&s);
-    assert_eq!(p.scatter[0], 0.5);
-    assert_eq!(&p.sky[..3], &[0.2, 0.3, 0.4]);
-    assert_eq!(&p.scatter_dims[..3], &[16, 16, 32]);
+    assert_eq!(p.phase_g, 0.5);
+    assert_eq!(p.sky, [0.2, 0.3, 0.4]);
+    assert_eq!(
+        [p.scatter_res, p.scatter_dirs, p.occlusion_res],
+        [16, 16, 32]
+    );
     // Left out with a reason: albedo 0, nothing lighting it, single scattering.
     let mut dark = s.clone();
     dark.material.diffuse = 0.0;
