@@ -23,9 +23,9 @@ fn main() {
     println!("cargo:rerun-if-changed=shaders");
     println!("cargo:rerun-if-changed=shaders/abi.rs");
     let offsets = std140_offsets(abi::PARAMS);
-    write(&out_dir.join("gpu_params.rs"), &rust_params(&offsets));
+    write(&out_dir.join("gpu_params.rs"), rust_params(&offsets));
     let glsl_dir = out_dir.join("glsl");
-    write(&glsl_dir.join("abi.glsl"), &glsl_abi());
+    write(&glsl_dir.join("abi.glsl"), glsl_abi());
     let compiler = shaderc::Compiler::new().expect("shaderc compiler could not be created");
     let mut sources: Vec<PathBuf> = std::fs::read_dir(shader_dir)
         .expect("shaders/ directory is missing")
@@ -50,7 +50,7 @@ fn main() {
             .find(|l| l.shaders.contains(&stem.as_ref()))
             .unwrap_or_else(|| panic!("shader {stem} belongs to no pass layout in shaders/abi.rs"));
         let bindings = glsl_dir.join(stem.as_ref()).join("bindings.glsl");
-        write(&bindings, &glsl_bindings(layout));
+        write(&bindings, glsl_bindings(layout));
         // The shipped SPIR-V, and an unoptimized twin that keeps the names (the optimizer
         // strips them) for the reflection tests.
         let compiled =
@@ -154,7 +154,7 @@ fn std140_offsets(members: &[abi::Member]) -> Vec<usize> {
         packed = std140 + m.ty.size() * m.len.map_or(1, |l| l.value);
     }
     assert!(
-        packed % 16 == 0,
+        packed.is_multiple_of(16),
         "shaders/abi.rs: Params is {packed} bytes; pad it to a multiple of 16"
     );
     offsets

@@ -4,9 +4,9 @@
 // Plain Rust with no dependencies, included twice: by build.rs, which generates from it the
 // Rust `GpuParams` struct (#[repr(C)], bytemuck) and the GLSL declarations the shaders
 // include (`abi.glsl`, and one `bindings.glsl` per shader), both into OUT_DIR; and by the
-// crate (src/passes/abi.rs), which builds descriptor set layouts, descriptor writes and
+// crate (src/gpu/passes/abi.rs), which builds descriptor set layouts, descriptor writes and
 // barriers from the same tables. Adding, removing or reordering an entry here changes both
-// sides at once. The reflection test in src/passes/abi/tests.rs checks the compiled
+// sides at once. The reflection test in src/gpu/passes/abi/tests.rs checks the compiled
 // SPIR-V against these tables independently.
 
 /// The GLSL type of a `Params` member. Arrays are of 16-byte vectors only, so that their
@@ -196,7 +196,7 @@ pub const PARAMS: &[Member] = &[
     array("gradient", Ty::Vec4, GRADIENT, "Crumb (0) to crust (last) colour, linear rgb, perceptual spacing."),
     array("light_map", Ty::Vec4, AFFINE, "Volume point p -> light-volume texture coordinate (dot(light_map[i], vec4(p, 1)))_i: the identity but for the shear's sheared grid."),
     array("light_unmap", Ty::Vec4, AFFINE, "The inverse of light_map."),
-    array("light_faces", Ty::Vec4, FACES, "Face f of the cube grid (+x, -x, +y, -y, +z, -z), measured from a reference point r on its far side: [4f] (u0 - u_r, v0 - v_r, 1/du, 1/dv), [4f + 1] (width, height, slices, 1/delta), [4f + 2] (image origin xyz, slice 0's p_a), [4f + 3] (u_r, v_r, D_r, r_a); zero slices for a face left out (CubeFace in src/passes/light_shear.rs)."),
+    array("light_faces", Ty::Vec4, FACES, "Face f of the cube grid (+x, -x, +y, -y, +z, -z), measured from a reference point r on its far side: [4f] (u0 - u_r, v0 - v_r, 1/du, 1/dv), [4f + 1] (width, height, slices, 1/delta), [4f + 2] (image origin xyz, slice 0's p_a), [4f + 3] (u_r, v_r, D_r, r_a); zero slices for a face left out (CubeFace in src/gpu/light_grid.rs)."),
     array("light_columns", Ty::UVec4, COLUMNS, "The cube grid's tiles of 8x8 columns, face after face, one workgroup each: (face, first tile) of the faces kept, two pairs per vector, and (faces kept, tiles) in [3]."),
     one("phase_g", Ty::Float, "Henyey-Greenstein g."),
     one("scatter_step", Ty::Float, "Step of the occlusion and scatter passes (world units)."),
@@ -237,7 +237,7 @@ const fn spec(name: &'static str, ty: SpecTy, default: u32, doc: &'static str) -
 }
 
 /// The feature switches compiled into every shader (`Features::constants` in
-/// src/passes/params.rs fills them by name).
+/// src/gpu/passes/params.rs fills them by name).
 pub const SPEC_CONSTANTS: &[SpecConstant] = &[
     spec("SHADOW_MODE", SpecTy::Uint, 0, "0 none, 1 precomputed, 2 naive."),
     spec("LIGHT_KIND", SpecTy::Uint, 0, "0 none, 1 directional, 2 point."),

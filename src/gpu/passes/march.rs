@@ -1,0 +1,86 @@
+//! Pass 2 (`shaders/march.comp`): primary rays into a linear RGBA storage image.
+
+use super::abi::MARCH;
+use super::bindings::{descriptor_types, PassBindings, Resource, Usage};
+use super::params::Features;
+use crate::error::Result;
+use crate::gpu::vk::memory::{Buffer, Image, Sampler};
+use crate::gpu::vk::pipeline::ComputePipeline;
+use crate::gpu::vk::Context;
+use ash::vk;
+use std::sync::Arc;
+
+static SPIRV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/march.spv"));
+
+/// What the march reads and writes.
+#[derive(Clone, Copy)]
+pub struct MarchInputs<'a> {
+    pub params: vk::Buffer,
+    pub sampler: &'a Sampler,
+    pub density: &'a Image,
+    /// The light volume, or a placeholder when the pipeline was compiled without one.
+    pub light: &'a Image,
+    pub target: &'a Image,
+    /// Brick flags for empty-space skipping.
+    pub occupancy: &'a Buffer,
+    /// Per-row sample counters.
+    pub counters: &'a Buffer,
+    /// The occlusion volume (sky) and the multiple-scattering volume, or placeholders.
+    pub occlusion: &'a Image,
+    pub scatter: &'a Image,
+}
+
+/// The primary march for one set of shader features.
+pub struct MarchPass {
+    pipeline: ComputePipeline,
+}
+
+impl MarchPass {
+    /// Compiles the pass with `features` as specialization constants.
+    pub fn new(ctx: &Arc<Context>, features: &Features) -> Result<Self> {
+        let pipeline = ComputePipeline::new(
+            ctx,
+            "march",
+            SPIRV,
+            &descriptor_types(&MARCH),
+            &features.constants(),
+            [8, 8, 1],
+        )?;
+        Ok(MarchPass { pipeline })
+    }
+
+    /// Records the march into `target`, leaving it ready to be copied out.
+    pub fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, inputs: &MarchInputs<'_>) {
+        let MarchInputs {
+            params,
+            sampler,
+            density,
+            light,
+            target,
+            occupancy,
+            counters,
+            occlusion,
+            scatter,
+        } = *inputs;
+        let bindings = PassBindings::new(
+            &MARCH,
+            &[
+                ("PARAMS", Resource::Buffer(params)),
+                ("DENSITY", Resource::Sampled(density, sampler)),
+                ("LIGHT", Resource::Sampled(light, sampler)),
+                ("TARGET", Resource::Storage(target)),
+                ("OCCUPANCY", Resource::Buffer(occupancy.handle)),
+                ("COUNTERS", Resource::Buffer(counters.handle)),
+                ("OCCLUSION", Resource::Sampled(occlusion, sampler)),
+                ("SCATTER", Resource::Sampled(scatter, sampler)),
+            ],
+        );
+        bindings.write(ctx, self.pipeline.set);
+        // Every pixel is written: discard old contents, make the image writable.
+        bindings.acquire(ctx, cmd, "TARGET", None);
+        self.pipeline
+            .dispatch(cmd, [target.extent.width, target.extent.height, 1]);
+        // The copy to the readback buffer reads what the march wrote.
+        bindings.release(ctx, cmd, "TARGET", Usage::TransferRead);
+    }
+}

@@ -1,0 +1,144 @@
+//! The multiple-scattering pass (`shaders/scatter.comp`): at every voxel of a
+//! `scatter_res`³ grid, the radiance in-scattered by light that scattered more than once,
+//! from the light volume (and the occlusion volume, for the sky): the second order over a
+//! fixed set of directions, continued to all orders by its transfer factor.
+
+use super::abi::SCATTER;
+use super::bindings::{descriptor_types, PassBindings, Resource, Usage};
+use super::params::Features;
+use crate::error::Result;
+use crate::gpu::vk::memory::{Buffer, Image, Sampler};
+use crate::gpu::vk::pipeline::ComputePipeline;
+use crate::gpu::vk::Context;
+use ash::vk;
+use std::sync::Arc;
+
+static SPIRV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/scatter.spv"));
+
+/// What the scattering pass reads and writes.
+#[derive(Clone, Copy)]
+pub struct ScatterInputs<'a> {
+    pub params: vk::Buffer,
+    pub sampler: &'a Sampler,
+    pub density: &'a Image,
+    /// The light volume, or a placeholder when the features read none.
+    pub light: &'a Image,
+    /// The occlusion volume, or a placeholder without a sky.
+    pub occlusion: &'a Image,
+    /// Two pairs of (order, running sum) volumes: stage k writes pair k mod 2 and reads the
+    /// other; the last stage's sum is the multiple-scattering volume.
+    pub volumes: [(&'a Image, &'a Image); 2],
+    /// Stages to run (orders computed explicitly, minus one).
+    pub stages: u32,
+    pub occupancy: &'a Buffer,
+    pub counters: &'a Buffer,
+}
+
+/// The multiple-scattering pass for one set of shader features: two pipelines of the same
+/// shader, one per direction of the ping-pong (a descriptor set cannot change between the
+/// dispatches of one command buffer), the second built only when a scene needs it.
+pub struct ScatterPass {
+    pipelines: Vec<ComputePipeline>,
+    constants: Vec<u32>,
+}
+
+impl ScatterPass {
+    /// Compiles the pass with `features` as specialization constants.
+    pub fn new(ctx: &Arc<Context>, features: &Features) -> Result<Self> {
+        let mut pass = ScatterPass {
+            pipelines: Vec::new(),
+            constants: features.constants().to_vec(),
+        };
+        pass.ensure(ctx, 1)?;
+        Ok(pass)
+    }
+
+    /// Builds the pipelines `stages` stages need (two from the second stage on).
+    pub fn ensure(&mut self, ctx: &Arc<Context>, stages: u32) -> Result<()> {
+        while self.pipelines.len() < (stages.clamp(1, 2) as usize) {
+            self.pipelines.push(ComputePipeline::with_push_constants(
+                ctx,
+                "scatter",
+                SPIRV,
+                &descriptor_types(&SCATTER),
+                &self.constants,
+                [8, 8, 1],
+                8,
+            )?);
+        }
+        Ok(())
+    }
+
+    /// Which pair of `volumes` holds the result after `stages` stages.
+    pub fn result_index(stages: u32) -> usize {
+        (stages.max(1) as usize - 1) % 2
+    }
+
+    /// Records every stage: the last stage's sum volume is left ready for sampling.
+    pub fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, inputs: &ScatterInputs<'_>) {
+        let i = *inputs;
+        // Without its second pipeline (see `ensure`) the pass runs its first stage only.
+        let stages = if self.pipelines.len() >= 2 {
+            i.stages.max(1)
+        } else {
+            1
+        };
+        let bindings: Vec<_> = (0..self.pipelines.len().min(stages as usize))
+            .map(|n| {
+                let (order, sum) = i.volumes[n];
+                let (prev_order, prev_sum) = i.volumes[1 - n];
+                PassBindings::new(
+                    &SCATTER,
+                    &[
+                        ("PARAMS", Resource::Buffer(i.params)),
+                        ("DENSITY", Resource::Sampled(i.density, i.sampler)),
+                        ("LIGHT", Resource::Sampled(i.light, i.sampler)),
+                        ("OCCLUSION", Resource::Sampled(i.occlusion, i.sampler)),
+                        ("PREV_ORDER", Resource::Sampled(prev_order, i.sampler)),
+                        ("PREV_SUM", Resource::Sampled(prev_sum, i.sampler)),
+                        ("ORDER", Resource::Storage(order)),
+                        ("SUM", Resource::Storage(sum)),
+                        ("OCCUPANCY", Resource::Buffer(i.occupancy.handle)),
+                        ("COUNTERS", Resource::Buffer(i.counters.handle)),
+                    ],
+                )
+            })
+            .collect();
+        for (pipeline, b) in self.pipelines.iter().zip(&bindings) {
+            b.write(ctx, pipeline.set);
+        }
+        // Stage 0 binds the second pair as its (unread) previous order: give it a defined
+        // layout first. Its contents are never read before a stage writes them.
+        for (_, read, _) in STAGES {
+            bindings[0].acquire(ctx, cmd, read, None);
+        }
+        for k in 0..stages {
+            let n = k as usize % 2;
+            let pipeline = &self.pipelines[n];
+            for (written, _, next) in STAGES {
+                // Rewritten whole, after the stage before sampled it: wait for those reads
+                // (write after read), discard, make it writable.
+                bindings[n].acquire(ctx, cmd, written, Some(next));
+            }
+            let push = [k, u32::from(k + 1 == stages)];
+            let bytes: Vec<u8> = push.iter().flat_map(|w| w.to_le_bytes()).collect();
+            pipeline.push(cmd, &bytes);
+            let e = i.volumes[n].0.extent;
+            pipeline.dispatch(cmd, [e.width, e.height, e.depth]);
+            for (written, _, next) in STAGES {
+                // The next stage (or the march, alike) samples what this stage wrote.
+                bindings[n].release(ctx, cmd, written, next);
+            }
+        }
+    }
+}
+
+/// Each stage's written slot, the slot through which the next stage reads it, and how.
+const STAGES: [(&str, &str, Usage); 2] = [
+    (
+        "ORDER",
+        "PREV_ORDER",
+        Usage::of(&SCATTER.slot("PREV_ORDER")),
+    ),
+    ("SUM", "PREV_SUM", Usage::of(&SCATTER.slot("PREV_SUM"))),
+];
