@@ -5,12 +5,12 @@
 //! submitted while frame N runs; each has its own per-frame resources and fence.
 
 use crate::error::{Error, Result};
+use crate::gpu::passes::bindings::{barrier_between, Usage};
 use crate::gpu::passes::light_sweep::LightSweepPass;
 use crate::gpu::passes::light_volume::LightVolumePass;
 use crate::gpu::passes::march::{MarchInputs, MarchPass};
 use crate::gpu::passes::params::{gpu_params, Features, LightKey};
 use crate::gpu::plan::{FrameOptions, FramePlan};
-use crate::gpu::vk::commands::{barrier, Access};
 use crate::gpu::vk::memory::{Buffer, Image, Sampler};
 use crate::gpu::vk::profiler::PassTiming;
 use crate::gpu::vk::Context;
@@ -302,7 +302,7 @@ impl Renderer {
         self.slots[index].fit(&ctx, &plan)?;
         let params = gpu_params(scene);
         if let Some(ubo) = &mut self.slots[index].params {
-            ubo.write(&params.to_bytes())?;
+            ubo.write(params.as_bytes())?;
         }
         let run_light = features.needs_light_volume() && self.prepare_light(scene, &plan)?;
         self.prepare_occupancy(&scene.crust)?;
@@ -603,16 +603,17 @@ impl Renderer {
         let Some(pass) = self.light_passes.get(&(*features, method)) else {
             return;
         };
-        slot.profiler.pass(cmd, crate::gpu::passes::light_pass_name(method), |cmd| {
-            pass.record(
-                ctx,
-                cmd,
-                ubo,
-                (density, sampler),
-                (light, *columns),
-                (occupancy, counters),
-            )
-        });
+        slot.profiler
+            .pass(cmd, crate::gpu::passes::light_pass_name(method), |cmd| {
+                pass.record(
+                    ctx,
+                    cmd,
+                    ubo,
+                    (density, sampler),
+                    (light, *columns),
+                    (occupancy, counters),
+                )
+            });
     }
 
     fn record_scatter(
@@ -679,12 +680,8 @@ impl Renderer {
             });
         }
         // The host reads the sample counters after the fence.
-        let from = Access {
-            stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-            access: vk::AccessFlags::SHADER_WRITE,
-            layout: vk::ImageLayout::UNDEFINED,
-        };
-        barrier(ctx, cmd, None, from, Access::HOST_READ);
+        const COUNTERS: Usage = Usage::of(&crate::gpu::passes::abi::MARCH.slot("COUNTERS"));
+        barrier_between(ctx, cmd, None, Some(COUNTERS), Usage::HostRead);
     }
 }
 

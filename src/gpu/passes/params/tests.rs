@@ -1,4 +1,5 @@
 use super::*;
+use crate::model::color::GRADIENT_LEN;
 
 #[test]
 fn block_size_matches_std140() {
@@ -7,7 +8,7 @@ fn block_size_matches_std140() {
     // 16 bytes each.
     let vec4s =
         13 + 1 + MAX_CUTS + 3 + 2 * MAX_BITES + GRADIENT_LEN + 6 + FACE_VECS * CUBE_FACES + 4 + 3;
-    assert_eq!(gpu_params(&Scene::default()).to_bytes().len(), vec4s * 16);
+    assert_eq!(gpu_params(&Scene::default()).as_bytes().len(), vec4s * 16);
     assert_eq!(std::mem::size_of::<GpuParams>(), vec4s * 16);
 }
 
@@ -128,9 +129,12 @@ fn scattering_features_follow_the_scene() {
     assert!(f.phase_hg && f.multiple && f.sky && f.needs_occlusion());
     assert_eq!(multiple_left_out(&s), None);
     let p = gpu_params(&s);
-    assert_eq!(p.scatter[0], 0.5);
-    assert_eq!(&p.sky[..3], &[0.2, 0.3, 0.4]);
-    assert_eq!(&p.scatter_dims[..3], &[16, 16, 32]);
+    assert_eq!(p.phase_g, 0.5);
+    assert_eq!(p.sky, [0.2, 0.3, 0.4]);
+    assert_eq!(
+        [p.scatter_res, p.scatter_dirs, p.occlusion_res],
+        [16, 16, 32]
+    );
     // Left out with a reason: albedo 0, nothing lighting it, single scattering.
     let mut dark = s.clone();
     dark.material.diffuse = 0.0;
