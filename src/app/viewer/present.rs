@@ -6,7 +6,7 @@
 //! screenshot.
 
 use crate::error::{Error, Result, VkContext};
-use crate::gpu::vk::commands::{barrier, Access};
+use crate::gpu::vk::commands::{barrier, primary_command_buffer, Access};
 use crate::gpu::vk::memory::{color_layers, whole_copy, Buffer, Image};
 use crate::gpu::vk::swapchain::{ByteOrder, Surface, Swapchain};
 use crate::gpu::vk::Context;
@@ -74,13 +74,7 @@ impl Presenter {
         // SAFETY: per this function's contract.
         let surface = unsafe { Surface::new(ctx, display, window) }?;
         let device = &ctx.device;
-        let info = vk::CommandBufferAllocateInfo::default()
-            .command_pool(ctx.command_pool)
-            .level(vk::CommandBufferLevel::PRIMARY)
-            .command_buffer_count(1);
-        // SAFETY: the pool belongs to this device and is used from this thread only.
-        let cmd =
-            unsafe { device.allocate_command_buffers(&info) }.vk("vkAllocateCommandBuffers")?[0];
+        let cmd = primary_command_buffer(ctx)?;
         let mut presenter = Presenter {
             ctx: Arc::clone(ctx),
             swapchain: None,

@@ -21,13 +21,7 @@ impl Recorder {
     /// Allocates the command buffer and a signalled fence, both named `name`.
     pub fn new(ctx: &Arc<Context>, name: &str) -> Result<Self> {
         let device = &ctx.device;
-        let info = vk::CommandBufferAllocateInfo::default()
-            .command_pool(ctx.command_pool)
-            .level(vk::CommandBufferLevel::PRIMARY)
-            .command_buffer_count(1);
-        // SAFETY: the pool belongs to this device and is only used from this thread.
-        let cmd =
-            unsafe { device.allocate_command_buffers(&info) }.vk("vkAllocateCommandBuffers")?[0];
+        let cmd = primary_command_buffer(ctx)?;
         let signalled = vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED);
         // SAFETY: valid device.
         let fence = match unsafe { device.create_fence(&signalled, None) } {
@@ -128,18 +122,24 @@ impl Drop for Recorder {
     }
 }
 
+/// Allocates one primary command buffer from the context's pool; the caller frees it.
+pub fn primary_command_buffer(ctx: &Context) -> Result<vk::CommandBuffer> {
+    let info = vk::CommandBufferAllocateInfo::default()
+        .command_pool(ctx.command_pool)
+        .level(vk::CommandBufferLevel::PRIMARY)
+        .command_buffer_count(1);
+    // SAFETY: the pool belongs to this device and is only used from the thread that owns the
+    // context (miga records on one thread).
+    Ok(unsafe { ctx.device.allocate_command_buffers(&info) }.vk("vkAllocateCommandBuffers")?[0])
+}
+
 /// Records commands with `record`, submits them, and waits for the GPU to finish.
 pub fn one_shot<T>(
     ctx: &Context,
     record: impl FnOnce(vk::CommandBuffer) -> Result<T>,
 ) -> Result<T> {
     let device = &ctx.device;
-    let info = vk::CommandBufferAllocateInfo::default()
-        .command_pool(ctx.command_pool)
-        .level(vk::CommandBufferLevel::PRIMARY)
-        .command_buffer_count(1);
-    // SAFETY: the pool belongs to this device and is only used from this thread.
-    let cmd = unsafe { device.allocate_command_buffers(&info) }.vk("vkAllocateCommandBuffers")?[0];
+    let cmd = primary_command_buffer(ctx)?;
     // SAFETY: `cmd` is idle once this returns (we wait on the fence or never submitted).
     let result = unsafe { record_and_submit(ctx, cmd, record) };
     // SAFETY: the GPU is done with `cmd` (fence waited, or never submitted).
