@@ -16,6 +16,11 @@ const SIZE: [&str; 6] = ["--size", "32", "--width", "160", "--height", "120"];
 /// Runs `miga ARGS` inside a fresh virtual X display, with validation required, killed after
 /// two minutes so that a viewer that hangs fails the test instead of the CI run.
 fn under_xvfb(args: &[&str]) -> Output {
+    under_xvfb_with(args, &[])
+}
+
+/// [`under_xvfb`] with environment variables set for miga.
+fn under_xvfb_with(args: &[&str], env: &[(&str, &str)]) -> Output {
     let _one = XVFB.lock().unwrap_or_else(|e| e.into_inner());
     if Command::new("xvfb-run").arg("--help").output().is_err() {
         panic!(
@@ -32,7 +37,7 @@ fn under_xvfb(args: &[&str]) -> Output {
         env!("CARGO_BIN_EXE_miga"),
     ];
     all.extend_from_slice(args);
-    validated(Command::new("timeout").args(&all))
+    validated(Command::new("timeout").args(&all).envs(env.iter().copied()))
         .output()
         .expect("timeout (coreutils) runs xvfb-run")
 }
@@ -105,6 +110,38 @@ fn screenshot_matches_render(name: &str, extra: &[&str], view_only: &[&str]) {
     assert!(
         e < 1.0 / 255.0,
         "screenshot differs from miga render: RMSE {e}"
+    );
+}
+
+/// The host path (sRGB bytes from the host through a staging buffer, for devices that cannot
+/// blit into the swapchain's format), forced with MIGA_PRESENT=host: the same screenshot.
+#[test]
+fn the_host_copy_path_presents_what_render_writes() {
+    let dir = temp_dir("host_path");
+    let (shot, reference) = (dir.join("shot.png"), dir.join("render.png"));
+    let mut view = vec![
+        "view",
+        "--frames",
+        "3",
+        "--screenshot",
+        shot.to_str().unwrap(),
+    ];
+    view.extend_from_slice(&SIZE);
+    let viewed = under_xvfb_with(&view, &[("MIGA_PRESENT", "host")]);
+    assert_clean(&viewed);
+    let err = stderr(&viewed);
+    assert!(err.contains("presented 3 frame(s) of 160x120"), "{err}");
+    assert!(
+        err.contains("presented by host sRGB bytes copied into the swapchain image"),
+        "{err}"
+    );
+    let mut args = vec!["-o", reference.to_str().unwrap()];
+    args.extend_from_slice(&SIZE);
+    assert_clean(&render(&args));
+    let e = rmse8(&shot, &reference);
+    assert!(
+        e < 1.0 / 255.0,
+        "host-path screenshot differs from miga render: RMSE {e}"
     );
 }
 

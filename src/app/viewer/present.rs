@@ -6,7 +6,7 @@
 //! screenshot.
 
 use crate::error::{Error, Result, VkContext};
-use crate::gpu::vk::commands::{barrier, primary_command_buffer, Access};
+use crate::gpu::vk::commands::{barrier, Access, Recorder};
 use crate::gpu::vk::memory::{color_layers, whole_copy, Buffer, Image};
 use crate::gpu::vk::swapchain::{ByteOrder, Surface, Swapchain};
 use crate::gpu::vk::Context;
@@ -46,8 +46,8 @@ pub struct Presenter {
     surface: Surface,
     staging: Option<Buffer>,
     pub(super) readback: Option<Buffer>,
-    cmd: vk::CommandBuffer,
-    fence: vk::Fence,
+    /// The host path's command buffer and fence (one frame at a time).
+    recorder: Recorder,
     acquired: vk::Semaphore,
     /// The blit path's acquire semaphores, one per renderer frame slot (reused once that
     /// slot's fence was waited for).
@@ -73,16 +73,13 @@ impl Presenter {
     ) -> Result<Self> {
         // SAFETY: per this function's contract.
         let surface = unsafe { Surface::new(ctx, display, window) }?;
-        let device = &ctx.device;
-        let cmd = primary_command_buffer(ctx)?;
         let mut presenter = Presenter {
             ctx: Arc::clone(ctx),
             swapchain: None,
             surface,
             staging: None,
             readback: None,
-            cmd,
-            fence: vk::Fence::null(),
+            recorder: Recorder::new(ctx, "present")?,
             acquired: vk::Semaphore::null(),
             slot_acquired: Vec::new(),
             finished: Vec::new(),
@@ -91,9 +88,6 @@ impl Presenter {
             created: 0,
             blitted: false,
         };
-        let signalled = vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED);
-        // SAFETY: valid device; on failure Drop destroys what was made.
-        presenter.fence = unsafe { device.create_fence(&signalled, None) }.vk("vkCreateFence")?;
         presenter.acquired = semaphore(ctx, "acquired")?;
         Ok(presenter)
     }
@@ -161,7 +155,6 @@ impl Presenter {
     /// Copies `pixels` (the swapchain's extent, 4 bytes each in its byte order) into the next
     /// image and presents it; with `capture`, also reads the image back before presenting.
     pub fn present(&mut self, pixels: &[u8], capture: bool) -> Result<Presented> {
-        let ctx = Arc::clone(&self.ctx);
         let Some(sc) = &self.swapchain else {
             return Ok(Presented::Stale);
         };
@@ -186,9 +179,12 @@ impl Presenter {
         let image = sc.images[index as usize];
         let read_back = capture && readable;
         self.blitted = false;
-        self.record(image, extent, read_back)?;
+        let cmd = self.recorder.begin()?;
+        self.record_into(cmd, image, extent, read_back, None);
         let finished = self.finished[index as usize];
-        self.submit(finished)?;
+        let transfer = vk::PipelineStageFlags::TRANSFER;
+        self.recorder
+            .submit(Some((self.acquired, transfer)), Some(finished))?;
         let presented = sc.present(index, finished)?;
         if suboptimal || !presented {
             self.stale = true;
@@ -196,9 +192,8 @@ impl Presenter {
         let captured = if !capture {
             None
         } else if let Some(readback) = self.readback.as_ref().filter(|_| read_back) {
-            // SAFETY: the fence was submitted with the copy.
-            unsafe { ctx.device.wait_for_fences(&[self.fence], true, u64::MAX) }
-                .vk("vkWaitForFences")?;
+            // The copy back was submitted with the frame.
+            self.recorder.wait()?;
             Some(readback.read()?)
         } else {
             // The images cannot be copied from here: these are the bytes copied into it.
@@ -210,10 +205,9 @@ impl Presenter {
     /// Waits for the last frame's copy, then fills the staging buffer (and makes sure a
     /// readback buffer exists when one is needed).
     fn upload(&mut self, pixels: &[u8], bytes: u64, read_back: bool) -> Result<()> {
+        // The last frame's copy reads the staging buffer until its fence.
+        self.recorder.wait()?;
         let ctx = &self.ctx;
-        // SAFETY: the fence belongs to this device; the last submission signals it.
-        unsafe { ctx.device.wait_for_fences(&[self.fence], true, u64::MAX) }
-            .vk("vkWaitForFences")?;
         if self.staging.is_none() {
             self.staging = Some(Buffer::new(
                 ctx,
@@ -249,7 +243,11 @@ impl Presenter {
     /// Whether frames can be blitted from RGBA32F into swapchain images of `format`: only
     /// into an sRGB format (so the blit encodes) and where both formats support blits
     /// (vkGetPhysicalDeviceFormatProperties: BLIT_SRC on RGBA32F, BLIT_DST on `format`).
+    /// `MIGA_PRESENT=host` takes the host path on any device (to measure or test it).
     pub(super) fn can_blit(&self, format: vk::Format) -> bool {
+        if std::env::var_os("MIGA_PRESENT").is_some_and(|v| v == "host") {
+            return false;
+        }
         let srgb = matches!(
             format,
             vk::Format::B8G8R8A8_SRGB | vk::Format::R8G8B8A8_SRGB
@@ -268,21 +266,6 @@ impl Presenter {
     /// True when the last frame was presented by a GPU blit of the rendered image.
     pub fn blitted(&self) -> bool {
         self.blitted
-    }
-
-    fn record(&self, image: vk::Image, extent: vk::Extent2D, read_back: bool) -> Result<()> {
-        let (ctx, cmd) = (&self.ctx, self.cmd);
-        let device = &ctx.device;
-        let begin = vk::CommandBufferBeginInfo::default()
-            .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
-        // SAFETY: the fence wait above means the GPU is done with `cmd`; the pool allows reset.
-        unsafe { device.reset_command_buffer(cmd, vk::CommandBufferResetFlags::empty()) }
-            .vk("vkResetCommandBuffer")?;
-        // SAFETY: as above.
-        unsafe { device.begin_command_buffer(cmd, &begin) }.vk("vkBeginCommandBuffer")?;
-        self.record_into(cmd, image, extent, read_back, None);
-        // SAFETY: recording.
-        unsafe { device.end_command_buffer(cmd) }.vk("vkEndCommandBuffer")
     }
 
     /// Records into `cmd` the write of swapchain image `image`: a blit of `blit` (the
@@ -391,23 +374,6 @@ impl Presenter {
         Access::TRANSFER_READ
     }
 
-    fn submit(&self, signal: vk::Semaphore) -> Result<()> {
-        let device = &self.ctx.device;
-        let waits = [self.acquired];
-        let stages = [vk::PipelineStageFlags::TRANSFER];
-        let signals = [signal];
-        let cmds = [self.cmd];
-        let submit = [vk::SubmitInfo::default()
-            .wait_semaphores(&waits)
-            .wait_dst_stage_mask(&stages)
-            .command_buffers(&cmds)
-            .signal_semaphores(&signals)];
-        // SAFETY: the fence is signalled (waited above) and unused by the GPU.
-        unsafe { device.reset_fences(&[self.fence]) }.vk("vkResetFences")?;
-        // SAFETY: `cmd` is executable; the queue is used from this thread only.
-        unsafe { device.queue_submit(self.ctx.queue, &submit, self.fence) }.vk("vkQueueSubmit")
-    }
-
     fn destroy_finished(&mut self) {
         for s in self.finished.drain(..) {
             // SAFETY: callers wait for the device to be idle first.
@@ -428,8 +394,6 @@ impl Drop for Presenter {
                 device.destroy_semaphore(s, None);
             }
             device.destroy_semaphore(self.acquired, None);
-            device.destroy_fence(self.fence, None);
-            device.free_command_buffers(self.ctx.command_pool, &[self.cmd]);
         }
         self.swapchain = None;
     }
