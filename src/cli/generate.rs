@@ -87,6 +87,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "output": args.output,
             "report": report,
             "grow_seconds": grow_s,
+            "write_seconds": total_s - grow_s,
             "total_seconds": total_s,
             "threads": threads,
             "order": if args.sequential { "sequential" } else { "rounds" },
@@ -130,8 +131,9 @@ fn peak_rss_bytes() -> Option<u64> {
     Some(kib * 1024)
 }
 
-/// Writes `volume` as a `.vol` file through a temporary sibling and a rename, a megabyte at
-/// a time: a 1024³ volume's 4 GiB of floats are not copied into a second buffer first.
+/// Writes `volume` as a `.vol` file through a temporary sibling and a rename, straight from
+/// its floats (converted a megabyte at a time on a big-endian machine): a 1024³ volume's
+/// 4 GiB are not copied into a second buffer first.
 fn write_streamed(
     volume: &miga::model::volume::Volume,
     path: &std::path::Path,
@@ -155,13 +157,22 @@ fn write_streamed(
     let write = || -> std::io::Result<()> {
         let mut w = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
         w.write_all(&header)?;
-        let mut buf = Vec::with_capacity(1 << 20);
-        for chunk in volume.data.chunks(1 << 18) {
-            buf.clear();
-            buf.extend(chunk.iter().flat_map(|v| v.to_le_bytes()));
-            w.write_all(&buf)?;
+        if cfg!(target_endian = "little") {
+            // The floats in memory are already the file's little-endian bytes.
+            w.write_all(bytemuck::cast_slice(&volume.data))?;
+        } else {
+            let mut buf = Vec::with_capacity(1 << 20);
+            for chunk in volume.data.chunks(1 << 18) {
+                buf.clear();
+                buf.extend(chunk.iter().flat_map(|v| v.to_le_bytes()));
+                w.write_all(&buf)?;
+            }
         }
-        w.into_inner().map_err(|e| e.into_error())?.sync_all()?;
+        // Flushed to the file, not forced to the disk: like every other file miga writes
+        // (`io::vol::write_all_atomic`), the rename makes it atomic against this process
+        // failing, and the kernel writes it back (forcing 512³'s 512 MiB to the disk took
+        // 1.5 s more here).
+        w.into_inner().map_err(|e| e.into_error())?;
         std::fs::rename(&tmp, path)
     };
     write().map_err(|e| {

@@ -203,17 +203,20 @@ fn z_axis(outline: &Outline, prof: &Profile, z: f64) -> Option<(f64, f64)> {
 
 /// A grown field to press: a float volume, or the grower's dough mask.
 pub trait Field: Sync {
+    /// A voxel's stored value: equal values are equal densities.
+    type Value: Copy + PartialEq + Into<f64>;
     fn dims(&self) -> [usize; 3];
-    /// Density of voxel `i` (x fastest).
-    fn at(&self, i: usize) -> f64;
+    /// The stored value of voxel `i` (x fastest).
+    fn value(&self, i: usize) -> Self::Value;
 }
 
 impl Field for Volume {
+    type Value = f32;
     fn dims(&self) -> [usize; 3] {
         self.dims
     }
-    fn at(&self, i: usize) -> f64 {
-        f64::from(self.data[i])
+    fn value(&self, i: usize) -> f32 {
+        self.data[i]
     }
 }
 
@@ -224,59 +227,91 @@ pub struct Dough {
 }
 
 impl Field for Dough {
+    type Value = u8;
     fn dims(&self) -> [usize; 3] {
         [self.n; 3]
     }
-    fn at(&self, i: usize) -> f64 {
-        f64::from(self.cells[i])
+    fn value(&self, i: usize) -> u8 {
+        self.cells[i]
+    }
+}
+
+/// Where a sample falls along one axis of the grown field: the two voxels it lies between
+/// (clamped to the edge) and its weight towards the second.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Axis {
+    i0: usize,
+    i1: usize,
+    w: f64,
+}
+
+impl Axis {
+    /// The axis part of a trilinear sample at `q` (voxel units, centres at integers) on an
+    /// axis of `n` voxels.
+    fn at(q: f64, n: usize) -> Axis {
+        let c = q.clamp(0.0, (n - 1) as f64);
+        // c ≥ 0, so truncation is the floor (without a call into libm).
+        let i0 = c as usize;
+        Axis {
+            i0,
+            i1: (i0 + 1).min(n - 1),
+            w: c - i0 as f64,
+        }
     }
 }
 
 /// Trilinear density of the grown field at `q` in voxel units (centres at integers),
 /// clamped to the edge.
+#[cfg(test)]
 fn trilinear<F: Field>(v: &F, q: [f64; 3]) -> f64 {
     let n = v.dims();
-    let mut i0 = [0usize; 3];
-    let mut i1 = [0usize; 3];
-    let mut w = [0.0; 3];
-    for a in 0..3 {
-        let c = q[a].clamp(0.0, (n[a] - 1) as f64);
-        // c ≥ 0, so truncation is the floor (without a call into libm).
-        i0[a] = c as usize;
-        i1[a] = (i0[a] + 1).min(n[a] - 1);
-        w[a] = c - i0[a] as f64;
-    }
-    let (r00, r10) = (n[0] * (i0[1] + n[1] * i0[2]), n[0] * (i1[1] + n[1] * i0[2]));
-    let (r01, r11) = (n[0] * (i0[1] + n[1] * i1[2]), n[0] * (i1[1] + n[1] * i1[2]));
+    sample(v, [0, 1, 2].map(|a| Axis::at(q[a], n[a])))
+}
+
+/// The trilinear sample between the voxels `a` gives along x, y and z.
+#[inline]
+fn sample<F: Field>(v: &F, a: [Axis; 3]) -> f64 {
+    let n = v.dims();
+    let [x, y, z] = a;
+    let (r00, r10) = (n[0] * (y.i0 + n[1] * z.i0), n[0] * (y.i1 + n[1] * z.i0));
+    let (r01, r11) = (n[0] * (y.i0 + n[1] * z.i1), n[0] * (y.i1 + n[1] * z.i1));
     let c = [
-        v.at(r00 + i0[0]),
-        v.at(r00 + i1[0]),
-        v.at(r10 + i0[0]),
-        v.at(r10 + i1[0]),
-        v.at(r01 + i0[0]),
-        v.at(r01 + i1[0]),
-        v.at(r11 + i0[0]),
-        v.at(r11 + i1[0]),
+        v.value(r00 + x.i0),
+        v.value(r00 + x.i1),
+        v.value(r10 + x.i0),
+        v.value(r10 + x.i1),
+        v.value(r01 + x.i0),
+        v.value(r01 + x.i1),
+        v.value(r11 + x.i0),
+        v.value(r11 + x.i1),
     ];
     // Inside dough or inside a cell every corner is the same, and every lerp below would
-    // return it exactly (a + (a − a)·t = a): skip them.
+    // return it exactly (a + (a − a)·t = a): skip them. (Two stored values are equal
+    // exactly when their densities are, so the test reads them as stored.)
     if c[1..].iter().all(|&x| x == c[0]) {
-        return c[0];
+        return c[0].into();
     }
+    let c = c.map(Into::<f64>::into);
     let lerp = |a: f64, b: f64, t: f64| a + (b - a) * t;
-    let y0 = lerp(lerp(c[0], c[1], w[0]), lerp(c[2], c[3], w[0]), w[1]);
-    let y1 = lerp(lerp(c[4], c[5], w[0]), lerp(c[6], c[7], w[0]), w[1]);
-    lerp(y0, y1, w[2])
+    let y0 = lerp(lerp(c[0], c[1], x.w), lerp(c[2], c[3], x.w), y.w);
+    let y1 = lerp(lerp(c[4], c[5], x.w), lerp(c[6], c[7], x.w), y.w);
+    lerp(y0, y1, z.w)
+}
+
+/// Offset t of sample `i` of `k` spread over a footprint of length `j` (source voxels)
+/// along one compressed direction: at most one source voxel apart, so that no wall falls
+/// between samples (each sample's trilinear tent is two voxels wide).
+fn offset(i: usize, k: usize, j: f64) -> f64 {
+    ((i as f64 + 0.5) / k as f64 - 0.5) * j
 }
 
 /// The output density at volume-space point `p`: the grown field averaged over the
-/// footprint, times the compression, in [0, 1].
+/// footprint, times the compression, in [0, 1]. The definition [`press`] computes, one
+/// voxel at a time.
+#[cfg(test)]
 fn density<F: Field>(v: &F, f: &Footprint) -> f32 {
     let n = v.dims()[0] as f64;
     let centre = f.src.map(|c| c * n - 0.5);
-    // Samples per compressed direction, at most one source voxel apart over the footprint's
-    // length j (source voxels): each sample's trilinear tent is two voxels wide, so no
-    // wall falls between samples.
     let mut k = [1usize; 3];
     let mut gain = 1.0;
     for (d, &(_, j)) in f.dirs[..f.count].iter().enumerate() {
@@ -290,7 +325,7 @@ fn density<F: Field>(v: &F, f: &Footprint) -> f32 {
                 let mut q = centre;
                 for (d, i) in [a, b, c].into_iter().enumerate().take(f.count) {
                     let (dir, j) = f.dirs[d];
-                    let t = ((i as f64 + 0.5) / k[d] as f64 - 0.5) * j;
+                    let t = offset(i, k[d], j);
                     for (qa, da) in q.iter_mut().zip(dir) {
                         *qa += t * da;
                     }
@@ -301,6 +336,84 @@ fn density<F: Field>(v: &F, f: &Footprint) -> f32 {
     }
     let avg = sum / (k[0] * k[1] * k[2]) as f64;
     (avg * gain).clamp(0.0, 1.0) as f32
+}
+
+/// The samples of one output column's footprint across the crust's x and y maps, in the
+/// order [`density`] takes them, with their count and gain. Every direction they press
+/// along has no z component and the z map, when there is one, is pushed last, so the z
+/// part of a sample is the z map's alone ([`ZSamples`]) and the x and y parts stay the same
+/// down the column: adding t·0 to a coordinate changes at most the sign of a zero there,
+/// which no trilinear weight or result depends on.
+struct Column {
+    xy: Vec<(Axis, Axis)>,
+    count: usize,
+    gain: f64,
+}
+
+impl Column {
+    fn of(f: &Footprint, n: usize) -> Column {
+        let nf = n as f64;
+        let centre = [f.src[0] * nf - 0.5, f.src[1] * nf - 0.5];
+        let mut k = [1usize; 2];
+        let mut gain = 1.0;
+        for (d, &(dir, j)) in f.dirs[..f.count].iter().enumerate() {
+            debug_assert!(dir[2] == 0.0 && d < 2, "x and y maps only");
+            k[d] = j.ceil() as usize;
+            gain *= j;
+        }
+        let mut xy = Vec::with_capacity(k[0] * k[1]);
+        for b in 0..k[1] {
+            for a in 0..k[0] {
+                let mut q = centre;
+                for (d, i) in [a, b].into_iter().enumerate().take(f.count) {
+                    let (dir, j) = f.dirs[d];
+                    let t = offset(i, k[d], j);
+                    q[0] += t * dir[0];
+                    q[1] += t * dir[1];
+                }
+                xy.push((Axis::at(q[0], n), Axis::at(q[1], n)));
+            }
+        }
+        Column {
+            xy,
+            count: k[0] * k[1],
+            gain,
+        }
+    }
+}
+
+/// The z parts of the samples of one output layer: the z map's samples when it compresses
+/// there, else the layer's own centre.
+struct ZSamples {
+    z: Vec<Axis>,
+    /// The compression along z (1: none).
+    gain: f64,
+}
+
+impl ZSamples {
+    fn of(map: Option<(f64, f64)>, own: f64, n: usize) -> ZSamples {
+        let nf = n as f64;
+        match map {
+            Some((t, j)) if j > 1.0 => {
+                let k = j.ceil() as usize;
+                let centre = t * nf - 0.5;
+                ZSamples {
+                    z: (0..k)
+                        .map(|i| Axis::at(centre + offset(i, k, j), n))
+                        .collect(),
+                    gain: j,
+                }
+            }
+            Some((t, _)) => ZSamples {
+                z: vec![Axis::at(t * nf - 0.5, n)],
+                gain: 1.0,
+            },
+            None => ZSamples {
+                z: vec![Axis::at(own * nf - 0.5, n)],
+                gain: 1.0,
+            },
+        }
+    }
 }
 
 /// Presses the grown crumb `v` (a cube of N³ voxels over the unit cube) against `outline`
@@ -337,32 +450,52 @@ fn press<F: Field>(v: &F, outline: &Outline, g: f64, b: f64) -> Vec<f32> {
     };
     let n = v.dims()[0];
     let at = |c: usize| (c as f64 + 0.5) / n as f64;
-    let z_maps: Vec<_> = (0..n).map(|z| z_axis(outline, &prof, at(z))).collect();
+    let layers: Vec<ZSamples> = (0..n)
+        .map(|z| ZSamples::of(z_axis(outline, &prof, at(z)), at(z), n))
+        .collect();
     let mut out = vec![0.0f32; n * n * n];
-    // Output rows by y, then z: a column of constant (x, y) shares its footprint but for the
-    // z map, so each y's n footprints are found once and reused over all z.
-    let mut by_y: Vec<Vec<&mut [f32]>> = (0..n).map(|_| Vec::with_capacity(n)).collect();
-    for (row, data) in out.chunks_mut(n).enumerate() {
-        by_y[row % n].push(data);
-    }
-    by_y.into_par_iter().enumerate().for_each(|(y, rows)| {
-        let plane: Vec<Footprint> = (0..n)
-            .map(|x| footprint(outline, &prof, [at(x), at(y), 0.5], false))
-            .collect();
-        for (z, data) in rows.into_iter().enumerate() {
-            for (o, base) in data.iter_mut().zip(&plane) {
-                let mut f = *base;
-                match z_maps[z] {
-                    Some((t, j)) => {
-                        f.src[2] = t;
-                        f.push(AXES[2], j);
-                    }
-                    None => f.src[2] = at(z),
-                }
-                *o = density(v, &f);
-            }
+    // Output rows in blocks of BLOCK rows of y, each block down every z: a column of
+    // constant (x, y) shares its footprint but for the z map, so each block's columns are
+    // found once and reused over all z, and the block's rows at one z, adjacent in the
+    // output, read adjacent rows of the grown field in the two layers about that z, the
+    // upper of which the next z reads again.
+    const BLOCK: usize = 8;
+    let blocks = n.div_ceil(BLOCK);
+    let mut by_block: Vec<Vec<&mut [f32]>> = (0..blocks).map(|_| Vec::with_capacity(n)).collect();
+    for layer in out.chunks_mut(n * n) {
+        for (b, rows) in layer.chunks_mut(BLOCK * n).enumerate() {
+            by_block[b].push(rows);
         }
-    });
+    }
+    by_block
+        .into_par_iter()
+        .enumerate()
+        .for_each(|(b, layers_out)| {
+            let ys = b * BLOCK..(b * BLOCK + BLOCK).min(n);
+            let plane: Vec<Vec<Column>> = ys
+                .map(|y| {
+                    (0..n)
+                        .map(|x| {
+                            Column::of(&footprint(outline, &prof, [at(x), at(y), 0.5], false), n)
+                        })
+                        .collect()
+                })
+                .collect();
+            for (rows, layer) in layers_out.into_iter().zip(&layers) {
+                for (data, cols) in rows.chunks_mut(n).zip(&plane) {
+                    for (o, col) in data.iter_mut().zip(cols) {
+                        let mut sum = 0.0;
+                        for &z in &layer.z {
+                            for &(x, y) in &col.xy {
+                                sum += sample(v, [x, y, z]);
+                            }
+                        }
+                        let avg = sum / (col.count * layer.z.len()) as f64;
+                        *o = (avg * (col.gain * layer.gain)).clamp(0.0, 1.0) as f32;
+                    }
+                }
+            }
+        });
     out
 }
 

@@ -66,10 +66,18 @@ pub struct GrowConfig {
 
 impl GrowConfig {
     /// Voxel coordinates [x, y, z] of cell index `c` (x fastest).
+    #[inline]
     pub(crate) fn coords(&self, c: u32) -> [usize; 3] {
         let n = self.n;
         let c = c as usize;
-        [c % n, (c / n) % n, c / (n * n)]
+        if n.is_power_of_two() {
+            // Every grid the presets grow: shifts instead of three divisions, each tens of
+            // cycles and taken several times per occupied cell.
+            let k = n.trailing_zeros();
+            [c & (n - 1), (c >> k) & (n - 1), c >> (2 * k)]
+        } else {
+            [c % n, (c / n) % n, c / (n * n)]
+        }
     }
 
     /// The box of cells stamping `h` must mark: the cube of radius `separation` around it,
@@ -131,8 +139,10 @@ pub struct Grown {
     pub report: GrowReport,
 }
 
-/// Supplies the growth direction at a voxel in voxel units (None: no preferred neighbour).
-pub type Director<'a> = dyn FnMut([usize; 3]) -> Result<Option<[f64; 3]>> + 'a;
+/// Supplies the neighbour the flow points to at a voxel: an index into the first
+/// `cfg.neighbours` of [`OFFSETS`] ([`toward`] of the flow's step), None where the flow has
+/// no direction.
+pub type Director<'a> = dyn FnMut([usize; 3]) -> Result<Option<usize>> + 'a;
 
 struct Particle {
     id: u32,
@@ -154,8 +164,8 @@ pub(crate) fn tag_of(id: u32) -> u16 {
 }
 
 /// Of the first `m` neighbour offsets, the one nearest to the unit vector along `d`, if `d`
-/// has a direction.
-pub(crate) fn best_offset(d: &[f64; 3], m: usize) -> Option<usize> {
+/// has a direction: the neighbour a flow step `d` (voxel units) points to.
+pub fn toward(d: &[f64; 3], m: usize) -> Option<usize> {
     let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
     if !(len.is_finite() && len > 1e-12) {
         return None;
@@ -166,24 +176,32 @@ pub(crate) fn best_offset(d: &[f64; 3], m: usize) -> Option<usize> {
             .map(|k| (f64::from(o[k]) - u[k]).powi(2))
             .sum::<f64>()
     };
-    (0..m).min_by(|&a, &b| dist(&OFFSETS[a]).total_cmp(&dist(&OFFSETS[b])))
+    // The first of the nearest, as `min_by` picks.
+    let mut best = 0;
+    let mut near = dist(&OFFSETS[0]);
+    for (k, o) in OFFSETS.iter().enumerate().take(m).skip(1) {
+        let dk = dist(o);
+        if dk.total_cmp(&near).is_lt() {
+            (best, near) = (k, dk);
+        }
+    }
+    Some(best)
 }
 
 /// Algorithm 2's contour step at the just-occupied cell `v`: calls `join` with the index of
 /// each neighbour (of the first `cfg.neighbours` offsets, inside the grid) that joins the
-/// contour. The neighbour nearest the flow direction `d` always joins, every other with
+/// contour. The neighbour `best` the flow points to always joins, every other with
 /// probability `randomness`; under Algorithm 1 (`all_neighbours`) all of them. One random
 /// number is drawn per neighbour that is neither, in offset order, so the sequential and the
 /// parallel growth consume their streams alike.
 pub(crate) fn joining_neighbours(
     cfg: &GrowConfig,
     v: [usize; 3],
-    d: Option<[f64; 3]>,
+    best: Option<usize>,
     rng: &mut ChaCha8Rng,
     mut join: impl FnMut(u32),
 ) {
     let m = cfg.neighbours;
-    let best = d.and_then(|d| best_offset(&d, m));
     let n = cfg.n as i64;
     for (k, o) in OFFSETS.iter().enumerate().take(m) {
         let take = cfg.all_neighbours || best == Some(k) || rng.random::<f64>() < cfg.randomness;
@@ -228,13 +246,13 @@ impl Grower<'_> {
         self.stamp(h, p.id);
         p.left = p.left.saturating_sub(1);
         let v = self.cfg.coords(h);
-        let d = if self.cfg.all_neighbours {
+        let best = if self.cfg.all_neighbours {
             None
         } else {
             dir(v)?
         };
         let (zone, tag) = (&self.zone, &mut self.tag);
-        joining_neighbours(self.cfg, v, d, &mut self.rng, |w| {
+        joining_neighbours(self.cfg, v, best, &mut self.rng, |w| {
             let z = zone[w as usize];
             if (z == 0 || z == p.id) && tag[w as usize] != tag_of(p.id) {
                 tag[w as usize] = tag_of(p.id);

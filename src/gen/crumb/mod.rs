@@ -39,6 +39,10 @@ use ode::{Failure, Method, System};
 use rayon::prelude::*;
 use serde::Serialize;
 
+/// A column's byte where the flow has no direction there, or where its step failed.
+const NO_DIRECTION: u8 = u8::MAX;
+const FAILED: u8 = u8::MAX - 1;
+
 /// Largest grid edge `generate` accepts.
 pub const MAX_SIZE: usize = 1024;
 
@@ -86,6 +90,18 @@ pub struct GenerateReport {
     pub crust_outline: String,
     /// The compression at the crust applied (1: none).
     pub crust_compression: f64,
+    /// Wall seconds of each step: the flow steps taken once per column (planar flows),
+    /// growth, the dough mask and the crust compression.
+    pub seconds: PhaseSeconds,
+}
+
+/// Wall seconds of each step of [`generate_with`].
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct PhaseSeconds {
+    pub columns: f64,
+    pub grow: f64,
+    pub mask: f64,
+    pub press: f64,
 }
 
 /// Grows a size³ crumb in the unit cube (density 1 for dough, 0 for air; in between where
@@ -161,32 +177,57 @@ pub fn generate_with(
         .num_threads(threads)
         .build()
         .map_err(|e| Error::Internal(format!("starting {threads} generator threads: {e}")))?;
+    let mut seconds = PhaseSeconds::default();
+    let mut clock = std::time::Instant::now();
+    let mut lap = |slot: &mut f64| {
+        let now = std::time::Instant::now();
+        *slot = (now - clock).as_secs_f64();
+        clock = now;
+    };
+    let neighbours = cfg.neighbours;
+    let toward = |v: [usize; 3]| step(v).map(|d| grow::toward(&d, neighbours));
     // A planar flow's fixed RK4 step at (x, y, z) is the step at (x, y, 0), bit for bit (z'
-    // = 0 adds exact zeros to z; nothing else reads z), so it is taken once per column
-    // rather than once per occupied cell.
+    // = 0 adds exact zeros to z; nothing else reads z), so the neighbour it points to is
+    // found once per column rather than once per occupied cell, and kept in a byte: a
+    // quarter of a MiB at 512², which stays in cache where the steps themselves did not.
     let planar = !cfg.all_neighbours && flow.planar() && matches!(method, Method::Rk4 { .. });
-    let columns: Option<Vec<_>> = planar.then(|| {
+    let columns: Option<Vec<u8>> = planar.then(|| {
         pool.install(|| {
             (0..size * size)
                 .into_par_iter()
-                .map(|i| step([i % size, i / size, 0]))
+                .map(|i| match toward([i % size, i / size, 0]) {
+                    Ok(Some(k)) => k as u8,
+                    Ok(None) => NO_DIRECTION,
+                    Err(_) => FAILED,
+                })
                 .collect()
         })
     });
-    let dir = |v: [usize; 3]| -> Result<Option<[f64; 3]>> {
-        let d = match &columns {
-            Some(c) => c[v[0] + size * v[1]].clone(),
-            None => step(v),
+    lap(&mut seconds.columns);
+    let dir = |v: [usize; 3]| -> Result<Option<usize>> {
+        let best = match &columns {
+            Some(c) => match c[v[0] + size * v[1]] {
+                NO_DIRECTION => Ok(None),
+                // Taken again for its error.
+                FAILED => toward(v),
+                k => Ok(Some(usize::from(k))),
+            },
+            None => toward(v),
         };
-        d.map(Some)
-            .map_err(|f| ode_error(flow, solver_name, dt, v, &f))
+        best.map_err(|f| ode_error(flow, solver_name, dt, v, &f))
     };
     let grown = if opts.sequential {
         grow::grow(&cfg, &mut |v| dir(v), progress)?
     } else {
         let par = (threads > 1).then_some(&pool);
-        rounds::grow_rounds(&cfg, &dir, par, progress)?
+        let ahead = Ahead {
+            dir: &dir,
+            columns: columns.as_deref(),
+            size,
+        };
+        rounds::grow_rounds(&cfg, &ahead, par, progress)?
     };
+    lap(&mut seconds.grow);
     let growth = grown.report;
     let dough = pool.install(|| compress::Dough {
         n: size,
@@ -196,8 +237,10 @@ pub fn generate_with(
             .map(|z| u8::from(z & grow::OCCUPIED == 0))
             .collect(),
     });
+    lap(&mut seconds.mask);
     let g = params.crust_compression;
     let volume = pool.install(|| compress::compress_dough(&dough, &outline, g, params.crust_band));
+    lap(&mut seconds.press);
     drop(dough);
     let pressed = outline.presses(g, params.crust_band);
     let report = GenerateReport {
@@ -219,8 +262,30 @@ pub fn generate_with(
         }
         .into(),
         crust_compression: if pressed { g } else { 1.0 },
+        seconds,
     };
     Ok((volume, report))
+}
+
+/// The generator's director for parallel growth: `dir`, fetching the column's byte ahead of
+/// the call where the flow is planar (the byte is read at scattered columns, one per
+/// particle, and missed the cache on nearly every call).
+struct Ahead<'a, D> {
+    dir: &'a D,
+    columns: Option<&'a [u8]>,
+    size: usize,
+}
+
+impl<D: Fn([usize; 3]) -> Result<Option<usize>> + Sync> rounds::SyncDirector for Ahead<'_, D> {
+    fn toward(&self, v: [usize; 3]) -> Result<Option<usize>> {
+        (self.dir)(v)
+    }
+
+    fn fetch(&self, v: [usize; 3]) {
+        if let Some(c) = self.columns {
+            grid::prefetch(&c[v[0] + self.size * v[1]]);
+        }
+    }
 }
 
 /// Rejects grid sizes of 0 or above [`MAX_SIZE`].

@@ -15,7 +15,9 @@
 //!    free candidate in the same iteration); the candidate is dropped, as it is no longer free
 //!    for it anyway. The kept proposals are looked up by (s+1)³-voxel bucket, at most one
 //!    per bucket, in a table that stays in cache ([`resolve`]), so each test reads the 8
-//!    (s = 1) to 27 buckets the cube meets.
+//!    (s = 1) to 27 buckets the cube meets. This phase is serial, so on several threads
+//!    it hands each chunk of particles it has resolved to the pool for phases 3 and 4
+//!    while it resolves the next.
 //! 3. **Stamp** (parallel): kept proposals are ≥ s+1 apart, so no stamp covers another's
 //!    cell; the zone of a cell only ever moves 0 → i → CROWDED, which compare-and-swap reaches
 //!    in any order, so the field after the stamps does not depend on their order.
@@ -55,11 +57,26 @@ pub const QUEUED: u32 = 1 << 30;
 /// Fewest live particles for which a phase is split across threads.
 const PAR_MIN: usize = 64;
 
+/// Particles per task handed to the pool as phase 2 resolves them.
+const CHUNK: usize = 64;
+
 /// How many particles ahead a phase fetches the memory the next particles will touch.
 const AHEAD: usize = 6;
 
-/// The growth direction at a voxel, callable from every thread.
-pub type SyncDirector<'a> = dyn Fn([usize; 3]) -> Result<Option<[f64; 3]>> + Sync + 'a;
+/// The neighbour the flow points to at a voxel (see [`super::grow::Director`]), callable
+/// from every thread: any such closure, or a director that can also fetch ahead.
+pub trait SyncDirector: Sync {
+    fn toward(&self, v: [usize; 3]) -> Result<Option<usize>>;
+    /// Fetches the memory [`Self::toward`] at `v` will read, ahead of the call (a hint;
+    /// nothing by default).
+    fn fetch(&self, _v: [usize; 3]) {}
+}
+
+impl<F: Fn([usize; 3]) -> Result<Option<usize>> + Sync> SyncDirector for F {
+    fn toward(&self, v: [usize; 3]) -> Result<Option<usize>> {
+        self(v)
+    }
+}
 
 /// A particle. Small (its stream and any error are boxed), so the live list stays compact.
 struct Particle {
@@ -137,16 +154,16 @@ impl Field<'_> {
 
     /// Phase 4: `p` occupied `h`; one flow step picks the neighbour that always joins the
     /// contour, the others join with probability `randomness` (Algorithm 2).
-    fn queue(&self, p: &mut Particle, h: u32, dir: &SyncDirector) -> Result<()> {
+    fn queue(&self, p: &mut Particle, h: u32, dir: &dyn SyncDirector) -> Result<()> {
         p.left = p.left.saturating_sub(1);
         let v = self.cfg.coords(h);
-        let d = if self.cfg.all_neighbours {
+        let best = if self.cfg.all_neighbours {
             None
         } else {
-            dir(v)?
+            dir.toward(v)?
         };
         let id = p.id;
-        joining_neighbours(self.cfg, v, d, &mut p.rng, |w| {
+        joining_neighbours(self.cfg, v, best, &mut p.rng, |w| {
             if self.cfg.separation == 0 {
                 let t = super::grow::tag_of(id);
                 let tag = &self.tag[w as usize];
@@ -184,12 +201,15 @@ impl Field<'_> {
     }
 
     /// Fetches what stamping and queueing `p`'s won cell will touch: the rows of its cube,
-    /// its random stream and the end of its contour.
-    fn ahead_stamp(&self, p: &Particle) {
+    /// what the director reads, its random stream and the end of its contour.
+    fn ahead_stamp(&self, p: &Particle, dir: &dyn SyncDirector) {
         let Some(h) = p.won else { return };
         let n = self.cfg.n;
         let s = self.cfg.separation as usize;
         let [x, y, z] = self.cfg.coords(h);
+        if !self.cfg.all_neighbours {
+            dir.fetch([x, y, z]);
+        }
         for cz in z.saturating_sub(s)..=(z + s).min(n - 1) {
             for cy in y.saturating_sub(s)..=(y + s).min(n - 1) {
                 let row = (cz * n + cy) * n;
@@ -259,9 +279,50 @@ fn each<T: Send>(
     }
 }
 
+/// Phase 2 over `parts`, in order: marks each proposal kept this round as won, fetching the
+/// table slots a few proposals ahead (into `next`, the particles that follow). Returns how
+/// many won.
+fn resolve(
+    f: &Field,
+    kept: &mut resolve::Kept,
+    round: u32,
+    parts: &mut [Particle],
+    next: &[Particle],
+) -> u64 {
+    let cfg = f.cfg;
+    let mut won = 0;
+    for k in 0..parts.len() {
+        if cfg.separation > 0 {
+            let later = parts
+                .get(k + AHEAD)
+                .or_else(|| next.get(k + AHEAD - parts.len()));
+            if let Some(h) = later.and_then(|p| p.pick) {
+                kept.prefetch(cfg, h);
+            }
+        }
+        let p = &mut parts[k];
+        let Some(h) = p.pick else { continue };
+        let keep = if cfg.separation == 0 {
+            // No bucket table: a proposal loses to an earlier one on the same cell.
+            let free = f.zone[h as usize].load(Relaxed) & OCCUPIED == 0;
+            if free {
+                f.stamp(h, p.id);
+            }
+            free
+        } else {
+            kept.keep(cfg, h, round)
+        };
+        if keep {
+            p.won = Some(h);
+            won += 1;
+        }
+    }
+    won
+}
+
 /// Places the particles at random free cells (a few tries each), in id order, and occupies
 /// their seeds.
-fn seed(f: &Field, dir: &SyncDirector, occupied: &mut u64) -> Result<Vec<Particle>> {
+fn seed(f: &Field, dir: &dyn SyncDirector, occupied: &mut u64) -> Result<Vec<Particle>> {
     let cfg = f.cfg;
     let cells = (cfg.n as u64).pow(3);
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
@@ -293,9 +354,43 @@ fn seed(f: &Field, dir: &SyncDirector, occupied: &mut u64) -> Result<Vec<Particl
 
 /// Grows the crumb in rounds on `pool` (one thread when `None`). The result is the same
 /// for every pool size. `progress` receives the fraction of the lifetime budget used.
+///
+/// With a pool the whole run goes to one of its threads, so that each round's parallel
+/// phases start and end on the pool without waking a thread outside it (twice a round,
+/// tens of thousands of rounds) and the serial phase does not share a core with the
+/// caller; the caller's thread only passes the progress on.
 pub fn grow_rounds(
     cfg: &GrowConfig,
-    dir: &SyncDirector,
+    dir: &dyn SyncDirector,
+    pool: Option<&ThreadPool>,
+    progress: &mut dyn FnMut(f32),
+) -> Result<Grown> {
+    // Separation 0 lets two particles queue one cell in a round: one thread keeps the order.
+    let Some(pool) = pool.filter(|_| cfg.separation > 0) else {
+        return rounds(cfg, dir, None, progress);
+    };
+    let done = AtomicU32::new(0f32.to_bits());
+    std::thread::scope(|scope| {
+        let run = scope.spawn(|| {
+            pool.install(|| {
+                rounds(cfg, dir, Some(pool), &mut |f| {
+                    done.store(f.to_bits(), Relaxed)
+                })
+            })
+        });
+        while !run.is_finished() {
+            std::thread::sleep(std::time::Duration::from_millis(20));
+            progress(f32::from_bits(done.load(Relaxed)));
+        }
+        run.join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+    })
+}
+
+/// [`grow_rounds`] on the current thread, splitting phases across `pool`.
+fn rounds(
+    cfg: &GrowConfig,
+    dir: &dyn SyncDirector,
     pool: Option<&ThreadPool>,
     progress: &mut dyn FnMut(f32),
 ) -> Result<Grown> {
@@ -309,8 +404,6 @@ pub fn grow_rounds(
             Vec::new()
         },
     };
-    // Separation 0 lets two particles queue one cell in a round: one thread keeps the order.
-    let pool = pool.filter(|_| cfg.separation > 0);
     let mut occupied = 0u64;
     let mut parts = seed(&f, dir, &mut occupied)?;
     let placed = parts.len() as u32;
@@ -333,48 +426,44 @@ pub fn grow_rounds(
         );
         iterations += 1;
         let round = iterations as u32;
-        // Phase 2, in particle order; the dead (no proposal) leave the list.
-        parts.retain_mut(|p| {
-            let Some(h) = p.pick.take() else {
-                return false;
-            };
-            let won = if cfg.separation == 0 {
-                // No bucket table: a proposal loses to an earlier one on the same cell.
-                let free = f.zone[h as usize].load(Relaxed) & OCCUPIED == 0;
-                if free {
-                    f.stamp(h, p.id);
-                }
-                free
-            } else {
-                kept.keep(cfg, h, round)
-            };
-            if won {
-                p.won = Some(h);
-                occupied += 1;
+        // Phases 3 and 4: each winner stamps (s ≥ 1; s = 0 stamps in phase 2) and queues.
+        let stamp_queue = |p: &mut Particle| {
+            let Some(h) = p.won.take() else { return };
+            if cfg.separation > 0 {
+                f.stamp(h, p.id);
             }
-            true
-        });
+            if let Err(e) = f.queue(p, h, dir) {
+                p.err = Some(Box::new(e));
+                failed.store(true, Relaxed);
+            }
+        };
+        let ahead = |p: &Particle| f.ahead_stamp(p, dir);
+        match pool {
+            // Phase 2 runs in particle order on this thread; each chunk it has resolved goes
+            // to the pool to stamp and queue while it resolves the next (stamps and queues
+            // do not depend on their order), so the other threads are not idle meanwhile.
+            Some(pool) if parts.len() >= PAR_MIN => pool.scope(|scope| {
+                let mut rest: &mut [Particle] = &mut parts;
+                while !rest.is_empty() {
+                    let len = rest.len().min(CHUNK);
+                    let (head, tail) = std::mem::take(&mut rest).split_at_mut(len);
+                    occupied += resolve(&f, &mut kept, round, head, tail);
+                    let (sq, ah) = (&stamp_queue, &ahead);
+                    scope.spawn(move |_| each(None, head, ah, |_| {}, sq));
+                    rest = tail;
+                }
+            }),
+            _ => {
+                occupied += resolve(&f, &mut kept, round, &mut parts, &[]);
+                each(pool, &mut parts, ahead, |_| {}, stamp_queue);
+            }
+        }
+        // The dead (no proposal) leave the list.
+        parts.retain_mut(|p| p.pick.take().is_some());
         if parts.is_empty() {
             ended_by = EndedBy::AllDead;
             break;
         }
-        // Phases 3 and 4: each winner stamps (s ≥ 1; s = 0 stamped above) and queues.
-        each(
-            pool,
-            &mut parts,
-            |p| f.ahead_stamp(p),
-            |_| {},
-            |p| {
-                let Some(h) = p.won.take() else { return };
-                if cfg.separation > 0 {
-                    f.stamp(h, p.id);
-                }
-                if let Err(e) = f.queue(p, h, dir) {
-                    p.err = Some(Box::new(e));
-                    failed.store(true, Relaxed);
-                }
-            },
-        );
         if failed.load(Relaxed) {
             if let Some(e) = parts.iter_mut().find_map(|p| p.err.take()) {
                 return Err(*e);

@@ -53,7 +53,10 @@ fn crumb_separation_is_honoured_by_every_pair_of_particles() {
             all_neighbours: flow == "none",
             neighbours,
         };
-        let mut dir = |v: [usize; 3]| Ok(Some([v[1] as f64 - 16.0, 16.0 - v[0] as f64, 0.3]));
+        let mut dir = |v: [usize; 3]| {
+            let d = [v[1] as f64 - 16.0, 16.0 - v[0] as f64, 0.3];
+            Ok(super::grow::toward(&d, neighbours))
+        };
         let g = grow(&cfg, &mut dir, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
         let n = 32i64;
         let owner = |x: i64, y: i64, z: i64| {

@@ -166,3 +166,65 @@ fn crumb_compress_presses_box_and_loaf_along_their_faces() {
         assert!(out.data.iter().all(|d| (0.0..=1.0).contains(d)));
     }
 }
+
+#[test]
+fn crumb_compress_press_is_the_per_voxel_definition_bit_for_bit() {
+    // `press` reuses each column's x and y samples down the column and each layer's z
+    // samples across it; every voxel must still be exactly `density` of its own footprint,
+    // for every shape, on a grown mask and on a float field with values between 0 and 1.
+    let n = 48;
+    let p = CrumbParams {
+        crust_compression: 1.0,
+        ..CrumbParams::default()
+    };
+    let grown = generate_against(&p, Outline::default(), n, 5, &mut |_| {})
+        .map(|r| r.0)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let dough = Dough {
+        n,
+        cells: grown.data.iter().map(|&d| u8::from(d > 0.5)).collect(),
+    };
+    let mut soft = grown.clone();
+    for (i, d) in soft.data.iter_mut().enumerate() {
+        *d = (*d * 0.8 + (i % 7) as f32 * 0.03).min(1.0);
+    }
+    let at = |c: usize| (c as f64 + 0.5) / n as f64;
+    let mut pressed_voxels = 0;
+    for shape in [CrustShape::Cylinder, CrustShape::Box, CrustShape::Loaf] {
+        let outline = Outline {
+            shape,
+            dome: 0.4,
+            thickness: 0.05,
+        };
+        for (g, b) in [(2.5, 0.15), (4.0, 0.3)] {
+            let prof = Profile {
+                g,
+                b,
+                t: outline.thickness,
+            };
+            let check = |out: &[f32], want: &dyn Fn(&Footprint) -> f32| {
+                let mut pressed = 0;
+                for z in 0..n {
+                    for y in 0..n {
+                        for x in 0..n {
+                            let f = footprint(&outline, &prof, [at(x), at(y), at(z)], true);
+                            pressed += usize::from(f.count > 0);
+                            let o = out[x + n * (y + n * z)];
+                            let w = want(&f);
+                            assert!(
+                                o.to_bits() == w.to_bits(),
+                                "{} g {g}: ({x}, {y}, {z}) {o} != {w}",
+                                shape.name()
+                            );
+                        }
+                    }
+                }
+                pressed
+            };
+            pressed_voxels += check(&press(&dough, &outline, g, b), &|f| density(&dough, f));
+            check(&press(&soft, &outline, g, b), &|f| density(&soft, f));
+        }
+    }
+    // The footprints did press (the comparison covered more than the identity).
+    assert!(pressed_voxels > n * n * n, "{pressed_voxels}");
+}

@@ -1,5 +1,5 @@
 //! Phase 2's lookup: the proposals kept this round, in a small open-addressing table keyed
-//! by bucket, a cube of 4(s + 1) voxels on a side. The cube of radius s around a proposal
+//! by bucket, a cube of 4(s + 1) voxels on a side (rounded up to a power of two). The cube of radius s around a proposal
 //! meets one or two buckets along each axis (1.95 on average at s = 1, against 8 with
 //! buckets of edge s + 1), and a bucket holds few proposals (tens of thousands of particles
 //! in 512³ voxels: 0.2 per bucket), so a test probes two or three slots. Each slot carries
@@ -8,15 +8,17 @@
 //! where a grid of buckets over the whole volume (128 MiB at 512³) missed on nearly every
 //! probe.
 
+use super::super::grid::prefetch;
 use super::super::grow::GrowConfig;
 
 /// The kept proposals of the current round.
 pub(super) struct Kept {
-    edge: usize,
+    /// log2 of the bucket's edge.
+    shift: u32,
     per_axis: usize,
     mask: usize,
-    /// [round, bucket, x | y << 10 | z << 20]; round 0 (never a round) marks a slot unused.
-    slot: Vec<[u32; 3]>,
+    /// [round, x | y << 10 | z << 20]; round 0 (never a round) marks a slot unused.
+    slot: Vec<[u32; 2]>,
 }
 
 /// Voxel coordinates in one word (a grid edge is at most 1024).
@@ -32,7 +34,8 @@ impl Kept {
     /// A table for rounds of at most `particles` proposals on an n³ grid at separation s.
     pub(super) fn new(n: usize, s: u32, particles: usize) -> Self {
         debug_assert!(n <= 1024, "coordinates are packed in 10 bits");
-        let edge = 4 * (s as usize + 1);
+        // A power of two, so that a bucket is a shift away from a voxel.
+        let edge = (4 * (s as usize + 1)).next_power_of_two();
         let (per_axis, cap) = if s == 0 {
             (0, 0)
         } else {
@@ -42,10 +45,10 @@ impl Kept {
             )
         };
         Kept {
-            edge,
+            shift: edge.trailing_zeros(),
             per_axis,
             mask: cap.saturating_sub(1),
-            slot: vec![[0; 3]; cap],
+            slot: vec![[0; 2]; cap],
         }
     }
 
@@ -62,9 +65,9 @@ impl Kept {
     pub(super) fn keep(&mut self, cfg: &GrowConfig, h: u32, round: u32) -> bool {
         let s = cfg.separation as usize;
         let c = cfg.coords(h);
-        let e = self.edge;
-        let lo = c.map(|v| v.saturating_sub(s) / e);
-        let hi = c.map(|v| (v + s).min(cfg.n - 1) / e);
+        let e = self.shift;
+        let lo = c.map(|v| v.saturating_sub(s) >> e);
+        let hi = c.map(|v| (v + s).min(cfg.n - 1) >> e);
         for bz in lo[2]..=hi[2] {
             for by in lo[1]..=hi[1] {
                 for bx in lo[0]..=hi[0] {
@@ -74,30 +77,45 @@ impl Kept {
                 }
             }
         }
-        let bucket = self.bucket(c.map(|v| v / e));
+        let bucket = self.bucket(c.map(|v| v >> e));
         let mut i = self.home(bucket);
         while self.slot[i][0] == round {
             i = (i + 1) & self.mask;
         }
-        self.slot[i] = [round, bucket, pack(c)];
+        self.slot[i] = [round, pack(c)];
         true
+    }
+
+    /// Fetches the home slots [`Self::keep`] of `h` will read first.
+    pub(super) fn prefetch(&self, cfg: &GrowConfig, h: u32) {
+        let s = cfg.separation as usize;
+        let c = cfg.coords(h);
+        let e = self.shift;
+        let lo = c.map(|v| v.saturating_sub(s) >> e);
+        let hi = c.map(|v| (v + s).min(cfg.n - 1) >> e);
+        for bz in lo[2]..=hi[2] {
+            for by in lo[1]..=hi[1] {
+                for bx in lo[0]..=hi[0] {
+                    prefetch(&self.slot[self.home(self.bucket([bx, by, bz]))]);
+                }
+            }
+        }
     }
 
     /// Whether a proposal kept this round in `bucket` lies within `s` of `c`. A bucket's
     /// entries all lie between its home slot and the next slot not of this round (nothing
-    /// is removed within a round).
+    /// is removed within a round). Entries of other buckets met on the way are tested too:
+    /// any kept proposal within s is a conflict, so the slot need not say its bucket.
     fn near(&self, bucket: u32, round: u32, c: [usize; 3], s: usize) -> bool {
         let mut i = self.home(bucket);
         loop {
-            let [r, b, q] = self.slot[i];
+            let [r, q] = self.slot[i];
             if r != round {
                 return false;
             }
-            if b == bucket {
-                let q = unpack(q);
-                if (0..3).all(|a| c[a].abs_diff(q[a]) <= s) {
-                    return true;
-                }
+            let q = unpack(q);
+            if (0..3).all(|a| c[a].abs_diff(q[a]) <= s) {
+                return true;
             }
             i = (i + 1) & self.mask;
         }

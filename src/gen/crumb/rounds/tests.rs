@@ -23,8 +23,9 @@ fn cfg(separation: u32) -> GrowConfig {
     }
 }
 
-fn swirl(v: [usize; 3]) -> Result<Option<[f64; 3]>> {
-    Ok(Some([v[1] as f64 - 20.0, 20.0 - v[0] as f64, 0.4]))
+fn swirl(v: [usize; 3]) -> Result<Option<usize>> {
+    let d = [v[1] as f64 - 20.0, 20.0 - v[0] as f64, 0.4];
+    Ok(super::super::grow::toward(&d, 6))
 }
 
 #[test]
