@@ -221,10 +221,13 @@ impl Field<'_> {
                 }
             }
         }
+        // Of the random stream only its first two lines (the first holds the index of the
+        // next word): fetches wait for free line-fill buffers, and at 512³ fetching these
+        // two ran faster than fetching all five (or only the first).
         let rng: &ChaCha8Rng = &p.rng;
         let bytes = std::mem::size_of::<ChaCha8Rng>();
         let base = (rng as *const ChaCha8Rng).cast::<u8>();
-        for off in (0..bytes).step_by(64) {
+        for off in (0..bytes).step_by(64).take(2) {
             // SAFETY: `off` < the stream's size, so the byte lies inside it.
             prefetch(unsafe { &*base.add(off) });
         }
