@@ -13,9 +13,9 @@
 //!    is exactly when the sequential algorithm would have found it no longer free. The loser
 //!    loses its turn this round (the sequential algorithm would have popped on to its next
 //!    free candidate in the same iteration); the candidate is dropped, as it is no longer free
-//!    for it anyway. The kept proposals are looked up by (s+1)³-voxel bucket, at most one
-//!    per bucket, in a table that stays in cache ([`resolve`]), so each test reads the 8
-//!    (s = 1) to 27 buckets the cube meets. This phase is serial, so on several threads
+//!    for it anyway. The kept proposals are looked up by bucket (a cube of 8 voxels on a
+//!    side at s = 1) in a table that stays in cache ([`resolve`]), so each test reads the
+//!    one to eight buckets the cube meets. This phase is serial, so on several threads
 //!    it hands each chunk of particles it has resolved to the pool for phases 3 and 4
 //!    while it resolves the next.
 //! 3. **Stamp** (parallel): kept proposals are ≥ s+1 apart, so no stamp covers another's
