@@ -61,23 +61,32 @@ impl Kept {
         ((b[2] * pa + b[1]) * pa + b[0]) as u32
     }
 
-    /// Keeps `h` in round `round` unless a proposal kept this round lies within `s` of it.
-    pub(super) fn keep(&mut self, cfg: &GrowConfig, h: u32, round: u32) -> bool {
+    /// Whether `f` holds for any bucket the cube of radius s around `c` meets.
+    fn any_bucket(&self, cfg: &GrowConfig, c: [usize; 3], mut f: impl FnMut(u32) -> bool) -> bool {
         let s = cfg.separation as usize;
-        let c = cfg.coords(h);
         let e = self.shift;
         let lo = c.map(|v| v.saturating_sub(s) >> e);
         let hi = c.map(|v| (v + s).min(cfg.n - 1) >> e);
         for bz in lo[2]..=hi[2] {
             for by in lo[1]..=hi[1] {
                 for bx in lo[0]..=hi[0] {
-                    if self.near(self.bucket([bx, by, bz]), round, c, s) {
-                        return false;
+                    if f(self.bucket([bx, by, bz])) {
+                        return true;
                     }
                 }
             }
         }
-        let bucket = self.bucket(c.map(|v| v >> e));
+        false
+    }
+
+    /// Keeps `h` in round `round` unless a proposal kept this round lies within `s` of it.
+    pub(super) fn keep(&mut self, cfg: &GrowConfig, h: u32, round: u32) -> bool {
+        let s = cfg.separation as usize;
+        let c = cfg.coords(h);
+        if self.any_bucket(cfg, c, |b| self.near(b, round, c, s)) {
+            return false;
+        }
+        let bucket = self.bucket(c.map(|v| v >> self.shift));
         let mut i = self.home(bucket);
         while self.slot[i][0] == round {
             i = (i + 1) & self.mask;
@@ -88,18 +97,10 @@ impl Kept {
 
     /// Fetches the home slots [`Self::keep`] of `h` will read first.
     pub(super) fn prefetch(&self, cfg: &GrowConfig, h: u32) {
-        let s = cfg.separation as usize;
-        let c = cfg.coords(h);
-        let e = self.shift;
-        let lo = c.map(|v| v.saturating_sub(s) >> e);
-        let hi = c.map(|v| (v + s).min(cfg.n - 1) >> e);
-        for bz in lo[2]..=hi[2] {
-            for by in lo[1]..=hi[1] {
-                for bx in lo[0]..=hi[0] {
-                    prefetch(&self.slot[self.home(self.bucket([bx, by, bz]))]);
-                }
-            }
-        }
+        self.any_bucket(cfg, cfg.coords(h), |b| {
+            prefetch(&self.slot[self.home(b)]);
+            false
+        });
     }
 
     /// Whether a proposal kept this round in `bucket` lies within `s` of `c`. A bucket's
