@@ -74,9 +74,20 @@ fn assert_clean(o: &Output) {
     assert_eq!(errors, 0, "validation errors:\n{err}");
 }
 
-/// Presents 3 frames of a scene (`extra` flags for both commands, `view_only` for the viewer)
-/// and compares the screenshot with `miga render`.
-fn screenshot_matches_render(name: &str, extra: &[&str], view_only: &[&str]) {
+/// How the viewer presents on lavapipe under Xvfb, which offers B8G8R8A8_SRGB swapchains:
+/// the rendered image is blitted.
+const BLIT: &str = "presented by a GPU blit of the rendered image";
+
+/// Presents 3 frames of a scene (`extra` flags for both commands, `view_only` for the viewer,
+/// `env` for the viewer's environment), checks that the viewer says it presented them by
+/// `presented_by`, and compares the screenshot with `miga render`.
+fn screenshot_matches_render(
+    name: &str,
+    extra: &[&str],
+    view_only: &[&str],
+    env: &[(&str, &str)],
+    presented_by: &str,
+) {
     let dir = temp_dir(name);
     let shot = dir.join("shot.png");
     let reference = dir.join("render.png");
@@ -86,7 +97,7 @@ fn screenshot_matches_render(name: &str, extra: &[&str], view_only: &[&str]) {
     view.extend_from_slice(&SIZE);
     view.extend_from_slice(extra);
     view.extend_from_slice(view_only);
-    let viewed = under_xvfb(&view);
+    let viewed = under_xvfb_with(&view, env);
     assert_clean(&viewed);
     let err = stderr(&viewed);
     assert!(err.contains("presented 3 frame(s) of 160x120"), "{err}");
@@ -94,11 +105,7 @@ fn screenshot_matches_render(name: &str, extra: &[&str], view_only: &[&str]) {
         err.contains("read back from the presented swapchain image"),
         "{err}"
     );
-    // lavapipe under Xvfb offers B8G8R8A8_SRGB swapchains: the rendered image is blitted.
-    assert!(
-        err.contains("presented by a GPU blit of the rendered image"),
-        "{err}"
-    );
+    assert!(err.contains(presented_by), "{err}");
 
     let mut args = vec!["-o", reference.to_str().unwrap()];
     args.extend_from_slice(&SIZE);
@@ -109,7 +116,7 @@ fn screenshot_matches_render(name: &str, extra: &[&str], view_only: &[&str]) {
     eprintln!("{name}: screenshot vs render RMSE {e:.6} of full scale");
     assert!(
         e < 1.0 / 255.0,
-        "screenshot differs from miga render: RMSE {e}"
+        "{name}: screenshot differs from miga render: RMSE {e}"
     );
 }
 
@@ -117,37 +124,18 @@ fn screenshot_matches_render(name: &str, extra: &[&str], view_only: &[&str]) {
 /// blit into the swapchain's format), forced with MIGA_PRESENT=host: the same screenshot.
 #[test]
 fn the_host_copy_path_presents_what_render_writes() {
-    let dir = temp_dir("host_path");
-    let (shot, reference) = (dir.join("shot.png"), dir.join("render.png"));
-    let mut view = vec![
-        "view",
-        "--frames",
-        "3",
-        "--screenshot",
-        shot.to_str().unwrap(),
-    ];
-    view.extend_from_slice(&SIZE);
-    let viewed = under_xvfb_with(&view, &[("MIGA_PRESENT", "host")]);
-    assert_clean(&viewed);
-    let err = stderr(&viewed);
-    assert!(err.contains("presented 3 frame(s) of 160x120"), "{err}");
-    assert!(
-        err.contains("presented by host sRGB bytes copied into the swapchain image"),
-        "{err}"
-    );
-    let mut args = vec!["-o", reference.to_str().unwrap()];
-    args.extend_from_slice(&SIZE);
-    assert_clean(&render(&args));
-    let e = rmse8(&shot, &reference);
-    assert!(
-        e < 1.0 / 255.0,
-        "host-path screenshot differs from miga render: RMSE {e}"
+    screenshot_matches_render(
+        "host_path",
+        &[],
+        &[],
+        &[("MIGA_PRESENT", "host")],
+        "presented by host sRGB bytes copied into the swapchain image",
     );
 }
 
 #[test]
 fn precomputed_shadows_screenshot_matches_render() {
-    screenshot_matches_render("precomputed", &["--shadows", "precomputed"], &[]);
+    screenshot_matches_render("precomputed", &["--shadows", "precomputed"], &[], &[], BLIT);
 }
 
 #[test]
@@ -156,8 +144,10 @@ fn naive_and_unshadowed_screenshots_match_render() {
         "naive",
         &["--shadows", "naive", "--shadow-steps", "16"],
         &[],
+        &[],
+        BLIT,
     );
-    screenshot_matches_render("none", &["--shadows", "none"], &["--no-vsync"]);
+    screenshot_matches_render("none", &["--shadows", "none"], &["--no-vsync"], &[], BLIT);
 }
 
 #[test]
@@ -195,7 +185,7 @@ fn unknown_preset_is_refused_with_exit_code_2() {
 
 #[test]
 fn a_preset_in_the_viewer_matches_its_render() {
-    screenshot_matches_render("preset", &["--preset", "pan3"], &[]);
+    screenshot_matches_render("preset", &["--preset", "pan3"], &[], &[], BLIT);
 }
 
 #[test]

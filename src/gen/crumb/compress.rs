@@ -339,14 +339,13 @@ fn density<F: Field>(v: &F, f: &Footprint) -> f32 {
 }
 
 /// The samples of one output column's footprint across the crust's x and y maps, in the
-/// order [`density`] takes them, with their count and gain. Every direction they press
+/// order [`density`] takes them, with their gain. Every direction they press
 /// along has no z component and the z map, when there is one, is pushed last, so the z
 /// part of a sample is the z map's alone ([`ZSamples`]) and the x and y parts stay the same
 /// down the column: adding t·0 to a coordinate changes at most the sign of a zero there,
 /// which no trilinear weight or result depends on.
 struct Column {
     xy: Vec<(Axis, Axis)>,
-    count: usize,
     gain: f64,
 }
 
@@ -374,11 +373,7 @@ impl Column {
                 xy.push((Axis::at(q[0], n), Axis::at(q[1], n)));
             }
         }
-        Column {
-            xy,
-            count: k[0] * k[1],
-            gain,
-        }
+        Column { xy, gain }
     }
 }
 
@@ -490,7 +485,7 @@ fn press<F: Field>(v: &F, outline: &Outline, g: f64, b: f64) -> Vec<f32> {
                                 sum += sample(v, [x, y, z]);
                             }
                         }
-                        let avg = sum / (col.count * layer.z.len()) as f64;
+                        let avg = sum / (col.xy.len() * layer.z.len()) as f64;
                         *o = (avg * (col.gain * layer.gain)).clamp(0.0, 1.0) as f32;
                     }
                 }
