@@ -84,7 +84,9 @@ impl GrowConfig {
     /// clipped to the grid. Stamping is idempotent, so when a face neighbour h − e already
     /// belongs to the particle (`own(index)`) only the slab of the cube beyond that
     /// neighbour's cube needs marking: (2s+1)² cells instead of (2s+1)³. An empty box
-    /// (lo > hi) when that slab lies outside the grid.
+    /// (lo > hi) when that slab lies outside the grid. Neighbours are tried along z, then
+    /// y, then x (any of them gives the same stamp): a slab across z or y is 2s+1 rows of
+    /// 2s+1 adjacent cells, one across x is (2s+1)² rows of one cell, a cache line each.
     pub(crate) fn stamp_box(&self, h: u32, own: impl Fn(usize) -> bool) -> ([i64; 3], [i64; 3]) {
         let n = self.n as i64;
         let s = i64::from(self.separation);
@@ -94,7 +96,7 @@ impl GrowConfig {
         if s == 0 {
             return (lo, hi);
         }
-        for axis in 0..3 {
+        for axis in [2, 1, 0] {
             for sign in [1i64, -1] {
                 let mut q = c;
                 q[axis] -= sign;

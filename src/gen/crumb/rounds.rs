@@ -200,25 +200,30 @@ impl Field<'_> {
         }
     }
 
-    /// Fetches what stamping and queueing `p`'s won cell will touch: the rows of its cube,
-    /// what the director reads, its random stream and the end of its contour.
-    fn ahead_stamp(&self, p: &Particle, dir: &dyn SyncDirector) {
+    /// Fetches, first of what stamping and queueing `p`'s won cell h will touch, the face
+    /// neighbours of h (which choose the slab a stamp marks, and which queueing reads), what
+    /// the director reads, its random stream and the end of its contour.
+    fn far_stamp(&self, p: &Particle, dir: &dyn SyncDirector) {
         let Some(h) = p.won else { return };
         let n = self.cfg.n;
-        let s = self.cfg.separation as usize;
         let [x, y, z] = self.cfg.coords(h);
         if !self.cfg.all_neighbours {
             dir.fetch([x, y, z]);
         }
-        for cz in z.saturating_sub(s)..=(z + s).min(n - 1) {
-            for cy in y.saturating_sub(s)..=(y + s).min(n - 1) {
-                let row = (cz * n + cy) * n;
-                let (a, b) = (row + x.saturating_sub(s), row + (x + s).min(n - 1));
-                prefetch(&self.zone[a]);
-                // 16 zones a cache line.
-                if a / 16 != b / 16 {
-                    prefetch(&self.zone[b]);
-                }
+        let h = h as usize;
+        prefetch(&self.zone[h.saturating_sub(1)]);
+        // 16 zones a cache line.
+        if h / 16 != (h + 1).min(n * n * n - 1) / 16 {
+            prefetch(&self.zone[h + 1]);
+        }
+        for (q, ok) in [
+            (h.wrapping_sub(n), y > 0),
+            (h + n, y + 1 < n),
+            (h.wrapping_sub(n * n), z > 0),
+            (h + n * n, z + 1 < n),
+        ] {
+            if ok {
+                prefetch(&self.zone[q]);
             }
         }
         // Of the random stream only its first two lines (the first holds the index of the
@@ -233,6 +238,27 @@ impl Field<'_> {
         }
         if let Some(back) = p.contour.back() {
             prefetch(back);
+        }
+    }
+
+    /// Fetches the rows of the slab (or cube) that stamping `p`'s won cell marks, chosen
+    /// from its face neighbours ([`Self::far_stamp`] fetched them).
+    fn near_stamp(&self, p: &Particle) {
+        let Some(h) = p.won else { return };
+        let n = self.cfg.n as i64;
+        let id = p.id;
+        let (lo, hi) = self
+            .cfg
+            .stamp_box(h, |i| self.zone[i].load(Relaxed) == OCCUPIED | id);
+        for cz in lo[2]..=hi[2] {
+            for cy in lo[1]..=hi[1] {
+                let row = ((cz * n + cy) * n) as usize;
+                let (a, b) = (row + lo[0] as usize, row + hi[0] as usize);
+                prefetch(&self.zone[a]);
+                if a / 16 != b / 16 {
+                    prefetch(&self.zone[b]);
+                }
+            }
         }
     }
 }
@@ -440,7 +466,8 @@ fn rounds(
                 failed.store(true, Relaxed);
             }
         };
-        let ahead = |p: &Particle| f.ahead_stamp(p, dir);
+        let far = |p: &Particle| f.far_stamp(p, dir);
+        let near = |p: &Particle| f.near_stamp(p);
         match pool {
             // Phase 2 runs in particle order on this thread; each chunk it has resolved goes
             // to the pool to stamp and queue while it resolves the next (stamps and queues
@@ -451,14 +478,14 @@ fn rounds(
                     let len = rest.len().min(CHUNK);
                     let (head, tail) = std::mem::take(&mut rest).split_at_mut(len);
                     occupied += resolve(&f, &mut kept, round, head, tail);
-                    let (sq, ah) = (&stamp_queue, &ahead);
-                    scope.spawn(move |_| each(None, head, ah, |_| {}, sq));
+                    let (sq, far, near) = (&stamp_queue, &far, &near);
+                    scope.spawn(move |_| each(None, head, far, near, sq));
                     rest = tail;
                 }
             }),
             _ => {
                 occupied += resolve(&f, &mut kept, round, &mut parts, &[]);
-                each(pool, &mut parts, ahead, |_| {}, stamp_queue);
+                each(pool, &mut parts, far, near, stamp_queue);
             }
         }
         // The dead (no proposal) leave the list.
