@@ -130,17 +130,9 @@ impl Field<'_> {
     /// as in the sequential run, only the far slab when a face neighbour is already id's.
     fn stamp(&self, h: u32, id: u32) {
         let n = self.cfg.n as i64;
-        let (lo, hi) = self
-            .cfg
-            .stamp_box(h, |i| self.zone[i].load(Relaxed) == OCCUPIED | id);
+        let (lo, hi) = self.stamp_box(h, id);
         // Fetch every row first: compare-and-swap waits for each miss in turn.
-        for cz in lo[2]..=hi[2] {
-            for cy in lo[1]..=hi[1] {
-                let row = ((cz * n + cy) * n) as usize;
-                prefetch(&self.zone[row + lo[0] as usize]);
-                prefetch(&self.zone[row + hi[0] as usize]);
-            }
-        }
+        self.fetch_box(lo, hi);
         for cz in lo[2]..=hi[2] {
             for cy in lo[1]..=hi[1] {
                 let row = ((cz * n + cy) * n) as usize;
@@ -244,12 +236,22 @@ impl Field<'_> {
     /// Fetches the rows of the slab (or cube) that stamping `p`'s won cell marks, chosen
     /// from its face neighbours ([`Self::far_stamp`] fetched them).
     fn near_stamp(&self, p: &Particle) {
-        let Some(h) = p.won else { return };
+        if let Some(h) = p.won {
+            let (lo, hi) = self.stamp_box(h, p.id);
+            self.fetch_box(lo, hi);
+        }
+    }
+
+    /// The box stamping `h` for `id` marks ([`GrowConfig::stamp_box`] on this field).
+    fn stamp_box(&self, h: u32, id: u32) -> ([i64; 3], [i64; 3]) {
+        self.cfg
+            .stamp_box(h, |i| self.zone[i].load(Relaxed) == OCCUPIED | id)
+    }
+
+    /// Fetches every row of the box `lo..=hi`: its first cell's line and, where the row
+    /// runs into the next line (16 zones a line), its last's.
+    fn fetch_box(&self, lo: [i64; 3], hi: [i64; 3]) {
         let n = self.cfg.n as i64;
-        let id = p.id;
-        let (lo, hi) = self
-            .cfg
-            .stamp_box(h, |i| self.zone[i].load(Relaxed) == OCCUPIED | id);
         for cz in lo[2]..=hi[2] {
             for cy in lo[1]..=hi[1] {
                 let row = ((cz * n + cy) * n) as usize;
