@@ -203,12 +203,10 @@ impl Field<'_> {
             dir.fetch([x, y, z]);
         }
         let h = h as usize;
-        prefetch(&self.zone[h.saturating_sub(1)]);
-        // 16 zones a cache line.
-        if h / 16 != (h + 1).min(n * n * n - 1) / 16 {
-            prefetch(&self.zone[h + 1]);
-        }
+        // The x neighbours' lines also hold h.
         for (q, ok) in [
+            (h.wrapping_sub(1), x > 0),
+            (h + 1, x + 1 < n),
             (h.wrapping_sub(n), y > 0),
             (h + n, y + 1 < n),
             (h.wrapping_sub(n * n), z > 0),
