@@ -128,11 +128,23 @@ impl Field<'_> {
 
     /// Phase 3: marks the cube of radius s around `h` as reached by `id` and occupies h;
     /// as in the sequential run, only the far slab when a face neighbour is already id's.
+    /// For a cell whose rows nothing fetched ahead (seeding, separation 0).
     fn stamp(&self, h: u32, id: u32) {
-        let n = self.cfg.n as i64;
         let (lo, hi) = self.stamp_box(h, id);
         // Fetch every row first: compare-and-swap waits for each miss in turn.
         self.fetch_box(lo, hi);
+        self.mark(lo, hi, h, id);
+    }
+
+    /// [`Self::stamp`] for a won cell whose rows [`Self::near_stamp`] fetched ahead.
+    fn stamp_fetched(&self, h: u32, id: u32) {
+        let (lo, hi) = self.stamp_box(h, id);
+        self.mark(lo, hi, h, id);
+    }
+
+    /// Marks the box `lo..=hi` as reached by `id` and occupies `h`.
+    fn mark(&self, lo: [i64; 3], hi: [i64; 3], h: u32, id: u32) {
+        let n = self.cfg.n as i64;
         for cz in lo[2]..=hi[2] {
             for cy in lo[1]..=hi[1] {
                 let row = ((cz * n + cy) * n) as usize;
@@ -281,7 +293,9 @@ fn reach(cell: &AtomicU32, id: u32) {
 
 /// Runs `f` on every item, split across `pool`'s threads when there is one and enough work,
 /// calling `far` on the item 2·[`AHEAD`] places on and `near` on the one [`AHEAD`] places on
-/// first (to fetch their memory, in two steps where one address is read from another).
+/// first (to fetch their memory, in two steps where one address is read from another), and
+/// both on a chunk's first items before it starts, so that every item has had both before
+/// `f` runs on it.
 fn each<T: Send>(
     pool: Option<&ThreadPool>,
     items: &mut [T],
@@ -290,6 +304,9 @@ fn each<T: Send>(
     f: impl Fn(&mut T) + Sync + Send,
 ) {
     let run = |chunk: &mut [T]| {
+        // The first items have none before them to fetch for them.
+        chunk.iter().take(2 * AHEAD).for_each(&far);
+        chunk.iter().take(AHEAD).for_each(&near);
         for k in 0..chunk.len() {
             if let Some(next) = chunk.get(k + 2 * AHEAD) {
                 far(next);
@@ -459,7 +476,7 @@ fn rounds(
         let stamp_queue = |p: &mut Particle| {
             let Some(h) = p.won.take() else { return };
             if cfg.separation > 0 {
-                f.stamp(h, p.id);
+                f.stamp_fetched(h, p.id);
             }
             if let Err(e) = f.queue(p, h, dir) {
                 p.err = Some(Box::new(e));
