@@ -364,6 +364,7 @@ pub const MARCH: PassLayout = PassLayout {
         COUNTERS,
         slot("OCCLUSION", Descriptor::Sampled, Use::Read),
         slot("SCATTER", Descriptor::Sampled, Use::Read),
+        slot("SCATTER_MOMENT", Descriptor::Sampled, Use::Read),
     ],
 };
 
@@ -424,6 +425,10 @@ pub const SCATTER: PassLayout = PassLayout {
         slot("PREV_SUM", Descriptor::Sampled, Use::Read),
         slot("ORDER", Descriptor::StorageImage, Use::Write),
         slot("SUM", Descriptor::StorageImage, Use::Write),
+        slot("PREV_ORDER_MOMENT", Descriptor::Sampled, Use::Read),
+        slot("PREV_SUM_MOMENT", Descriptor::Sampled, Use::Read),
+        slot("ORDER_MOMENT", Descriptor::StorageImage, Use::Write),
+        slot("SUM_MOMENT", Descriptor::StorageImage, Use::Write),
         OCCUPANCY,
         COUNTERS,
     ],

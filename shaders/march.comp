@@ -16,6 +16,7 @@ layout(set = PASS_SET, binding = TARGET_BINDING, rgba32f) uniform writeonly imag
 
 layout(set = PASS_SET, binding = OCCLUSION_BINDING) uniform sampler3D occlusion_tex;
 layout(set = PASS_SET, binding = SCATTER_BINDING) uniform sampler3D scatter_tex;
+layout(set = PASS_SET, binding = SCATTER_MOMENT_BINDING) uniform sampler3D scatter_moment_tex;
 
 // Faint specular from the density gradient (the surface normal of the crumb's walls), by the
 // tetrahedral difference: four taps at p + e·v over the alternate corners v of the cube of
@@ -99,7 +100,13 @@ void main() {
             c += albedo * (P.diffuse * texture(occlusion_tex, q).r) * P.sky;
         }
         if (MULTIPLE) {
-            c += albedo * P.diffuse * texture(scatter_tex, q).rgb;
+            vec3 ms = texture(scatter_tex, q).rgb;
+            if (PHASE_HG) {
+                // The last event, light arriving from ω scattered towards the camera
+                // (travel −dir): cos θ = ω·dir.
+                ms *= p1_gain(ms, texture(scatter_moment_tex, q).xyz, dir);
+            }
+            c += albedo * P.diffuse * ms;
         }
         if (SPECULAR && LIGHT_KIND != LIGHT_NONE) {
             c += specular_term(q, dir, tl);

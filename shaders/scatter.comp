@@ -6,17 +6,28 @@
 //   f(x)    = (1/n) Σ_j ∫ T(x, y) σs(y) ds                        (transfer of one order),
 //   Ψms(x)  = Ψ₂ + … + Ψ_K + Ψ_K f / (1 − f)                        (all orders ≥ 2),
 // one dispatch per order k = 1 … K − 1 (K = render.scatter_orders; stage 0 reads Ψ₁, later
-// stages the previous order's volume), ping-ponging between two pairs of volumes (order,
-// running sum); the last adds the geometric tail,
-// over the fixed Fibonacci directions ω_j, with the isotropic single-scattered source
-// Ψ₁(y) = light · T_L(y) + sky · V(y) (the sun's phase averaged out, the sky through the
-// occlusion volume). Orders ≥ 2 scatter isotropically with the true coefficients whatever
-// g is: measured against Mitsuba at g = 0.5 on a k = 15 crumb, this is within +2% of all
-// orders, where the similarity relation (σ's = a (1 − g) σ, σ't = σ − a g σ, in the beam
-// too) came out 17% dark: in thin walls forward-scattered light crosses the wall into the
-// next cell instead of going deeper (docs/light-methods.md). The march adds albedo · Ψms(x).
+// stages the previous order's volume), ping-ponging between two sets of volumes (order,
+// running sum and their moments); the last adds the geometric tail,
+// over the fixed Fibonacci directions ω_j, with the single-scattered source
+// Ψ₁(y) = light · T_L(y) + sky · V(y) (with g ≠ 0 the sun's phase below, the sky through the
+// occlusion volume). Orders ≥ 2 keep the true coefficients whatever g is (the similarity
+// relation, σ's = a (1 − g) σ, σ't = σ − a g σ, in the beam too, came out 17% dark against
+// Mitsuba at g = 0.5 on a k = 15 crumb: in thin walls forward-scattered light crosses the
+// wall into the next cell instead of going deeper; docs/light-methods.md); their phase is
+// the P1 weight below. The march adds albedo · Ψms(x).
 // Orders past K are assumed to repeat the K-th order's shape with the transfer f, which
 // holds where the neighbourhood is uniformly lit (exactly in a white furnace).
+//
+// With g ≠ 0 (PHASE_HG) every order also keeps its first angular moment, the P1 form of its
+// radiance: M(x) = (1/n) Σ_j ω_j L̄_j, L̄_j the channels' mean of what direction j brought
+// (light arriving from ω_j). A scattering event at y that sends light on towards x (travel
+// −ω_j) then weights Ψ(y) by the HG phase's first two terms, 4π p ≈ 1 + 3g cos θ:
+//   S(y, ω_j) = Ψ(y) · max(1 + 3g M(y)·ω_j / Ψ̄(y), 0),
+// the sun's own first event (stage 0) by the exact 4π p_HG(ω_j · l), and the march's last
+// event by 1 + 3g M·d along its ray d. Measured against Mitsuba at g = 0.5 this took the
+// front-lit RMSE from 3.5× to 2.7× the noise and the backlit bias from −24% to −13%
+// (docs/light-methods.md). With g = 0 nothing reads the moments and the images are those
+// of the isotropic transfer, bit for bit.
 
 layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
@@ -35,6 +46,10 @@ layout(set = PASS_SET, binding = PREV_ORDER_BINDING) uniform sampler3D prev_orde
 layout(set = PASS_SET, binding = PREV_SUM_BINDING) uniform sampler3D prev_sum_tex;
 layout(set = PASS_SET, binding = ORDER_BINDING) uniform writeonly image3D order_img;
 layout(set = PASS_SET, binding = SUM_BINDING) uniform writeonly image3D sum_img;
+layout(set = PASS_SET, binding = PREV_ORDER_MOMENT_BINDING) uniform sampler3D prev_order_moment_tex;
+layout(set = PASS_SET, binding = PREV_SUM_MOMENT_BINDING) uniform sampler3D prev_sum_moment_tex;
+layout(set = PASS_SET, binding = ORDER_MOMENT_BINDING) uniform writeonly image3D order_moment_img;
+layout(set = PASS_SET, binding = SUM_MOMENT_BINDING) uniform writeonly image3D sum_moment_img;
 
 #include "model.glsl"
 #include "light.glsl"
@@ -46,8 +61,10 @@ const float TAU_OPAQUE = 9.2;
 // closed cavity, where the series diverges).
 const float MIN_ESCAPE = 0.05;
 
-// Ψ₂ and f along one direction, accumulated into `psi` and `f`.
-void march_direction(vec3 x, vec3 w, inout vec3 psi, inout vec3 f) {
+// Ψ₂ and f along one direction, accumulated into `psi` and `f`; with g ≠ 0 the direction's
+// share of the moment into `moment`.
+void march_direction(vec3 x, vec3 w, inout vec3 psi, inout vec3 f, inout vec3 moment) {
+    vec3 psi_before = psi;
     vec3 dv = w / P.vol_size;
     vec2 span = material_interval(x, dv);
     float t_start = max(span.x, 0.0);
@@ -78,11 +95,19 @@ void march_direction(vec3 x, vec3 w, inout vec3 psi, inout vec3 f) {
         vec3 src;
         if (S.stage == 0u) {
             src = light_transmittance(q) * P.light_color;
+            if (PHASE_HG && LIGHT_KIND != LIGHT_NONE) {
+                // The sun's light, travelling −l, scattered at q towards x (travel −w).
+                float dist;
+                src *= phase_hg_4pi(dot(w, toward_light(q, dist)), P.phase_g);
+            }
             if (SKY) {
                 src += texture(occlusion_tex, q).r * P.sky;
             }
         } else {
             src = texture(prev_order_tex, q).rgb;
+            if (PHASE_HG) {
+                src *= p1_gain(src, texture(prev_order_moment_tex, q).xyz, w);
+            }
         }
         psi += weight * src;
         f += weight;
@@ -90,6 +115,10 @@ void march_direction(vec3 x, vec3 w, inout vec3 psi, inout vec3 f) {
         if (tau > TAU_OPAQUE) {
             break;
         }
+    }
+    if (PHASE_HG) {
+        vec3 brought = psi - psi_before;
+        moment += w * ((brought.r + brought.g + brought.b) / 3.0);
     }
 }
 
@@ -129,20 +158,28 @@ void main() {
     uint dirs = P.scatter_dirs;
     vec3 psi = vec3(0.0);
     vec3 f = vec3(0.0);
+    vec3 moment = vec3(0.0);
     for (uint j = 0u; j < dirs; ++j) {
-        march_direction(x, fibonacci_dir(j, dirs), psi, f);
+        march_direction(x, fibonacci_dir(j, dirs), psi, f, moment);
     }
     psi /= float(dirs);
     f /= float(dirs);
+    moment /= float(dirs);
     vec3 sum = psi;
+    vec3 sum_moment = moment;
     if (S.stage > 0u) {
         sum += texelFetch(prev_sum_tex, ivec3(id), 0).rgb;
+        sum_moment += texelFetch(prev_sum_moment_tex, ivec3(id), 0).xyz;
     }
     if (S.last != 0u) {
-        sum += psi * f / max(1.0 - f, vec3(MIN_ESCAPE));
+        vec3 tail = f / max(1.0 - f, vec3(MIN_ESCAPE));
+        sum += psi * tail;
+        sum_moment += moment * ((tail.r + tail.g + tail.b) / 3.0);
     }
     imageStore(order_img, ivec3(id), vec4(psi, 1.0));
     imageStore(sum_img, ivec3(id), vec4(sum, 1.0));
+    imageStore(order_moment_img, ivec3(id), vec4(moment, 0.0));
+    imageStore(sum_moment_img, ivec3(id), vec4(sum_moment, 0.0));
     if (COUNT_SAMPLES) {
         atomicAdd(counters.rows[id.z], g_shadow_samples);
     }

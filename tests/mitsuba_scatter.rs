@@ -51,23 +51,25 @@ fn multiple_scattering_g0_matches_all_orders() {
     assert_within(&c, &measured(0.05, 2.75));
 }
 
-/// g = 0.5: bias measured +1.7% (within 5%); RMSE 3.5× the noise (issue: 2×), asserted at
-/// 3.75×: orders ≥ 2 scatter isotropically, so the view-angle dependence of forward
-/// scattering is missing pixel by pixel though the mean holds.
+/// g = 0.5: bias measured +1.3% (within 5%); RMSE 2.68× the noise (issue: 2×), asserted at
+/// 2.9×. The orders carry their first moments (P1, shaders/scatter.comp); with isotropic
+/// orders ≥ 2 this was 3.5×, the view-angle dependence of forward scattering missing pixel
+/// by pixel though the mean held.
 #[test]
 fn multiple_scattering_g05_matches_all_orders_in_the_mean() {
     let c = compare_golden("multi_g05");
-    assert_within(&c, &measured(0.05, 3.75));
+    assert_within(&c, &measured(0.05, 2.9));
 }
 
-/// Backlit at g = 0.5, the measured failure: miga is 23.7% dark (RMSE 8.7× the noise): light
-/// carried forward through thin walls over many scatterings is what isotropic orders ≥ 2
-/// miss. Asserted as that failure, bounded on both sides, so an improvement shows too.
+/// Backlit at g = 0.5, the measured failure: miga is 12.7% dark (RMSE 5.3× the noise): light
+/// carried forward through thin walls over many scatterings, which the P1 orders carry
+/// only in part (isotropic orders ≥ 2 were 23.9% dark, 8.8×). Asserted as that failure,
+/// bounded on both sides, so an improvement shows too.
 #[test]
 fn multiple_scattering_backlit_g05_is_the_measured_failure() {
     let c = compare_golden("multi_backlit_g05");
-    assert!(c.bias > -0.27 && c.bias < -0.20, "{}", c.row());
-    assert!(c.rmse < 9.5 * c.noise_rmse, "{}", c.row());
+    assert!(c.bias > -0.16 && c.bias < -0.09, "{}", c.row());
+    assert!(c.rmse < 6.0 * c.noise_rmse, "{}", c.row());
 }
 
 /// The sky through the occlusion volume: with all orders bias +1.1%, RMSE 2.4× the noise

@@ -92,6 +92,31 @@ fn multiple_scattering_and_sky_match_the_reference_method() {
     assert!(e.rmse < 0.05 * added, "{e:?} against {added}");
 }
 
+/// Strong forward scattering lit from behind, where the orders' first moments (P1) change
+/// the image most: the GPU's moments, their ping-pong and the march's last event against
+/// the reference's. The same scene with isotropic orders (g = 0 in the passes only is not a
+/// setting, so g's whole effect is the yardstick) differs far more than the GPU's error.
+#[test]
+fn anisotropic_orders_match_the_reference_method() {
+    let v = smooth_volume(12);
+    let mut s = physical_scene();
+    s.material.phase_g = 0.7;
+    s.material.crumb_color = [0.95, 0.9, 0.8];
+    s.light.direction = [-0.3, 0.2, 0.93];
+    s.sky.radiance = [0.0; 3];
+    let mut iso = s.clone();
+    iso.material.phase_g = 0.0;
+    let frames = render_validated(&v, &[s.clone()]);
+    let pixels = stratified_pixels(24, 16, 24 * 16, 1);
+    let reference = Model::new(&s, &v).evaluate(&pixels);
+    let isotropic = Model::new(&iso, &v).evaluate(&pixels);
+    let effect = rms_diff(&reference, &isotropic);
+    let e = error_stats(&frames[0], &pixels, &reference);
+    eprintln!("g = 0.7 backlit: RMSE {e:?}; effect of g {effect}");
+    assert!(effect > 0.02, "g must change the image: {effect}");
+    assert!(e.rmse < 0.05 * effect, "{e:?} against {effect}");
+}
+
 /// A white furnace: an albedo-1 medium under a uniform sky, nothing else, and the sky
 /// behind it: every pixel is the sky, whatever the medium. Lost energy (orders cut off, a
 /// coarse occlusion) shows as pixels darker than the sky; made-up energy as brighter.

@@ -22,3 +22,11 @@ vec3 fibonacci_dir(uint j, uint n) {
     float phi = float(j) * (PI * (3.0 - sqrt(5.0)));
     return vec3(r * cos(phi), r * sin(phi), z);
 }
+
+// The P1 phase weight of radiance psi (RGB) with first moment m (the channels' mean, see
+// shaders/scatter.comp) scattered on in travel direction −w: 1 + 3g m·w / ψ̄, the first
+// two terms of 4π p_HG's Legendre series, never below 0.
+float p1_gain(vec3 psi, vec3 m, vec3 w) {
+    float mean = (psi.r + psi.g + psi.b) / 3.0;
+    return mean > 1e-20 ? max(1.0 + 3.0 * P.phase_g * dot(m, w) / mean, 0.0) : 1.0;
+}

@@ -432,6 +432,7 @@ fn march_pass(f: &Features) -> PlannedPass {
     }
     if f.multiple {
         reads.push("scattering sum 0|1");
+        reads.push("scattering sum moment 0|1");
     }
     PlannedPass {
         name: "march",

@@ -25,9 +25,10 @@ pub struct MarchInputs<'a> {
     pub occupancy: &'a Buffer,
     /// Per-row sample counters.
     pub counters: &'a Buffer,
-    /// The occlusion volume (sky) and the multiple-scattering volume, or placeholders.
+    /// The occlusion volume (sky), the multiple-scattering volume and its first moment (read
+    /// with g ≠ 0), or placeholders.
     pub occlusion: &'a Image,
-    pub scatter: &'a Image,
+    pub scatter: [&'a Image; 2],
 }
 
 /// The primary march for one set of shader features.
@@ -72,7 +73,8 @@ impl MarchPass {
                 ("OCCUPANCY", Resource::Buffer(occupancy.handle)),
                 ("COUNTERS", Resource::Buffer(counters.handle)),
                 ("OCCLUSION", Resource::Sampled(occlusion, sampler)),
-                ("SCATTER", Resource::Sampled(scatter, sampler)),
+                ("SCATTER", Resource::Sampled(scatter[0], sampler)),
+                ("SCATTER_MOMENT", Resource::Sampled(scatter[1], sampler)),
             ],
         );
         bindings.write(ctx, self.pipeline.set);

@@ -75,7 +75,9 @@ impl Features {
             num_bites: scene.bite.len() as u32,
             slices: scene.slices.active(),
             cube_grid: matches!(LightGrid::of(scene), LightGrid::Cube(_)),
-            phase_hg: scene.material.phase_g != 0.0 && light_kind != 0,
+            // The sun's phase in the march, and the P1 moments of multiple scattering
+            // (which a sky alone also feeds).
+            phase_hg: scene.material.phase_g != 0.0 && (light_kind != 0 || needs_multiple(scene)),
             multiple: needs_multiple(scene),
             sky: scene.sky.active(),
             octaves: needs_multiple(scene) && scene.render.scatter_method == ScatterMethod::Octaves,

@@ -25,9 +25,10 @@ pub struct ScatterInputs<'a> {
     pub light: &'a Image,
     /// The occlusion volume, or a placeholder without a sky.
     pub occlusion: &'a Image,
-    /// Two pairs of (order, running sum) volumes: stage k writes pair k mod 2 and reads the
-    /// other; the last stage's sum is the multiple-scattering volume.
-    pub volumes: [(&'a Image, &'a Image); 2],
+    /// Two sets of (order, running sum, order's moment, sum's moment) volumes: stage k
+    /// writes set k mod 2 and reads the other; the last stage's sum (and its moment, read
+    /// with g ≠ 0) is the multiple-scattering volume.
+    pub volumes: [[&'a Image; 4]; 2],
     /// Stages to run (orders computed explicitly, minus one).
     pub stages: u32,
     pub occupancy: &'a Buffer,
@@ -85,8 +86,8 @@ impl ScatterPass {
         };
         let bindings: Vec<_> = (0..self.pipelines.len().min(stages as usize))
             .map(|n| {
-                let (order, sum) = i.volumes[n];
-                let (prev_order, prev_sum) = i.volumes[1 - n];
+                let [order, sum, order_moment, sum_moment] = i.volumes[n];
+                let [prev_order, prev_sum, prev_order_moment, prev_sum_moment] = i.volumes[1 - n];
                 PassBindings::new(
                     &SCATTER,
                     &[
@@ -98,6 +99,16 @@ impl ScatterPass {
                         ("PREV_SUM", Resource::Sampled(prev_sum, i.sampler)),
                         ("ORDER", Resource::Storage(order)),
                         ("SUM", Resource::Storage(sum)),
+                        (
+                            "PREV_ORDER_MOMENT",
+                            Resource::Sampled(prev_order_moment, i.sampler),
+                        ),
+                        (
+                            "PREV_SUM_MOMENT",
+                            Resource::Sampled(prev_sum_moment, i.sampler),
+                        ),
+                        ("ORDER_MOMENT", Resource::Storage(order_moment)),
+                        ("SUM_MOMENT", Resource::Storage(sum_moment)),
                         ("OCCUPANCY", Resource::Buffer(i.occupancy.handle)),
                         ("COUNTERS", Resource::Buffer(i.counters.handle)),
                     ],
@@ -123,7 +134,7 @@ impl ScatterPass {
             let push = [k, u32::from(k + 1 == stages)];
             let bytes: Vec<u8> = push.iter().flat_map(|w| w.to_le_bytes()).collect();
             pipeline.push(cmd, &bytes);
-            let e = i.volumes[n].0.extent;
+            let e = i.volumes[n][0].extent;
             pipeline.dispatch(cmd, [e.width, e.height, e.depth]);
             for (written, _, next) in STAGES {
                 // The next stage (or the march, alike) samples what this stage wrote.
@@ -134,11 +145,21 @@ impl ScatterPass {
 }
 
 /// Each stage's written slot, the slot through which the next stage reads it, and how.
-const STAGES: [(&str, &str, Usage); 2] = [
+const STAGES: [(&str, &str, Usage); 4] = [
     (
         "ORDER",
         "PREV_ORDER",
         Usage::of(&SCATTER.slot("PREV_ORDER")),
     ),
     ("SUM", "PREV_SUM", Usage::of(&SCATTER.slot("PREV_SUM"))),
+    (
+        "ORDER_MOMENT",
+        "PREV_ORDER_MOMENT",
+        Usage::of(&SCATTER.slot("PREV_ORDER_MOMENT")),
+    ),
+    (
+        "SUM_MOMENT",
+        "PREV_SUM_MOMENT",
+        Usage::of(&SCATTER.slot("PREV_SUM_MOMENT")),
+    ),
 ];

@@ -100,10 +100,15 @@ pub(super) fn plan(
     }
 }
 
-/// The scatter pass's two pairs of (order, running sum) volumes, as they are allocated.
-const VOLUMES: [&str; 4] = [
+/// The scatter pass's two sets of (order, running sum, their first moments) volumes, as
+/// they are allocated.
+const VOLUMES: [&str; 8] = [
     "scattering order 0",
     "scattering sum 0",
+    "scattering order moment 0",
+    "scattering sum moment 0",
     "scattering order 1",
     "scattering sum 1",
+    "scattering order moment 1",
+    "scattering sum moment 1",
 ];

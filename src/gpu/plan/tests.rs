@@ -207,7 +207,8 @@ fn occlusion_and_scattering_passes_run_only_when_the_scene_needs_them() {
         .filter(|r| r.name.starts_with("scattering "))
         .map(|r| r.bytes)
         .sum();
-    assert_eq!(volumes, 4 * 8 * u64::from(r.scatter_res).pow(3));
+    // Two sets of (order, sum) and their first moments, rgba16f.
+    assert_eq!(volumes, 8 * 8 * u64::from(r.scatter_res).pow(3));
     // Albedo 0: nothing scatters, so the pass is left out with that reason.
     s.material.diffuse = 0.0;
     let plan = FramePlan::of(&s, [64; 3]);

@@ -78,8 +78,9 @@ impl ScatterKey {
 #[derive(Default)]
 pub(super) struct ScatterVolumes {
     occlusion: Option<(OcclusionKey, Image)>,
-    /// Two pairs of (order, running sum) volumes and the stages that filled them.
-    scatter: Option<(ScatterKey, [Image; 4], u32)>,
+    /// Two sets of (order, running sum, their moments) volumes and the stages that filled
+    /// them.
+    scatter: Option<(ScatterKey, [Image; 8], u32)>,
     occlusion_passes: HashMap<Features, OcclusionPass>,
     scatter_passes: HashMap<Features, ScatterPass>,
     /// Sample counters the passes write when counting (one word per slice), not reported.
@@ -170,16 +171,20 @@ impl ScatterVolumes {
                 let names = [
                     "scattering order 0",
                     "scattering sum 0",
+                    "scattering order moment 0",
+                    "scattering sum moment 0",
                     "scattering order 1",
                     "scattering sum 1",
+                    "scattering order moment 1",
+                    "scattering sum moment 1",
                 ];
-                let mut images = Vec::with_capacity(4);
+                let mut images = Vec::with_capacity(names.len());
                 for name in names {
                     images.push(volume(ctx, name, res, format, 8)?);
                 }
-                let images: [Image; 4] = images
-                    .try_into()
-                    .map_err(|_| crate::error::Error::Internal("four scattering volumes".into()))?;
+                let images: [Image; 8] = images.try_into().map_err(|_| {
+                    crate::error::Error::Internal("eight scattering volumes".into())
+                })?;
                 self.scatter = Some((key, images, stages));
                 runs.scatter = true;
             }
@@ -208,13 +213,14 @@ impl ScatterVolumes {
         }
     }
 
-    /// The multiple-scattering volume for the march (or `placeholder`).
-    pub fn scatter<'a>(&'a self, f: &Features, placeholder: &'a Image) -> &'a Image {
+    /// The multiple-scattering volume and its moment for the march (or `placeholder`).
+    pub fn scatter<'a>(&'a self, f: &Features, placeholder: &'a Image) -> [&'a Image; 2] {
         match (&self.scatter, f.multiple) {
             (Some((_, images, stages)), true) => {
-                &images[2 * ScatterPass::result_index(*stages) + 1]
+                let set = 4 * ScatterPass::result_index(*stages);
+                [&images[set + 1], &images[set + 3]]
             }
-            _ => placeholder,
+            _ => [placeholder; 2],
         }
     }
 
@@ -258,7 +264,7 @@ impl ScatterVolumes {
                     density,
                     light,
                     occlusion: self.occlusion(f, placeholder),
-                    volumes: [(&v[0], &v[1]), (&v[2], &v[3])],
+                    volumes: [[&v[0], &v[1], &v[2], &v[3]], [&v[4], &v[5], &v[6], &v[7]]],
                     stages: *stages,
                     occupancy,
                     counters,

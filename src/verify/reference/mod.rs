@@ -167,6 +167,7 @@ impl<'a> Model<'a> {
             res: r.scatter_res as usize,
             dirs: r.scatter_dirs,
             orders: r.scatter_orders,
+            g: f64::from(m.phase_g),
         };
         if cfg.multiple || scene.sky.active() {
             model.scatter = model.build_scatter(&cfg);
@@ -313,8 +314,15 @@ impl<'a> Model<'a> {
         if let Some(v) = &self.scatter.occlusion {
             inscatter = std::array::from_fn(|i| v.at(p)[i] * self.sky[i]);
         }
-        if let Some(ms) = &self.scatter.multiple {
-            inscatter = add(inscatter, ms.at(p));
+        if let Some((ms, moment)) = &self.scatter.multiple {
+            let psi = ms.at(p);
+            let gain = if self.phase_g != 0.0 {
+                // The last event: light arriving from ω, on towards the camera (−view).
+                scatter::p1_gain(psi, moment.at(p), view, self.phase_g)
+            } else {
+                1.0
+            };
+            inscatter = add(inscatter, scale(psi, gain));
         }
         let physical: V3 = std::array::from_fn(|i| albedo[i] * self.diffuse * inscatter[i]);
         if matches!(self.light, RefLight::None) {

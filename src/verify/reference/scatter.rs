@@ -8,7 +8,7 @@
 //! both sides interpolate trilinearly with clamp to edge.
 
 use super::grid::Grid;
-use super::{add, scale, Model, V3};
+use super::{add, dot, scale, Model, V3};
 
 /// Henyey–Greenstein phase function per steradian, for μ the cosine between the directions
 /// light travels before and after scattering (g > 0 forward, Mitsuba's `hg`).
@@ -60,7 +60,33 @@ impl Field {
 
     /// The field of `f` at every node, on all cores.
     fn fill(n: usize, channels: usize, f: &(impl Fn(V3) -> V3 + Sync)) -> Field {
-        let mut values = vec![[0.0f64; 3]; n * n * n];
+        let values = Self::nodes(n, &|p| f(p));
+        Self::from_values(n, channels, values.iter())
+    }
+
+    /// The two RGB fields of `f` at every node, on all cores.
+    fn fill_pair(n: usize, f: &(impl Fn(V3) -> (V3, V3) + Sync)) -> (Field, Field) {
+        let values = Self::nodes(n, f);
+        (
+            Self::from_values(n, 3, values.iter().map(|v| &v.0)),
+            Self::from_values(n, 3, values.iter().map(|v| &v.1)),
+        )
+    }
+
+    fn from_values<'a>(
+        n: usize,
+        channels: usize,
+        values: impl Iterator<Item = &'a V3> + Clone,
+    ) -> Field {
+        let channels = (0..channels)
+            .map(|c| values.clone().map(|v| v[c] as f32).collect())
+            .collect();
+        Field { n, channels }
+    }
+
+    /// `f` at every node of the n³ grid, on all cores.
+    fn nodes<T: Default + Clone + Send>(n: usize, f: &(impl Fn(V3) -> T + Sync)) -> Vec<T> {
+        let mut values = vec![T::default(); n * n * n];
         let threads = std::thread::available_parallelism().map_or(1, |t| t.get());
         let rows = n * n;
         let chunk = rows.div_ceil(threads).max(1) * n;
@@ -76,18 +102,26 @@ impl Field {
                 });
             }
         });
-        let channels = (0..channels)
-            .map(|c| values.iter().map(|v| v[c] as f32).collect())
-            .collect();
-        Field { n, channels }
+        values
     }
 }
 
-/// The occlusion field (with a sky) and the multiple-scattering field (with
-/// `scattering = "multiple"`) of one model.
+/// The occlusion field (with a sky) and the multiple-scattering field and its first
+/// moment (with `scattering = "multiple"`) of one model.
 pub(super) struct Scatter {
     pub occlusion: Option<Field>,
-    pub multiple: Option<Field>,
+    pub multiple: Option<(Field, Field)>,
+}
+
+/// The P1 phase weight (shaders/common/phase.glsl's `p1_gain`): radiance `psi` whose
+/// channels' mean has first moment `m`, scattered on in travel direction −w.
+pub(super) fn p1_gain(psi: V3, m: V3, w: V3, g: f64) -> f64 {
+    let mean = (psi[0] + psi[1] + psi[2]) / 3.0;
+    if mean > 1e-20 {
+        (1.0 + 3.0 * g * super::dot(m, w) / mean).max(0.0)
+    } else {
+        1.0
+    }
 }
 
 /// What the grids need from the scene.
@@ -98,6 +132,8 @@ pub(super) struct ScatterCfg {
     pub res: usize,
     pub dirs: u32,
     pub orders: u32,
+    /// Henyey–Greenstein g: with g ≠ 0 the orders carry their first moments (P1).
+    pub g: f64,
 }
 
 impl Model<'_> {
@@ -120,14 +156,18 @@ impl Model<'_> {
         sum / f64::from(dirs)
     }
 
-    /// One order of propagation at x: (1/n) Σ_j ∫ T σ a · source ds, and the transfer
-    /// (1/n) Σ_j ∫ T σ a ds, per channel.
-    fn propagate(&self, x: V3, dirs: u32, source: &dyn Fn(V3) -> V3) -> (V3, V3) {
-        let (mut psi, mut f) = ([0.0; 3], [0.0; 3]);
+    /// One order of propagation at x: (1/n) Σ_j ∫ T σ a · source ds, the transfer
+    /// (1/n) Σ_j ∫ T σ a ds, per channel, and the first moment (1/n) Σ_j ω_j L̄_j of the
+    /// channels' mean L̄_j that direction j brought. `source(y, ω_j)` is what y sends
+    /// towards x (travel −ω_j).
+    fn propagate(&self, x: V3, dirs: u32, source: &dyn Fn(V3, V3) -> V3) -> (V3, V3, V3) {
+        let (mut psi, mut f, mut moment) = ([0.0; 3], [0.0; 3], [0.0; 3]);
         for j in 0..dirs {
-            let Some((d, a, b)) = self.ray_span(x, fibonacci(j, dirs)) else {
+            let wj = fibonacci(j, dirs);
+            let Some((d, a, b)) = self.ray_span(x, wj) else {
                 continue;
             };
+            let before = psi;
             let ts = self.pieces(x, d, a, b, false, true);
             let mut tau = 0.0;
             for w in ts.windows(2) {
@@ -143,7 +183,7 @@ impl Model<'_> {
                     }
                     let tr = (-(tau + super::gauss2(pa, t, sig))).exp();
                     let alb = scale(self.material.albedo(sample.browning), self.diffuse);
-                    let src = source(p);
+                    let src = source(p, wj);
                     for c in 0..3 {
                         let k = weight * r * tr * s * alb[c];
                         psi[c] += k * src[c];
@@ -155,9 +195,11 @@ impl Model<'_> {
                     break;
                 }
             }
+            let brought = (0..3).map(|c| psi[c] - before[c]).sum::<f64>() / 3.0;
+            moment = add(moment, scale(wj, brought));
         }
         let n = f64::from(dirs);
-        (psi.map(|v| v / n), f.map(|v| v / n))
+        (psi.map(|v| v / n), f.map(|v| v / n), moment.map(|v| v / n))
     }
 
     /// Builds the grids `cfg` asks for.
@@ -165,11 +207,18 @@ impl Model<'_> {
         let sky_on = cfg.sky.iter().any(|&c| c > 0.0);
         let occlusion = sky_on
             .then(|| Field::fill(cfg.occlusion_res, 1, &|p| [self.visibility(p, cfg.dirs); 3]));
+        let g = cfg.g;
         let multiple = cfg.multiple.then(|| {
-            let first = |p: V3| {
+            let first = |p: V3, w: V3| {
                 let sun = match self.light {
                     super::RefLight::None => [0.0; 3],
-                    _ => scale(self.light_rgb, (-self.tau_to_light(p)).exp()),
+                    _ => {
+                        // The sun's light, travelling −l, scattered at p towards −w.
+                        let phase = 4.0
+                            * std::f64::consts::PI
+                            * phase_hg(dot(w, self.toward_light(p).0), g);
+                        scale(self.light_rgb, (-self.tau_to_light(p)).exp() * phase)
+                    }
                 };
                 let sky = match &occlusion {
                     Some(v) => std::array::from_fn(|c| v.at(p)[c] * cfg.sky[c]),
@@ -179,23 +228,51 @@ impl Model<'_> {
             };
             // The transfer f does not depend on the source: one field serves every order.
             let transfer = Field::fill(cfg.res, 3, &|p| {
-                self.propagate(p, cfg.dirs, &|_| [0.0; 3]).1
+                self.propagate(p, cfg.dirs, &|_, _| [0.0; 3]).1
             });
-            let mut order = Field::fill(cfg.res, 3, &|p| self.propagate(p, cfg.dirs, &first).0);
+            // An order's radiance and its moment, from what each y sends towards x.
+            let stage = |source: &(dyn Fn(V3, V3) -> V3 + Sync)| {
+                Field::fill_pair(cfg.res, &|p| {
+                    let (psi, _, moment) = self.propagate(p, cfg.dirs, source);
+                    (psi, moment)
+                })
+            };
+            let (mut order, mut order_m) = stage(&first);
             let mut sum = Field::fill(cfg.res, 3, &|p| order.at(p));
+            let mut sum_m = Field::fill(cfg.res, 3, &|p| order_m.at(p));
             for _ in 3..=cfg.orders {
-                let prev = &order;
-                let next = Field::fill(cfg.res, 3, &|p| {
-                    self.propagate(p, cfg.dirs, &|y| prev.at(y)).0
+                let (prev, prev_m) = (&order, &order_m);
+                let (next, next_m) = stage(&|y, w| {
+                    let psi = prev.at(y);
+                    let gain = if g != 0.0 {
+                        p1_gain(psi, prev_m.at(y), w, g)
+                    } else {
+                        1.0
+                    };
+                    scale(psi, gain)
                 });
                 sum = Field::fill(cfg.res, 3, &|p| add(sum.at(p), next.at(p)));
-                order = next;
+                sum_m = Field::fill(cfg.res, 3, &|p| add(sum_m.at(p), next_m.at(p)));
+                (order, order_m) = (next, next_m);
             }
-            // The geometric tail after the last explicit order: Ψ_K f / (1 − f).
-            Field::fill(cfg.res, 3, &|p| {
-                let (psi, f, s) = (order.at(p), transfer.at(p), sum.at(p));
-                std::array::from_fn(|c| s[c] + psi[c] * f[c] / (1.0 - f[c]).max(MIN_ESCAPE))
-            })
+            // The geometric tail after the last explicit order: Ψ_K f / (1 − f), and for the
+            // moment the channels' mean of f / (1 − f).
+            let tail = |p: V3| -> V3 {
+                let f = transfer.at(p);
+                std::array::from_fn(|c| f[c] / (1.0 - f[c]).max(MIN_ESCAPE))
+            };
+            let multiple = Field::fill(cfg.res, 3, &|p| {
+                let (psi, s, t) = (order.at(p), sum.at(p), tail(p));
+                std::array::from_fn(|c| s[c] + psi[c] * t[c])
+            });
+            let moment = Field::fill(cfg.res, 3, &|p| {
+                let t = tail(p);
+                add(
+                    sum_m.at(p),
+                    scale(order_m.at(p), (t[0] + t[1] + t[2]) / 3.0),
+                )
+            });
+            (multiple, moment)
         });
         Scatter {
             occlusion,

@@ -57,3 +57,38 @@ fn fibonacci_directions_are_unit_and_cover_the_sphere_evenly() {
         );
     }
 }
+
+/// The P1 weight against the exact phase integral: radiance arriving from ω as
+/// L(ω) = a + b ω·e (light travelling −ω), its mean Ψ and first moment M taken on the
+/// Fibonacci set as the passes take them, and the light it sends on in travel direction −w,
+/// ∫ 4π p_HG(ω·w) L(ω) dω / 4π = a + g b e·w exactly (HG's first Legendre coefficient is g).
+#[test]
+fn p1_gain_is_the_phase_integral_of_a_linear_radiance() {
+    let n = 256;
+    let e = super::super::norm([0.3, -0.5, 0.8]);
+    for (a, b) in [(1.0, 0.6), (0.5, -0.45), (2.0, 0.0)] {
+        let lum = |w: V3| a + b * super::super::dot(w, e);
+        let mut psi = 0.0;
+        let mut m = [0.0; 3];
+        for j in 0..n {
+            let w = fibonacci(j, n);
+            psi += lum(w) / f64::from(n);
+            m = add(m, scale(w, lum(w) / f64::from(n)));
+        }
+        for g in [-0.6, 0.0, 0.3, 0.8] {
+            for w in [e, scale(e, -1.0), super::super::norm([1.0, 0.2, 0.1])] {
+                let got = psi * p1_gain([psi; 3], m, w, g);
+                let exact = a + g * b * super::super::dot(e, w);
+                assert!(
+                    (got - exact).abs() < 0.01 * a,
+                    "a {a}, b {b}, g {g}, w {w:?}: {got} against {exact}"
+                );
+            }
+        }
+    }
+    // Never negative, whatever the moment: a beam straight away from w at g = 0.9.
+    assert_eq!(
+        p1_gain([1.0; 3], [-1.0, 0.0, 0.0], [1.0, 0.0, 0.0], 0.9),
+        0.0
+    );
+}
