@@ -255,6 +255,7 @@ pub const SPEC_CONSTANTS: &[SpecConstant] = &[
     spec("MULTIPLE", SpecTy::Bool, 0, "Add the multiple-scattering volume's in-scattered radiance (shaders/scatter.comp)."),
     spec("SKY", SpecTy::Bool, 0, "A sky (constant environment radiance P.sky) seen through the occlusion volume."),
     spec("OCTAVES", SpecTy::Bool, 0, "The multiple-scattering pass uses Wrenninge's octaves instead of the transfer."),
+    spec("P1", SpecTy::Bool, 0, "The transfer's orders carry their first moments and scatter by HG's first two Legendre terms (g != 0, scatter_phase = \"p1\")."),
 ];
 
 /// The kind of descriptor a binding holds.

@@ -101,7 +101,7 @@ void main() {
         }
         if (MULTIPLE) {
             vec3 ms = texture(scatter_tex, q).rgb;
-            if (PHASE_HG) {
+            if (P1) {
                 // The last event, light arriving from ω scattered towards the camera
                 // (travel −dir): cos θ = ω·dir.
                 ms *= p1_gain(ms, texture(scatter_moment_tex, q).xyz, dir);

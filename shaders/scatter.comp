@@ -18,7 +18,7 @@
 // Orders past K are assumed to repeat the K-th order's shape with the transfer f, which
 // holds where the neighbourhood is uniformly lit (exactly in a white furnace).
 //
-// With g ≠ 0 (PHASE_HG) every order also keeps its first angular moment, the P1 form of its
+// With g ≠ 0 (P1: scatter_phase = "p1", the default) every order also keeps its first angular moment, the P1 form of its
 // radiance: M(x) = (1/n) Σ_j ω_j L̄_j, L̄_j the channels' mean of what direction j brought
 // (light arriving from ω_j). A scattering event at y that sends light on towards x (travel
 // −ω_j) then weights Ψ(y) by the HG phase's first two terms, 4π p ≈ 1 + 3g cos θ:
@@ -95,7 +95,7 @@ void march_direction(vec3 x, vec3 w, inout vec3 psi, inout vec3 f, inout vec3 mo
         vec3 src;
         if (S.stage == 0u) {
             src = light_transmittance(q) * P.light_color;
-            if (PHASE_HG && LIGHT_KIND != LIGHT_NONE) {
+            if (P1 && LIGHT_KIND != LIGHT_NONE) {
                 // The sun's light, travelling −l, scattered at q towards x (travel −w).
                 float dist;
                 src *= phase_hg_4pi(dot(w, toward_light(q, dist)), P.phase_g);
@@ -105,7 +105,7 @@ void march_direction(vec3 x, vec3 w, inout vec3 psi, inout vec3 f, inout vec3 mo
             }
         } else {
             src = texture(prev_order_tex, q).rgb;
-            if (PHASE_HG) {
+            if (P1) {
                 src *= p1_gain(src, texture(prev_order_moment_tex, q).xyz, w);
             }
         }
@@ -116,7 +116,7 @@ void march_direction(vec3 x, vec3 w, inout vec3 psi, inout vec3 f, inout vec3 mo
             break;
         }
     }
-    if (PHASE_HG) {
+    if (P1) {
         vec3 brought = psi - psi_before;
         moment += w * ((brought.r + brought.g + brought.b) / 3.0);
     }

@@ -122,6 +122,34 @@ fn bench_compare_covers_the_scattering_methods_against_the_golden() {
     );
 }
 
+/// With g ≠ 0, `--compare` adds the transfer's other phase treatment: on the backlit g = 0.5
+/// golden the isotropic orders measured −23.9% where P1 is −12.7% (4×4; here 1×1, without
+/// the naive frame, so the gap is asserted, not the figures).
+#[test]
+fn bench_compare_puts_the_p1_orders_against_the_isotropic_ones() {
+    let out = miga(&[
+        "bench",
+        &fixture("multi_backlit_g05.toml"),
+        "--compare",
+        "--golden",
+        &fixture("multi_backlit_g05.exr"),
+        "--supersample",
+        "1",
+        "--frames",
+        "1",
+        "--json",
+    ]);
+    let v = json_stdout(&out);
+    let p1 = num(&v["precomputed"]["golden"], "bias");
+    let iso = num(&v["multiple_transfer_isotropic"]["golden"], "bias");
+    assert!(iso < p1 - 0.05, "isotropic {iso} against P1 {p1}: {v}");
+    let rmse = |key: &str| num(&v[key]["golden"], "rmse_over_noise");
+    assert!(
+        rmse("multiple_transfer_isotropic") > 1.3 * rmse("precomputed"),
+        "{v}"
+    );
+}
+
 /// A golden without its standard error beside it, or of another size, exits 2 naming the
 /// flag and the file, before any rendering.
 #[test]

@@ -6,7 +6,9 @@ mod common;
 
 use common::gpu::{errors_by_steps, render_validated};
 use common::scenes::{smooth_scene, smooth_volume};
-use miga::model::scene::{CrustShape, LightFormat, LightKind, Scattering, Scene, ShadowMode};
+use miga::model::scene::{
+    CrustShape, LightFormat, LightKind, ScatterPhase, Scattering, Scene, ShadowMode,
+};
 use miga::verify::measure::{error_stats, stratified_pixels};
 use miga::verify::reference::Model;
 
@@ -94,8 +96,10 @@ fn multiple_scattering_and_sky_match_the_reference_method() {
 
 /// Strong forward scattering lit from behind, where the orders' first moments (P1) change
 /// the image most: the GPU's moments, their ping-pong and the march's last event against
-/// the reference's. The same scene with isotropic orders (g = 0 in the passes only is not a
-/// setting, so g's whole effect is the yardstick) differs far more than the GPU's error.
+/// the reference's, and `scatter_phase = "isotropic"` against its own. What the moments
+/// change (0.30 RMS) is 15× the GPU's error (0.020 measured, 6.7%; asserted at 15%); the
+/// reference without the orders' or the last event's moments puts the GPU 0.13 or 0.23
+/// away.
 #[test]
 fn anisotropic_orders_match_the_reference_method() {
     let v = smooth_volume(12);
@@ -106,15 +110,29 @@ fn anisotropic_orders_match_the_reference_method() {
     s.sky.radiance = [0.0; 3];
     let mut iso = s.clone();
     iso.material.phase_g = 0.0;
-    let frames = render_validated(&v, &[s.clone()]);
+    // The orders without their moments (the method before P1), kept to compare against.
+    let mut iso_orders = s.clone();
+    iso_orders.render.scatter_phase = ScatterPhase::Isotropic;
+    let frames = render_validated(&v, &[s.clone(), iso_orders.clone()]);
     let pixels = stratified_pixels(24, 16, 24 * 16, 1);
     let reference = Model::new(&s, &v).evaluate(&pixels);
     let isotropic = Model::new(&iso, &v).evaluate(&pixels);
+    let reference_iso_orders = Model::new(&iso_orders, &v).evaluate(&pixels);
     let effect = rms_diff(&reference, &isotropic);
+    let moments = rms_diff(&reference, &reference_iso_orders);
     let e = error_stats(&frames[0], &pixels, &reference);
-    eprintln!("g = 0.7 backlit: RMSE {e:?}; effect of g {effect}");
+    let e_iso = error_stats(&frames[1], &pixels, &reference_iso_orders);
+    eprintln!(
+        "g = 0.7 backlit: RMSE {e:?}, isotropic orders {e_iso:?}; effect of g {effect}, of \
+         the moments {moments}"
+    );
     assert!(effect > 0.02, "g must change the image: {effect}");
-    assert!(e.rmse < 0.05 * effect, "{e:?} against {effect}");
+    assert!(
+        moments > 0.01,
+        "the moments must change the image: {moments}"
+    );
+    assert!(e.rmse < 0.15 * moments, "{e:?} against {moments}");
+    assert!(e_iso.rmse < 0.15 * moments, "{e_iso:?} against {moments}");
 }
 
 /// A white furnace: an albedo-1 medium under a uniform sky, nothing else, and the sky

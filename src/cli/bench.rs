@@ -12,7 +12,7 @@ use super::measure::{measure_with_frame, method_label, MeasureArgs, Measured, Re
 use super::trace::{volume_phase, TraceArgs};
 use miga::gpu::renderer::Renderer;
 use miga::io::trace::Trace;
-use miga::model::scene::{LightMethod, ScatterMethod, Scattering, Scene, ShadowMode};
+use miga::model::scene::{LightMethod, ScatterMethod, ScatterPhase, Scattering, Scene, ShadowMode};
 use serde_json::json;
 
 /// Arguments of `miga bench`.
@@ -82,6 +82,17 @@ fn runs(scene: &Scene, compare: bool) -> Vec<(String, Scene)> {
             format!("multiple_{}", other.name()),
             with(&|s| s.render.scatter_method = other),
         ));
+        // With g ≠ 0, the transfer's other phase treatment (P1 moments or isotropic orders).
+        if scene.material.phase_g != 0.0 && scene.render.scatter_method == ScatterMethod::Transfer {
+            let phase = match scene.render.scatter_phase {
+                ScatterPhase::P1 => ScatterPhase::Isotropic,
+                ScatterPhase::Isotropic => ScatterPhase::P1,
+            };
+            runs.push((
+                format!("multiple_transfer_{}", phase.name()),
+                with(&|s| s.render.scatter_phase = phase),
+            ));
+        }
         runs.push((
             "single".to_string(),
             with(&|s| s.render.scattering = Scattering::Single),
@@ -142,7 +153,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 _ => format!("RMSE {:.5}  max {:.4}", m.rmse, m.max_err),
             };
             bar.note(&format!(
-                "miga: {label:<18} ({:<5}) {:>10.2} ms  {error}",
+                "miga: {label:<27} ({:<5}) {:>10.2} ms  {error}",
                 method_label(&s),
                 m.total_gpu_ms,
             ));

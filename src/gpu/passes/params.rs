@@ -5,8 +5,8 @@
 use crate::gpu::light_grid::{CubeFrame, ShearFrame, CUBE_FACES, FACE_VECS, IDENTITY};
 use crate::model::color::gradient;
 use crate::model::scene::{
-    CrustShape, LightFormat, LightKind, LightMethod, ScatterMethod, Scattering, Scene, ShadowMode,
-    MAX_CUTS,
+    CrustShape, LightFormat, LightKind, LightMethod, ScatterMethod, ScatterPhase, Scattering,
+    Scene, ShadowMode, MAX_CUTS,
 };
 use crate::model::shape::MAX_BITES;
 use glam::Vec3;
@@ -42,6 +42,8 @@ pub struct Features {
     pub sky: bool,
     /// The multiple-scattering pass uses the octaves instead of the transfer.
     pub octaves: bool,
+    /// The transfer's orders carry their first moments (g ≠ 0, `scatter_phase = "p1"`).
+    pub p1: bool,
 }
 
 impl Features {
@@ -75,12 +77,14 @@ impl Features {
             num_bites: scene.bite.len() as u32,
             slices: scene.slices.active(),
             cube_grid: matches!(LightGrid::of(scene), LightGrid::Cube(_)),
-            // The sun's phase in the march, and the P1 moments of multiple scattering
-            // (which a sky alone also feeds).
-            phase_hg: scene.material.phase_g != 0.0 && (light_kind != 0 || needs_multiple(scene)),
+            phase_hg: scene.material.phase_g != 0.0 && light_kind != 0,
             multiple: needs_multiple(scene),
             sky: scene.sky.active(),
             octaves: needs_multiple(scene) && scene.render.scatter_method == ScatterMethod::Octaves,
+            p1: needs_multiple(scene)
+                && scene.material.phase_g != 0.0
+                && scene.render.scatter_method == ScatterMethod::Transfer
+                && scene.render.scatter_phase == ScatterPhase::P1,
         }
     }
 
@@ -103,6 +107,7 @@ impl Features {
         c[spec_id::MULTIPLE] = self.multiple.into();
         c[spec_id::SKY] = self.sky.into();
         c[spec_id::OCTAVES] = self.octaves.into();
+        c[spec_id::P1] = self.p1.into();
         c
     }
 

@@ -75,9 +75,15 @@ pub(super) fn plan(
                 )
             }
             (None, ScatterMethod::Transfer) => format!(
-                "orders 2..{} propagated over {dirs} directions per voxel of {}³, then the \
+                "orders 2..{} propagated over {dirs} directions per voxel of {}³{}, then the \
                  transfer's geometric tail (skipped when the cached volume still matches)",
-                r.scatter_orders, r.scatter_res
+                r.scatter_orders,
+                r.scatter_res,
+                if Features::of(scene).p1 {
+                    ", each with its first moment (P1, g != 0)"
+                } else {
+                    ""
+                }
             ),
         },
     });

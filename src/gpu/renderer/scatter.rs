@@ -61,6 +61,7 @@ impl ScatterKey {
         shading.extend([m.diffuse, m.phase_g, scene.crust.browning, l.intensity]);
         shading.push(scene.render.scatter_orders as f32);
         shading.push(scene.render.scatter_method as u32 as f32);
+        shading.push(scene.render.scatter_phase as u32 as f32);
         shading.extend(l.color);
         shading.extend(scene.sky.radiance);
         ScatterKey {

@@ -164,6 +164,30 @@ impl ScatterMethod {
     }
 }
 
+/// How the transfer's orders ≥ 2 scatter when g ≠ 0 (`[render] scatter_phase`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ScatterPhase {
+    /// Each order keeps its first angular moment, and every event (the sun's first, each
+    /// order's, the march's last) is weighted by the HG phase's first two Legendre terms
+    /// (the sun's by the exact phase): docs/light-methods.md.
+    #[default]
+    P1,
+    /// Orders ≥ 2 scatter isotropically, the sun's phase averaged out (the method before
+    /// P1, kept to compare against).
+    Isotropic,
+}
+
+impl ScatterPhase {
+    /// The name used in scene files, on the command line and in JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            ScatterPhase::P1 => "p1",
+            ScatterPhase::Isotropic => "isotropic",
+        }
+    }
+}
+
 /// Which orders of scattering the march adds (`[render] scattering`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -385,6 +409,8 @@ pub struct RenderCfg {
     pub scatter_orders: u32,
     /// How the multiple-scattering volume is computed.
     pub scatter_method: ScatterMethod,
+    /// How the transfer's orders scatter with g ≠ 0.
+    pub scatter_phase: ScatterPhase,
     /// Steps across the box's diagonal of the occlusion and scatter passes' marches.
     pub scatter_steps: u32,
 }
@@ -492,6 +518,7 @@ impl Default for RenderCfg {
             scatter_dirs: 16,
             scatter_orders: 6,
             scatter_method: ScatterMethod::Transfer,
+            scatter_phase: ScatterPhase::P1,
             scatter_steps: 64,
         }
     }
@@ -734,6 +761,7 @@ named!(
     ScatterMethod,
     [ScatterMethod::Transfer, ScatterMethod::Octaves]
 );
+named!(ScatterPhase, [ScatterPhase::P1, ScatterPhase::Isotropic]);
 named!(
     CrustShape,
     [

@@ -107,6 +107,8 @@ pub struct Model<'a> {
     /// Sky radiance, and the occlusion and multiple-scattering grids (see [`scatter`]).
     sky: V3,
     scatter: scatter::Scatter,
+    /// The multiple-scattering field carries its first moment (P1, g ≠ 0).
+    scatter_p1: bool,
 }
 
 impl<'a> Model<'a> {
@@ -158,6 +160,7 @@ impl<'a> Model<'a> {
                 occlusion: None,
                 multiple: None,
             },
+            scatter_p1: false,
         };
         let r = &scene.render;
         let cfg = scatter::ScatterCfg {
@@ -167,8 +170,13 @@ impl<'a> Model<'a> {
             res: r.scatter_res as usize,
             dirs: r.scatter_dirs,
             orders: r.scatter_orders,
-            g: f64::from(m.phase_g),
+            // The isotropic orders (`scatter_phase = "isotropic"`) are those of g = 0.
+            g: match r.scatter_phase {
+                crate::model::scene::ScatterPhase::P1 => f64::from(m.phase_g),
+                crate::model::scene::ScatterPhase::Isotropic => 0.0,
+            },
         };
+        model.scatter_p1 = cfg.g != 0.0;
         if cfg.multiple || scene.sky.active() {
             model.scatter = model.build_scatter(&cfg);
         }
@@ -316,7 +324,7 @@ impl<'a> Model<'a> {
         }
         if let Some((ms, moment)) = &self.scatter.multiple {
             let psi = ms.at(p);
-            let gain = if self.phase_g != 0.0 {
+            let gain = if self.scatter_p1 {
                 // The last event: light arriving from ω, on towards the camera (−view).
                 scatter::p1_gain(psi, moment.at(p), view, self.phase_g)
             } else {

@@ -213,10 +213,13 @@ impl Model<'_> {
                 let sun = match self.light {
                     super::RefLight::None => [0.0; 3],
                     _ => {
-                        // The sun's light, travelling −l, scattered at p towards −w.
-                        let phase = 4.0
-                            * std::f64::consts::PI
-                            * phase_hg(dot(w, self.toward_light(p).0), g);
+                        // The sun's light, travelling −l, scattered at p towards −w
+                        // (isotropic, exactly 1, with g = 0).
+                        let phase = if g != 0.0 {
+                            4.0 * std::f64::consts::PI * phase_hg(dot(w, self.toward_light(p).0), g)
+                        } else {
+                            1.0
+                        };
                         scale(self.light_rgb, (-self.tau_to_light(p)).exp() * phase)
                     }
                 };

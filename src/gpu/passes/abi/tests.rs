@@ -382,6 +382,7 @@ fn every_specialization_constant_is_wired_to_a_feature() {
         multiple: true,
         sky: true,
         octaves: true,
+        p1: true,
     };
     let c = f.constants();
     for (i, s) in SPEC_CONSTANTS.iter().enumerate() {

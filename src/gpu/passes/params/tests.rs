@@ -88,12 +88,12 @@ fn features_leave_out_what_the_scene_lacks() {
     s.image.background = [0.0; 3];
     s.render.clip_to_material = false;
     let f = Features::of(&s);
-    assert_eq!(f.constants(), [0; 16]);
+    assert_eq!(f.constants(), [0; 17]);
     assert!(!f.needs_light_volume());
     let f = Features::of(&Scene::builtin_default());
     assert_eq!(
         f.constants(),
-        [1, 1, 1, 1, 1, 1, 0, 1, 0, 0, 1, 0, 0, 0, 0, 0]
+        [1, 1, 1, 1, 1, 1, 0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 0]
     );
     assert!(f.needs_light_volume());
     // A point light's shear reads the cube grid; its march, the voxel grid.
@@ -126,7 +126,21 @@ fn scattering_features_follow_the_scene() {
     s.material.diffuse = 1.0;
     s.sky.radiance = [0.2, 0.3, 0.4];
     let f = Features::of(&s);
-    assert!(f.phase_hg && f.multiple && f.sky && f.needs_occlusion());
+    assert!(f.phase_hg && f.multiple && f.sky && f.needs_occlusion() && f.p1);
+    // P1 needs g ≠ 0 and the transfer with its default phase treatment.
+    let mut iso = s.clone();
+    iso.render.scatter_phase = crate::model::scene::ScatterPhase::Isotropic;
+    assert!(!Features::of(&iso).p1 && Features::of(&iso).phase_hg);
+    let mut octaves = s.clone();
+    octaves.render.scatter_method = ScatterMethod::Octaves;
+    assert!(!Features::of(&octaves).p1);
+    let mut g0 = s.clone();
+    g0.material.phase_g = 0.0;
+    assert!(!Features::of(&g0).p1);
+    // A sky alone feeds the orders: P1 without the sun's phase.
+    let mut sky_only = s.clone();
+    sky_only.light.kind = LightKind::None;
+    assert!(Features::of(&sky_only).p1 && !Features::of(&sky_only).phase_hg);
     assert_eq!(multiple_left_out(&s), None);
     let p = gpu_params(&s);
     assert_eq!(p.phase_g, 0.5);
