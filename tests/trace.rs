@@ -275,6 +275,12 @@ fn bench_paper_reports_both_tables_beside_the_papers_figures() {
     }
     let paper = &out["paper"];
     assert_eq!(paper["table1"].as_array().unwrap().len(), 6);
+    // Each scene renders at the paper's steps and k, whatever its preset uses for its look.
+    for (r, p) in t1.iter().zip(paper["table1"].as_array().unwrap()) {
+        assert_eq!(r["steps"], p["steps"], "{r} against {p}");
+        let (k, paper_k) = (r["extinction"].as_f64(), p["transmittance"].as_f64());
+        assert!(k.is_some() && k == paper_k, "{r} against {p}");
+    }
     // The paper's Table 2: primary + secondary = total at both step counts.
     for p in paper["table2"].as_array().unwrap() {
         let f = |k: &str| p[k].as_f64().unwrap();

@@ -3,7 +3,8 @@
 //! printed beside the paper's GTX 480 figures.
 //!
 //! Table 1: each of miga's presets pan1, pan2, pan3, budin, torta and esponja is the paper's
-//! scene of the same name (Pan 1–3, Budín, Torta, Esponja), with its steps and extinction;
+//! scene of the same name (Pan 1–3, Budín, Torta, Esponja), with its steps and, set here,
+//! its extinction (the bread presets' own is higher, for their real-scale crumb);
 //! each renders as the preset says (its own shadow method), the light volume recomputed every
 //! frame, and fps = 1000 / the median GPU time of `--frames` frames after one warm-up frame.
 //! Table 2: the scene given (the built-in slice by default) at 128 and 256 steps, shadowless,
@@ -126,6 +127,8 @@ fn table1(ctx: &Arc<Context>, args: &Args, size: (u32, u32)) -> miga::Result<Vec
     for paper in &TABLE1 {
         let mut scene = miga::load::presets::preset(paper.preset)?;
         (scene.image.width, scene.image.height) = size;
+        // The paper's k: the bread presets render denser crumb (presets::BREAD_EXTINCTION).
+        scene.material.extinction = paper.transmittance as f32;
         scene.volume.seed = args.scene.seed.unwrap_or(scene.volume.seed);
         scene.volume.size = args.scene.size.unwrap_or(scene.volume.size);
         scene.validate()?;

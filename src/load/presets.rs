@@ -1,7 +1,8 @@
 //! The paper's scenes as full [`Scene`]s: three breads (its Fig. 6), pound cake, cake and
-//! sponge (Fig. 7) and the backlit sponge (Fig. 8), with the primary steps and extinction of
-//! its Table 1 (140 steps and k = 15 for the breads and the cake, 256 steps for the pound
-//! cake and the sponge, k = 2.25 for the sponge). Colours, crumb parameters and the crust
+//! sponge (Fig. 7) and the backlit sponge (Fig. 8), with the primary steps of its Table 1
+//! (140, 256 for the pound cake and the sponge) and its extinction (k = 15, 2.25 for the
+//! sponge) except for the breads, whose real-scale crumb needs k = 60 ([`BREAD_EXTINCTION`];
+//! `miga bench --paper` renders them at Table 1's k). Colours, crumb parameters and the crust
 //! are the artistic parameters the paper leaves open; they are chosen here to resemble its
 //! figures. `Scene::builtin_default()` stays the scene it was (a cylinder loaf cut open);
 //! the presets are separate scenes. Plain Rust, no Vulkan.
@@ -213,6 +214,13 @@ fn real_crumb(particles: u32, lifetimes: &[u32], weights: &[f64], flow: &str) ->
     }
 }
 
+/// Extinction of the bread presets. The paper's k = 15 was set for its 128³ grids; at the
+/// scale of a real slice a wall is one voxel of a 512³ grid (two at 256³), which k = 15 leaves
+/// an optical depth of about 0.03: the face reads as fog over faint mottling. At k = 60 a wall
+/// holds back a fifth to a half of the light and the cells read as pores with lit rims
+/// (docs/crumb.md, "Thin walls").
+pub const BREAD_EXTINCTION: f32 = 60.0;
+
 fn cut(normal: [f32; 3], offset: f32) -> Cut {
     Cut { normal, offset }
 }
@@ -220,8 +228,9 @@ fn cut(normal: [f32; 3], offset: f32) -> Cut {
 fn pan1() -> Scene {
     let mut s = base();
     s.volume.seed = 11;
+    s.material.extinction = BREAD_EXTINCTION;
     s.crumb = real_crumb(
-        45_000,
+        80_000,
         &[30_000, 5000, 900, 150],
         &[0.008, 0.06, 0.33, 0.602],
         "cycles",
@@ -242,8 +251,9 @@ fn pan2() -> Scene {
     let mut s = base();
     s.volume.seed = 5;
     s.volume.extent = [1.1, 1.1, 1.0];
+    s.material.extinction = BREAD_EXTINCTION;
     s.crumb = real_crumb(
-        25_000,
+        50_000,
         &[60_000, 10_000, 1500, 200],
         &[0.01, 0.05, 0.3, 0.64],
         "paper",
@@ -269,8 +279,9 @@ fn pan3() -> Scene {
     let mut s = base();
     s.volume.seed = 3;
     s.volume.extent = [1.0, 1.0, 1.0];
+    s.material.extinction = BREAD_EXTINCTION;
     s.crumb = real_crumb(
-        40_000,
+        80_000,
         &[20_000, 3000, 400, 100],
         &[0.01, 0.1, 0.39, 0.5],
         "pendulum",

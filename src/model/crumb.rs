@@ -96,12 +96,13 @@ impl Default for CrumbParams {
 
 impl CrumbParams {
     /// A white-bread crumb at the scale of a real slice (docs/crumb.md): sizes given for a
-    /// 512³ grid, where the cut face shows 600–900 cells of mean diameter ~1.4% of the face
-    /// with thin walls (separation 1); physical from 256³ up (cells across constant), the
-    /// same cells in voxels from fewer particles below that.
+    /// 512³ grid, where the cut face shows ~1500 cells of mean diameter ~1.4% of the face
+    /// with walls of a few voxels (separation 1, porosity ~0.5: enough particles that the
+    /// cells fill the dough instead of lying apart in it); physical from 256³ up (cells
+    /// across constant), the same cells in voxels from fewer particles below that.
     pub fn real_scale() -> Self {
         CrumbParams {
-            particles: 45_000,
+            particles: 80_000,
             separation: 1,
             lifetimes: vec![30_000, 5000, 900, 150],
             lifetime_weights: vec![0.008, 0.06, 0.33, 0.602],

@@ -74,8 +74,8 @@ pub struct CrumbStats {
     /// Axis along which cells are shortest.
     pub flattened_axis: String,
     /// In the ring 0.3 ≤ r ≤ 0.48 around the z axis through the centre: probability that
-    /// the voxels N/64 (at least 2) steps either way along the tangent of a void voxel are
-    /// void, over the same along the radius. Above 1: cells flattened along a cylindrical
+    /// the voxels half a mean void chord (at least 2) steps either way along the tangent of a
+    /// void voxel are void, over the same along the radius. Above 1: cells flattened along a cylindrical
     /// crust; 1 for round cells.
     pub crust_flattening: f64,
     /// Box-counting dimension of the void/dough boundary on the same slices.
@@ -143,7 +143,7 @@ pub fn measure(v: &Volume) -> CrumbStats {
         },
         elongated_axis: AXES[hi].into(),
         flattened_axis: AXES[lo].into(),
-        crust_flattening: g.crust_flattening(),
+        crust_flattening: g.crust_flattening(flattening_lag(&void_axes)),
         box_dimension: if dims_box.is_empty() {
             0.0
         } else {
@@ -335,13 +335,12 @@ impl Grid<'_> {
         slope(&pts)
     }
 
-    /// Void continuation along the tangent over that along the radius, a few voxels either
+    /// Void continuation along the tangent over that along the radius, `k` voxels either
     /// side of each void voxel in the ring 0.3 ≤ r ≤ 0.48 around the z axis. The radial step
     /// is the radius rounded to the grid and the tangential step that step turned by 90°, so
     /// both have the same length and meet the grid alike in every direction.
-    fn crust_flattening(&self) -> f64 {
+    fn crust_flattening(&self, k: f64) -> f64 {
         let [nx, ny, nz] = self.dims;
-        let k = (nx.min(ny) / 64).max(2) as f64;
         let (mut tan, mut rad) = (0usize, 0usize);
         let void_at = |x: usize, y: usize, z: usize, d: [i64; 2]| {
             let (px, py) = (x as i64 + d[0], y as i64 + d[1]);
@@ -380,6 +379,14 @@ impl Grid<'_> {
             tan as f64 / rad as f64
         }
     }
+}
+
+/// The step of [`Grid::crust_flattening`]: half the mean void chord (at least 2 voxels), so
+/// that it lands inside a flattened cell along the crust and past it along the radius, whatever
+/// the cells' size in voxels (a fixed N/64 was past both ends of a 7-voxel cell at 512³).
+fn flattening_lag(void_chords: &[f64; 3]) -> f64 {
+    let mean = void_chords.iter().sum::<f64>() / 3.0;
+    (0.5 * mean).round().max(2.0)
 }
 
 /// Adds bounded runs of `line` to (sum, count) of dough runs and void runs.

@@ -14,6 +14,7 @@ fn every_preset_is_valid_and_follows_table_1() {
         let k = match p.name {
             "esponja" => 2.25,
             "esponja-backlit" => 5.0,
+            "pan1" | "pan2" | "pan3" => BREAD_EXTINCTION,
             _ => 15.0,
         };
         assert_eq!(s.material.extinction, k, "{}", p.name);
