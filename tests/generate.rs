@@ -121,6 +121,6 @@ fn real_scale_pan1_below_its_cell_floor_keeps_cells_per_voxel() {
     );
     let rel = small.mean_cell_diameter_rel / large.mean_cell_diameter_rel;
     assert!((rel - 1.5).abs() < 0.3, "mean cell ratio {rel}");
-    // At 144³ that is 144/256 of the real-scale density: about 14 of ~26 across.
+    // At 144³ that is 144/256 of the floor's density: about 19 of ~33 across at 256³.
     assert!(large.cells_across > 9.0, "{}", large.cells_across);
 }

@@ -221,6 +221,17 @@ fn real_crumb(particles: u32, lifetimes: &[u32], weights: &[f64], flow: &str) ->
 /// (docs/crumb.md, "Thin walls").
 pub const BREAD_EXTINCTION: f32 = 60.0;
 
+/// A bread's extinction and the shadow grids it needs: at k = 60 a texel of a 128³ light
+/// volume spans an optical depth of ~0.5 in solid crumb, and precomputed shadows left
+/// `miga check`'s 5e-3 of the naive rays (6.5e-3 at 128³, 1.2e-2 with 64 naive steps);
+/// a 256³ light volume and 256 naive steps agree within 1.4e-3–3.6e-3 at 48³ and 128³.
+/// From 256³ up the plan fits the light volume to 256 anyway.
+fn bread_light(s: &mut Scene) {
+    s.material.extinction = BREAD_EXTINCTION;
+    s.render.light_res = 256;
+    s.render.shadow_steps = 256;
+}
+
 fn cut(normal: [f32; 3], offset: f32) -> Cut {
     Cut { normal, offset }
 }
@@ -228,7 +239,7 @@ fn cut(normal: [f32; 3], offset: f32) -> Cut {
 fn pan1() -> Scene {
     let mut s = base();
     s.volume.seed = 11;
-    s.material.extinction = BREAD_EXTINCTION;
+    bread_light(&mut s);
     s.crumb = real_crumb(
         80_000,
         &[30_000, 5000, 900, 150],
@@ -251,7 +262,7 @@ fn pan2() -> Scene {
     let mut s = base();
     s.volume.seed = 5;
     s.volume.extent = [1.1, 1.1, 1.0];
-    s.material.extinction = BREAD_EXTINCTION;
+    bread_light(&mut s);
     s.crumb = real_crumb(
         50_000,
         &[60_000, 10_000, 1500, 200],
@@ -279,7 +290,7 @@ fn pan3() -> Scene {
     let mut s = base();
     s.volume.seed = 3;
     s.volume.extent = [1.0, 1.0, 1.0];
-    s.material.extinction = BREAD_EXTINCTION;
+    bread_light(&mut s);
     s.crumb = real_crumb(
         80_000,
         &[20_000, 3000, 400, 100],
