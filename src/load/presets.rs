@@ -216,9 +216,10 @@ fn real_crumb(particles: u32, lifetimes: &[u32], weights: &[f64], flow: &str) ->
 
 /// Extinction of the bread presets. The paper's k = 15 was set for its 128³ grids; at the
 /// scale of a real slice a wall is one voxel of a 512³ grid (two at 256³), which k = 15 leaves
-/// an optical depth of about 0.03: the face reads as fog over faint mottling. At k = 60 a wall
-/// holds back a fifth to a half of the light and the cells read as pores with lit rims
-/// (docs/crumb.md, "Thin walls").
+/// an optical depth of about 0.03: the face reads as fog over faint mottling. At k = 60 a
+/// one-voxel wall at 512³ holds back 11% of the light and the crumb's mean wall (about six
+/// voxels) half of it, and the cells read as pores with lit rims (docs/crumb.md, "Thin
+/// walls").
 pub const BREAD_EXTINCTION: f32 = 60.0;
 
 /// A bread's extinction and the shadow grids it needs: at k = 60 a texel of a 128³ light

@@ -75,8 +75,8 @@ pub struct CrumbStats {
     pub flattened_axis: String,
     /// In the ring 0.3 ≤ r ≤ 0.48 around the z axis through the centre: probability that
     /// the voxels half a mean void chord (at least 2) steps either way along the tangent of a
-    /// void voxel are void, over the same along the radius. Above 1: cells flattened along a cylindrical
-    /// crust; 1 for round cells.
+    /// void voxel are void, over the same along the radius. Above 1: cells flattened along a
+    /// cylindrical crust; 1 for round cells.
     pub crust_flattening: f64,
     /// Box-counting dimension of the void/dough boundary on the same slices.
     pub box_dimension: f64,
