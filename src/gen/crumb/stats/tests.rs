@@ -133,3 +133,47 @@ fn crumb_stats_crust_flattening_sees_flat_cells_and_not_round_ones() {
     assert!(flat > 1.3, "voids flattened along the crust: {flat}");
     assert!(tall < 0.8, "voids stretched along the radius: {tall}");
 }
+
+/// Voids of semi-axes `radial` along the radius and `along` along the tangent (3 along z)
+/// every 10 voxels on the ring r = 100 of a 256 × 256 × 8 slab: cells of a few voxels in a
+/// large grid, as in a thin-walled crumb at 512³.
+fn ring_of_small_voids(radial: f64, along: f64) -> Volume {
+    let (n, nz) = (256usize, 8usize);
+    let r = 100.0;
+    let count = (std::f64::consts::TAU * r / 10.0) as usize;
+    let centres: Vec<[f64; 3]> = (0..count)
+        .map(|k| {
+            let th = k as f64 * std::f64::consts::TAU / count as f64 + 0.05;
+            [128.0 + r * th.cos(), 128.0 + r * th.sin(), th]
+        })
+        .collect();
+    let mut v = Volume::filled([n, n, nz], 1.0);
+    for z in 0..nz {
+        for y in 0..n {
+            for x in 0..n {
+                let p = [x as f64 + 0.5, y as f64 + 0.5, z as f64 + 0.5];
+                let inside = centres.iter().any(|c| {
+                    let d = [p[0] - c[0], p[1] - c[1], p[2] - 4.0];
+                    let (cs, sn) = (c[2].cos(), c[2].sin());
+                    let (rad, tan) = (d[0] * cs + d[1] * sn, -d[0] * sn + d[1] * cs);
+                    (rad / radial).powi(2) + (tan / along).powi(2) + (d[2] / 3.0).powi(2) <= 1.0
+                });
+                if inside {
+                    let i = v.index(x, y, z);
+                    v.data[i] = 0.0;
+                }
+            }
+        }
+    }
+    v
+}
+
+#[test]
+fn crumb_stats_crust_flattening_sees_cells_of_a_few_voxels_in_a_large_grid() {
+    // A step of N/64 (4 voxels here) would leave these cells both ways and read about 1 or
+    // nothing; half a mean void chord stays inside along the crust and leaves along the radius.
+    let flat = measure(&ring_of_small_voids(1.5, 3.5)).crust_flattening;
+    let round = measure(&ring_of_small_voids(2.5, 2.5)).crust_flattening;
+    assert!(flat > 1.5, "small voids flattened along the crust: {flat}");
+    assert!((round - 1.0).abs() < 0.1, "small round voids: {round}");
+}
