@@ -103,16 +103,23 @@ fn ring_of_voids(radial: f64, along: f64) -> Volume {
             centres.push([64.0 + r * th.cos(), 64.0 + r * th.sin(), z, th]);
         }
     }
-    let mut v = Volume::filled([n; 3], 1.0);
-    for z in 0..n {
-        for y in 0..n {
-            for x in 0..n {
+    voids_at([n; 3], &centres, [radial, along, along])
+}
+
+/// Dough of `dims` with an ellipsoidal void around each centre [x, y, z, θ]: semi-axes
+/// `axes` = [along the radius at angle θ, along the tangent, along z].
+fn voids_at(dims: [usize; 3], centres: &[[f64; 4]], axes: [f64; 3]) -> Volume {
+    let mut v = Volume::filled(dims, 1.0);
+    for z in 0..dims[2] {
+        for y in 0..dims[1] {
+            for x in 0..dims[0] {
                 let p = [x as f64 + 0.5, y as f64 + 0.5, z as f64 + 0.5];
                 let inside = centres.iter().any(|c| {
                     let d = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
                     let (cs, sn) = (c[3].cos(), c[3].sin());
                     let (rad, tan) = (d[0] * cs + d[1] * sn, -d[0] * sn + d[1] * cs);
-                    (rad / radial).powi(2) + (tan / along).powi(2) + (d[2] / along).powi(2) <= 1.0
+                    (rad / axes[0]).powi(2) + (tan / axes[1]).powi(2) + (d[2] / axes[2]).powi(2)
+                        <= 1.0
                 });
                 if inside {
                     let i = v.index(x, y, z);
@@ -138,34 +145,15 @@ fn crumb_stats_crust_flattening_sees_flat_cells_and_not_round_ones() {
 /// every 10 voxels on the ring r = 100 of a 256 × 256 × 8 slab: cells of a few voxels in a
 /// large grid, as in a thin-walled crumb at 512³.
 fn ring_of_small_voids(radial: f64, along: f64) -> Volume {
-    let (n, nz) = (256usize, 8usize);
     let r = 100.0;
     let count = (std::f64::consts::TAU * r / 10.0) as usize;
-    let centres: Vec<[f64; 3]> = (0..count)
+    let centres: Vec<[f64; 4]> = (0..count)
         .map(|k| {
             let th = k as f64 * std::f64::consts::TAU / count as f64 + 0.05;
-            [128.0 + r * th.cos(), 128.0 + r * th.sin(), th]
+            [128.0 + r * th.cos(), 128.0 + r * th.sin(), 4.0, th]
         })
         .collect();
-    let mut v = Volume::filled([n, n, nz], 1.0);
-    for z in 0..nz {
-        for y in 0..n {
-            for x in 0..n {
-                let p = [x as f64 + 0.5, y as f64 + 0.5, z as f64 + 0.5];
-                let inside = centres.iter().any(|c| {
-                    let d = [p[0] - c[0], p[1] - c[1], p[2] - 4.0];
-                    let (cs, sn) = (c[2].cos(), c[2].sin());
-                    let (rad, tan) = (d[0] * cs + d[1] * sn, -d[0] * sn + d[1] * cs);
-                    (rad / radial).powi(2) + (tan / along).powi(2) + (d[2] / 3.0).powi(2) <= 1.0
-                });
-                if inside {
-                    let i = v.index(x, y, z);
-                    v.data[i] = 0.0;
-                }
-            }
-        }
-    }
-    v
+    voids_at([256, 256, 8], &centres, [radial, along, 3.0])
 }
 
 #[test]
