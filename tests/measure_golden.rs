@@ -72,25 +72,31 @@ fn bench_golden_reports_the_harness_figures_and_the_scatter_share() {
     );
 }
 
-/// bench --compare on the sky golden: beside the shadow modes, the other scattering method
-/// and single scattering, each with its passes and its error against the golden. Single
-/// scattering runs no scatter pass and misses the light of orders ≥ 2 (sky_single's mean is
-/// 39% of sky_multi's, so it must come out more than 40% dark).
-#[test]
-fn bench_compare_covers_the_scattering_methods_against_the_golden() {
+/// `miga bench NAME.toml --compare --golden NAME.exr` at one sample per pixel and one frame,
+/// its JSON.
+fn bench_compare(name: &str) -> Value {
     let out = miga(&[
         "bench",
-        &fixture("sky_multi.toml"),
+        &fixture(&format!("{name}.toml")),
         "--compare",
         "--golden",
-        &fixture("sky_multi.exr"),
+        &fixture(&format!("{name}.exr")),
         "--supersample",
         "1",
         "--frames",
         "1",
         "--json",
     ]);
-    let v = json_stdout(&out);
+    json_stdout(&out)
+}
+
+/// bench --compare on the sky golden: beside the shadow modes, the other scattering method
+/// and single scattering, each with its passes and its error against the golden. Single
+/// scattering runs no scatter pass and misses the light of orders ≥ 2 (sky_single's mean is
+/// 39% of sky_multi's, so it must come out more than 40% dark).
+#[test]
+fn bench_compare_covers_the_scattering_methods_against_the_golden() {
+    let v = bench_compare("sky_multi");
     let names = |run: &Value| -> Vec<String> {
         run["passes"]
             .as_array()
@@ -127,19 +133,7 @@ fn bench_compare_covers_the_scattering_methods_against_the_golden() {
 /// the naive frame, so the gap is asserted, not the figures).
 #[test]
 fn bench_compare_puts_the_p1_orders_against_the_isotropic_ones() {
-    let out = miga(&[
-        "bench",
-        &fixture("multi_backlit_g05.toml"),
-        "--compare",
-        "--golden",
-        &fixture("multi_backlit_g05.exr"),
-        "--supersample",
-        "1",
-        "--frames",
-        "1",
-        "--json",
-    ]);
-    let v = json_stdout(&out);
+    let v = bench_compare("multi_backlit_g05");
     let p1 = num(&v["precomputed"]["golden"], "bias");
     let iso = num(&v["multiple_transfer_isotropic"]["golden"], "bias");
     assert!(iso < p1 - 0.05, "isotropic {iso} against P1 {p1}: {v}");
