@@ -190,23 +190,51 @@ pub fn toward(d: &[f64; 3], m: usize) -> Option<usize> {
     Some(best)
 }
 
-/// Algorithm 2's contour step at the just-occupied cell `v`: calls `join` with the index of
-/// each neighbour (of the first `cfg.neighbours` offsets, inside the grid) that joins the
-/// contour. The neighbour `best` the flow points to always joins, every other with
-/// probability `randomness`; under Algorithm 1 (`all_neighbours`) all of them. One random
-/// number is drawn per neighbour that is neither, in offset order, so the sequential and the
-/// parallel growth consume their streams alike.
+/// The key of particle `id`'s coins ([`coin`]): SplitMix64's finaliser of the run's seed
+/// and the id.
+pub(crate) fn particle_key(seed: u64, id: u32) -> u64 {
+    let mut z = seed ^ (u64::from(id)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// A uniform number in [0, 1) for the particle with `key` at cell `v` and neighbour `k`:
+/// a counter-based generator, the output of SplitMix64 (Steele, Lea and Flood 2014) started
+/// at `key`, taken at the position that numbers (v, k). A particle occupies a cell once, so
+/// each of its draws has a counter of its own, and the draw does not depend on when, or on
+/// which thread, the particle takes its turn, nor does it read any state: a ChaCha8 stream
+/// per particle (320 bytes each, 25 MB for 80,000 particles) missed the cache on nearly
+/// every occupied cell and took most of the last-level cache from the zone grid.
+#[inline]
+pub(crate) fn coin(key: u64, v: [usize; 3], k: usize) -> f64 {
+    // Cells pack in 30 bits (edges ≤ 1024), neighbours in 5.
+    let counter = ((v[0] | v[1] << 10 | v[2] << 20) as u64) << 5 | k as u64;
+    let mut z = key.wrapping_add(counter.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    // The top 53 bits, as rand makes an f64.
+    (z >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+/// Algorithm 2's contour step at the just-occupied cell `v` of the particle with `key`:
+/// calls `join` with the index of each neighbour (of the first `cfg.neighbours` offsets,
+/// inside the grid) that joins the contour. The neighbour `best` the flow points to always
+/// joins, every other with probability `randomness`, by the particle's [`coin`] for that
+/// cell and neighbour; under Algorithm 1 (`all_neighbours`) all of them. The sequential and
+/// the parallel growth thus toss the same coin for the same particle, cell and neighbour.
 pub(crate) fn joining_neighbours(
     cfg: &GrowConfig,
     v: [usize; 3],
     best: Option<usize>,
-    rng: &mut ChaCha8Rng,
+    key: u64,
     mut join: impl FnMut(u32),
 ) {
     let m = cfg.neighbours;
     let n = cfg.n as i64;
     for (k, o) in OFFSETS.iter().enumerate().take(m) {
-        let take = cfg.all_neighbours || best == Some(k) || rng.random::<f64>() < cfg.randomness;
+        let take = cfg.all_neighbours || best == Some(k) || coin(key, v, k) < cfg.randomness;
         let w = [0, 1, 2].map(|a| v[a] as i64 + i64::from(o[a]));
         if take && w.iter().all(|&c| (0..n).contains(&c)) {
             join(((w[2] * n + w[1]) * n + w[0]) as u32);
@@ -254,7 +282,8 @@ impl Grower<'_> {
             dir(v)?
         };
         let (zone, tag) = (&self.zone, &mut self.tag);
-        joining_neighbours(self.cfg, v, best, &mut self.rng, |w| {
+        let key = particle_key(self.cfg.seed, p.id);
+        joining_neighbours(self.cfg, v, best, key, |w| {
             let z = zone[w as usize];
             if (z == 0 || z == p.id) && tag[w as usize] != tag_of(p.id) {
                 tag[w as usize] = tag_of(p.id);

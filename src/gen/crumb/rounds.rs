@@ -32,10 +32,10 @@
 //!    any order. With s = 0 two particles may queue the same cell, and rounds run on one
 //!    thread, stamping in phase 2 and queueing after all stamps.
 //!
-//! Random numbers come from one ChaCha8 stream per particle (seeded from the run's seed and
-//! the particle's id) instead of one shared stream, so a particle's draws do not depend on
-//! who else drew first. Seeding (positions and lifetime classes) uses the run's own stream in
-//! particle order, as the sequential run does.
+//! The contour's coins are counter-based ([`super::grow::coin`]: one number per particle,
+//! cell and neighbour, as in the sequential run) instead of one shared stream, so a
+//! particle's draws do not depend on who else drew first. Seeding (positions and lifetime
+//! classes) uses the run's own stream in particle order, as the sequential run does.
 
 mod resolve;
 
@@ -78,12 +78,13 @@ impl<F: Fn([usize; 3]) -> Result<Option<usize>> + Sync> SyncDirector for F {
     }
 }
 
-/// A particle. Small (its stream and any error are boxed), so the live list stays compact.
+/// A particle. Small (any error is boxed), so the live list stays compact.
 struct Particle {
     id: u32,
     contour: VecDeque<u32>,
     left: u64,
-    rng: Box<ChaCha8Rng>,
+    /// The key of its coins ([`super::grow::coin`]).
+    key: u64,
     /// The free candidate proposed this round.
     pick: Option<u32>,
     /// The cell won this round, to stamp and whose neighbours to queue.
@@ -96,14 +97,6 @@ struct Field<'a> {
     cfg: &'a GrowConfig,
     zone: Vec<AtomicU32>,
     tag: Vec<AtomicU16>,
-}
-
-/// A stream of its own for particle `id`: SplitMix64 of the seed and the id.
-fn particle_rng(seed: u64, id: u32) -> ChaCha8Rng {
-    let mut z = seed ^ (u64::from(id)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    ChaCha8Rng::seed_from_u64(z ^ (z >> 31))
 }
 
 impl Field<'_> {
@@ -167,7 +160,7 @@ impl Field<'_> {
             dir.toward(v)?
         };
         let id = p.id;
-        joining_neighbours(self.cfg, v, best, &mut p.rng, |w| {
+        joining_neighbours(self.cfg, v, best, p.key, |w| {
             if self.cfg.separation == 0 {
                 let t = super::grow::tag_of(id);
                 let tag = &self.tag[w as usize];
@@ -206,7 +199,7 @@ impl Field<'_> {
 
     /// Fetches, first of what stamping and queueing `p`'s won cell h will touch, the face
     /// neighbours of h (which choose the slab a stamp marks, and which queueing reads), what
-    /// the director reads, its random stream and the end of its contour.
+    /// the director reads and the end of its contour.
     fn far_stamp(&self, p: &Particle, dir: &dyn SyncDirector) {
         let Some(h) = p.won else { return };
         let n = self.cfg.n;
@@ -227,16 +220,6 @@ impl Field<'_> {
             if ok {
                 prefetch(&self.zone[q]);
             }
-        }
-        // Of the random stream only its first two lines (the first holds the index of the
-        // next word): fetches wait for free line-fill buffers, and at 512³ fetching these
-        // two ran faster than fetching all five (or only the first).
-        let rng: &ChaCha8Rng = &p.rng;
-        let bytes = std::mem::size_of::<ChaCha8Rng>();
-        let base = (rng as *const ChaCha8Rng).cast::<u8>();
-        for off in (0..bytes).step_by(64).take(2) {
-            // SAFETY: `off` < the stream's size, so the byte lies inside it.
-            prefetch(unsafe { &*base.add(off) });
         }
         if let Some(back) = p.contour.back() {
             prefetch(back);
@@ -382,7 +365,7 @@ fn seed(f: &Field, dir: &dyn SyncDirector, occupied: &mut u64) -> Result<Vec<Par
                     id,
                     contour: VecDeque::new(),
                     left,
-                    rng: Box::new(particle_rng(cfg.seed, id)),
+                    key: super::grow::particle_key(cfg.seed, id),
                     pick: None,
                     won: None,
                     err: None,

@@ -374,3 +374,83 @@ fn crumb_scaling_keeps_particles_above_the_cell_floor_and_cell_sizes_below_it() 
     assert_eq!(scaled_config(&free, 64, 1, Flow::Cycles).particles, 40_000);
     assert_eq!(scaled_config(&free, 64, 1, Flow::Cycles).lifetimes[1].0, 1);
 }
+
+/// The contour's coins ([`super::grow::coin`]): uniform on [0, 1), and neither neighbour,
+/// next cell nor the next particle's key follows from the last (independent expectations: a
+/// uniform's mean 1/2 and variance 1/12, a chi-square over 16 bins, zero correlation).
+#[test]
+fn crumb_coins_are_uniform_and_uncorrelated_across_neighbours_cells_and_particles() {
+    use super::grow::{coin, particle_key};
+    let keys: Vec<u64> = (1..=64).map(|id| particle_key(7, id)).collect();
+    let mut bins = [0u64; 16];
+    let (mut sum, mut sq, mut count) = (0.0, 0.0, 0.0);
+    // Pairs (u, w) for three kinds of neighbour draw.
+    let mut pairs: [Vec<(f64, f64)>; 3] = Default::default();
+    for (i, &key) in keys.iter().enumerate() {
+        for c in 0..1000usize {
+            let v = [c % 10, (c / 10) % 10, c / 100];
+            for k in 0..6 {
+                let u = coin(key, v, k);
+                assert!((0.0..1.0).contains(&u), "{u}");
+                bins[(u * 16.0) as usize] += 1;
+                (sum, sq, count) = (sum + u, sq + u * u, count + 1.0);
+                if k < 5 {
+                    pairs[0].push((u, coin(key, v, k + 1)));
+                }
+                pairs[1].push((u, coin(key, [v[0] + 1, v[1], v[2]], k)));
+                if i + 1 < keys.len() {
+                    pairs[2].push((u, coin(keys[i + 1], v, k)));
+                }
+            }
+        }
+    }
+    let mean = sum / count;
+    let var = sq / count - mean * mean;
+    // 384,000 draws: the mean's standard error is 0.00047.
+    assert!((mean - 0.5).abs() < 0.003, "mean {mean}");
+    assert!((var - 1.0 / 12.0).abs() < 0.002, "variance {var}");
+    let e = count / 16.0;
+    let chi2: f64 = bins.iter().map(|&b| (b as f64 - e).powi(2) / e).sum();
+    // 15 degrees of freedom: P(chi2 > 40) < 0.001.
+    assert!(chi2 < 40.0, "chi-square {chi2} over {bins:?}");
+    for (what, p) in ["neighbour", "cell", "particle"].iter().zip(&pairs) {
+        let m = p.len() as f64;
+        let (ma, mb) = p
+            .iter()
+            .fold((0.0, 0.0), |s, q| (s.0 + q.0 / m, s.1 + q.1 / m));
+        let cov = p.iter().map(|q| (q.0 - ma) * (q.1 - mb)).sum::<f64>() / m;
+        let r = cov * 12.0;
+        // Hundreds of thousands of pairs: |r| of an independent pair is below 0.01.
+        assert!(r.abs() < 0.01, "{what}: correlation {r}");
+    }
+    // Another seed gives other keys.
+    assert_ne!(particle_key(7, 1), particle_key(8, 1));
+}
+
+/// The sequential order and the rounds toss the same coin for the same particle, cell and
+/// neighbour: with one particle (no other to take turns with) the two grow the same cells.
+#[test]
+fn crumb_one_particle_grows_the_same_cells_in_rounds_and_in_order() {
+    use super::grow::{grow, GrowConfig, OCCUPIED};
+    use super::rounds::grow_rounds;
+    let cfg = GrowConfig {
+        n: 24,
+        particles: 1,
+        separation: 1,
+        randomness: 0.4,
+        lifetimes: vec![(3000, 1.0)],
+        max_iterations: 100_000,
+        seed: 5,
+        all_neighbours: false,
+        neighbours: 6,
+    };
+    let swirl = |v: [usize; 3]| {
+        let d = [v[1] as f64 - 12.0, 12.0 - v[0] as f64, 0.5];
+        Ok(super::grow::toward(&d, 6))
+    };
+    let a = grow(&cfg, &mut |v| swirl(v), &mut |_| {}).unwrap();
+    let b = grow_rounds(&cfg, &swirl, None, &mut |_| {}).unwrap();
+    let occupied = |z: &[u32]| -> Vec<bool> { z.iter().map(|&v| v & OCCUPIED != 0).collect() };
+    assert!(a.report.cells_occupied > 500, "{:?}", a.report);
+    assert_eq!(occupied(&a.zone), occupied(&b.zone));
+}
