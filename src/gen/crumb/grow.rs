@@ -80,14 +80,17 @@ impl GrowConfig {
         }
     }
 
-    /// The box of cells stamping `h` must mark: the cube of radius `separation` around it,
-    /// clipped to the grid. Stamping is idempotent, so when a face neighbour h − e already
-    /// belongs to the particle (`own(index)`) only the slab of the cube beyond that
-    /// neighbour's cube needs marking: (2s+1)² cells instead of (2s+1)³. An empty box
-    /// (lo > hi) when that slab lies outside the grid. Neighbours are tried along z, then
-    /// y, then x (any of them gives the same stamp): a slab across z or y is 2s+1 rows of
-    /// 2s+1 adjacent cells, one across x is (2s+1)² rows of one cell, a cache line each.
+    /// The box of cells stamping `h` must mark: the cube of radius `separation` (s) around
+    /// it, clipped to the grid, less the cubes of h's face neighbours that already belong to
+    /// the particle (`own(index)`). Every cell of an occupied cell's cube has been reached
+    /// by its particle (the stamps of earlier turns), and reaching is idempotent, so those
+    /// cells need nothing. A neighbour h − e along axis a covers all of h's cube but its
+    /// far layer (coordinate a = h_a + s), h + e all but a = h_a − s: each own neighbour
+    /// pins one axis to one layer, so one own neighbour leaves a slab of (2s+1)² cells, two
+    /// on different axes a row of 2s+1, three a single cell, and two on opposite sides of
+    /// one axis (or a layer outside the grid) nothing: an empty box (lo > hi).
     pub(crate) fn stamp_box(&self, h: u32, own: impl Fn(usize) -> bool) -> ([i64; 3], [i64; 3]) {
+        const EMPTY: ([i64; 3], [i64; 3]) = ([1, 1, 1], [0, 0, 0]);
         let n = self.n as i64;
         let s = i64::from(self.separation);
         let c = self.coords(h).map(|v| v as i64);
@@ -97,19 +100,20 @@ impl GrowConfig {
             return (lo, hi);
         }
         for axis in [2, 1, 0] {
-            for sign in [1i64, -1] {
-                let mut q = c;
-                q[axis] -= sign;
-                if (0..n).contains(&q[axis]) && own(((q[2] * n + q[1]) * n + q[0]) as usize) {
-                    let face = c[axis] + sign * s;
-                    if (0..n).contains(&face) {
-                        (lo[axis], hi[axis]) = (face, face);
-                    } else {
-                        (lo[axis], hi[axis]) = (1, 0);
-                    }
-                    return (lo, hi);
-                }
+            let stride = [1, n, n * n][axis];
+            let at = (c[2] * n + c[1]) * n + c[0];
+            let below = c[axis] > 0 && own((at - stride) as usize);
+            let above = c[axis] + 1 < n && own((at + stride) as usize);
+            let layer = match (below, above) {
+                (false, false) => continue,
+                (true, true) => return EMPTY,
+                (true, false) => c[axis] + s,
+                (false, true) => c[axis] - s,
+            };
+            if !(0..n).contains(&layer) {
+                return EMPTY;
             }
+            (lo[axis], hi[axis]) = (layer, layer);
         }
         (lo, hi)
     }

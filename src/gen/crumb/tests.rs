@@ -454,3 +454,58 @@ fn crumb_one_particle_grows_the_same_cells_in_rounds_and_in_order() {
     assert!(a.report.cells_occupied > 500, "{:?}", a.report);
     assert_eq!(occupied(&a.zone), occupied(&b.zone));
 }
+
+/// A stamp's box is exactly the cells of h's cube (radius s, clipped to the grid) outside
+/// the cubes of the face neighbours the particle owns, for every set of own neighbours, at
+/// the grid's corners, edges and inside, and s = 1, 2, 3 (the set difference counted cell
+/// by cell).
+#[test]
+fn crumb_stamp_box_is_the_cube_less_the_cubes_of_own_face_neighbours() {
+    use super::grow::GrowConfig;
+    let n = 9usize;
+    for s in 1..=3u32 {
+        let cfg = GrowConfig {
+            n,
+            particles: 1,
+            separation: s,
+            randomness: 0.5,
+            lifetimes: vec![(1, 1.0)],
+            max_iterations: 1,
+            seed: 1,
+            all_neighbours: false,
+            neighbours: 6,
+        };
+        let si = i64::from(s);
+        let ni = n as i64;
+        for h in [[4, 4, 4], [0, 0, 0], [8, 4, 0], [1, 7, 4], [4, 0, 8]] {
+            let h = h.map(|v: usize| v as i64);
+            let index = |v: [i64; 3]| ((v[2] * ni + v[1]) * ni + v[0]) as usize;
+            for mask in 0u32..64 {
+                // Bit 2a: h − e_a is own, bit 2a + 1: h + e_a (only where inside the grid).
+                let mut own = Vec::new();
+                for a in 0..3 {
+                    for (bit, d) in [(2 * a, -1i64), (2 * a + 1, 1)] {
+                        let mut q = h;
+                        q[a] += d;
+                        if mask & (1 << bit) != 0 && (0..ni).contains(&q[a]) {
+                            own.push(q);
+                        }
+                    }
+                }
+                let owned: Vec<usize> = own.iter().map(|&q| index(q)).collect();
+                let (lo, hi) = cfg.stamp_box(index(h) as u32, |i| owned.contains(&i));
+                let in_box = |v: [i64; 3]| (0..3).all(|a| lo[a] <= v[a] && v[a] <= hi[a]);
+                let near = |v: [i64; 3], c: [i64; 3]| (0..3).all(|a| (v[a] - c[a]).abs() <= si);
+                for z in 0..ni {
+                    for y in 0..ni {
+                        for x in 0..ni {
+                            let v = [x, y, z];
+                            let want = near(v, h) && !own.iter().any(|&q| near(v, q));
+                            assert_eq!(in_box(v), want, "s {s}, h {h:?}, own {own:?}, cell {v:?}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
