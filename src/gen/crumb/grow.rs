@@ -253,9 +253,8 @@ impl Grower<'_> {
     }
 
     /// Marks the cube of radius `separation` around `h` as reached by `id`, then occupies h.
-    /// Stamping is idempotent, so when a face neighbour h − e already belongs to `id` only
-    /// the slab of the cube beyond that neighbour's cube needs marking: (2s+1)² cells
-    /// instead of (2s+1)³.
+    /// Stamping is idempotent, so the cubes of h's face neighbours that already belong to
+    /// `id` are skipped ([`GrowConfig::stamp_box`]): a slab, a row or a cell is left.
     fn stamp(&mut self, h: u32, id: u32) {
         let n = self.cfg.n as i64;
         let zone = &self.zone;

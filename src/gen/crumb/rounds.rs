@@ -120,7 +120,7 @@ impl Field<'_> {
     }
 
     /// Phase 3: marks the cube of radius s around `h` as reached by `id` and occupies h;
-    /// as in the sequential run, only the far slab when a face neighbour is already id's.
+    /// as in the sequential run, less the cubes of the face neighbours already id's.
     /// For a cell whose rows nothing fetched ahead (seeding, separation 0).
     fn stamp(&self, h: u32, id: u32) {
         let (lo, hi) = self.stamp_box(h, id);
