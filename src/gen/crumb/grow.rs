@@ -99,9 +99,9 @@ impl GrowConfig {
         if s == 0 {
             return (lo, hi);
         }
+        let at = (c[2] * n + c[1]) * n + c[0];
         for axis in [2, 1, 0] {
             let stride = [1, n, n * n][axis];
-            let at = (c[2] * n + c[1]) * n + c[0];
             let below = c[axis] > 0 && own((at - stride) as usize);
             let above = c[axis] + 1 < n && own((at + stride) as usize);
             let layer = match (below, above) {
@@ -152,6 +152,8 @@ pub type Director<'a> = dyn FnMut([usize; 3]) -> Result<Option<usize>> + 'a;
 
 struct Particle {
     id: u32,
+    /// The key of its coins ([`coin`]).
+    key: u64,
     contour: VecDeque<u32>,
     left: u64,
 }
@@ -194,13 +196,21 @@ pub fn toward(d: &[f64; 3], m: usize) -> Option<usize> {
     Some(best)
 }
 
-/// The key of particle `id`'s coins ([`coin`]): SplitMix64's finaliser of the run's seed
-/// and the id.
-pub(crate) fn particle_key(seed: u64, id: u32) -> u64 {
-    let mut z = seed ^ (u64::from(id)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+/// SplitMix64's increment, the golden ratio's 64-bit fraction.
+const GAMMA: u64 = 0x9E37_79B9_7F4A_7C15;
+
+/// SplitMix64's finaliser (Steele, Lea and Flood 2014): a bijection of the 64-bit words
+/// whose outputs on consecutive multiples of [`GAMMA`] pass BigCrush.
+#[inline]
+fn mix64(mut z: u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
+}
+
+/// The key of particle `id`'s coins ([`coin`]): the finaliser of the run's seed and the id.
+pub(crate) fn particle_key(seed: u64, id: u32) -> u64 {
+    mix64(seed ^ u64::from(id).wrapping_mul(GAMMA))
 }
 
 /// A uniform number in [0, 1) for the particle with `key` at cell `v` and neighbour `k`:
@@ -214,10 +224,7 @@ pub(crate) fn particle_key(seed: u64, id: u32) -> u64 {
 pub(crate) fn coin(key: u64, v: [usize; 3], k: usize) -> f64 {
     // Cells pack in 30 bits (edges ≤ 1024), neighbours in 5.
     let counter = ((v[0] | v[1] << 10 | v[2] << 20) as u64) << 5 | k as u64;
-    let mut z = key.wrapping_add(counter.wrapping_mul(0x9E37_79B9_7F4A_7C15));
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^= z >> 31;
+    let z = mix64(key.wrapping_add(counter.wrapping_mul(GAMMA)));
     // The top 53 bits, as rand makes an f64.
     (z >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
 }
@@ -285,8 +292,7 @@ impl Grower<'_> {
             dir(v)?
         };
         let (zone, tag) = (&self.zone, &mut self.tag);
-        let key = particle_key(self.cfg.seed, p.id);
-        joining_neighbours(self.cfg, v, best, key, |w| {
+        joining_neighbours(self.cfg, v, best, p.key, |w| {
             let z = zone[w as usize];
             if (z == 0 || z == p.id) && tag[w as usize] != tag_of(p.id) {
                 tag[w as usize] = tag_of(p.id);
@@ -328,6 +334,7 @@ impl Grower<'_> {
                 if self.zone[c as usize] == 0 {
                     let mut p = Particle {
                         id,
+                        key: particle_key(self.cfg.seed, id),
                         contour: VecDeque::new(),
                         left,
                     };
