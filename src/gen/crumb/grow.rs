@@ -245,9 +245,13 @@ pub(crate) fn joining_neighbours(
     let m = cfg.neighbours;
     let n = cfg.n as i64;
     for (k, o) in OFFSETS.iter().enumerate().take(m) {
-        let take = cfg.all_neighbours || best == Some(k) || coin(key, v, k) < cfg.randomness;
         let w = [0, 1, 2].map(|a| v[a] as i64 + i64::from(o[a]));
-        if take && w.iter().all(|&c| (0..n).contains(&c)) {
+        // A coin is a pure function of (particle, cell, neighbour): none is tossed for a
+        // neighbour off the grid, and no other draw shifts.
+        if !w.iter().all(|&c| (0..n).contains(&c)) {
+            continue;
+        }
+        if cfg.all_neighbours || best == Some(k) || coin(key, v, k) < cfg.randomness {
             join(((w[2] * n + w[1]) * n + w[0]) as u32);
         }
     }
