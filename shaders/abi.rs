@@ -256,6 +256,7 @@ pub const SPEC_CONSTANTS: &[SpecConstant] = &[
     spec("SKY", SpecTy::Bool, 0, "A sky (constant environment radiance P.sky) seen through the occlusion volume."),
     spec("OCTAVES", SpecTy::Bool, 0, "The multiple-scattering pass uses Wrenninge's octaves instead of the transfer."),
     spec("P1", SpecTy::Bool, 0, "The transfer's orders carry their first moments and scatter by HG's first two Legendre terms (g != 0, scatter_phase = \"p1\")."),
+    spec("ORDINATES", SpecTy::Bool, 0, "The multiple-scattering pass sweeps the grid once per direction (discrete ordinates) into the RADIANCE buffer, then sums it per voxel."),
 ];
 
 /// The kind of descriptor a binding holds.
@@ -432,6 +433,7 @@ pub const SCATTER: PassLayout = PassLayout {
         slot("SUM_MOMENT", Descriptor::StorageImage, Use::Write),
         OCCUPANCY,
         COUNTERS,
+        slot("RADIANCE", Descriptor::StorageBuffer, Use::ReadWrite),
     ],
 };
 

@@ -32,9 +32,13 @@
 layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
 // stage: which order this dispatch computes (0: the second, from Ψ₁); last: add the tail.
+// With ORDINATES each stage is N sweep dispatches (sweeping = 1, step = 0 … N − 1: the
+// step-th slice of every direction) and then one that sums them (sweeping = 0).
 layout(push_constant) uniform Stage {
     uint stage;
     uint last;
+    uint step;
+    uint sweeping;
 } S;
 
 #include "params.glsl"
@@ -51,6 +55,13 @@ layout(set = PASS_SET, binding = PREV_SUM_MOMENT_BINDING) uniform sampler3D prev
 layout(set = PASS_SET, binding = ORDER_MOMENT_BINDING) uniform writeonly image3D order_moment_img;
 layout(set = PASS_SET, binding = SUM_MOMENT_BINDING) uniform writeonly image3D sum_moment_img;
 
+// ORDINATES: every direction's radiance at every voxel, two vec4 per entry (what arrived
+// from the direction, rgb; and the transfer's weight f along it, rgb), entry
+// j · N³ + voxel.
+layout(std430, set = PASS_SET, binding = RADIANCE_BINDING) coherent buffer Radiance {
+    vec4 entries[];
+} radiance;
+
 #include "model.glsl"
 #include "light.glsl"
 #include "phase.glsl"
@@ -60,6 +71,29 @@ const float TAU_OPAQUE = 9.2;
 // 1 − f never falls below this: at most 20× the second order (f → 1 only for albedo 1 in a
 // closed cavity, where the series diverges).
 const float MIN_ESCAPE = 0.05;
+
+// The radiance that order S.stage + 1 scatters at q towards a point x it reaches travelling
+// −w: the single-scattered light at stage 0, the previous order after.
+vec3 source(vec3 q, vec3 w) {
+    vec3 src;
+    if (S.stage == 0u) {
+        src = light_transmittance(q) * P.light_color;
+        if (P1 && LIGHT_KIND != LIGHT_NONE) {
+            // The sun's light, travelling −l, scattered at q towards x (travel −w).
+            float dist;
+            src *= phase_hg_4pi(dot(w, toward_light(q, dist)), P.phase_g);
+        }
+        if (SKY) {
+            src += texture(occlusion_tex, q).r * P.sky;
+        }
+    } else {
+        src = texture(prev_order_tex, q).rgb;
+        if (P1) {
+            src *= p1_gain(src, texture(prev_order_moment_tex, q).xyz, w);
+        }
+    }
+    return src;
+}
 
 // Ψ₂ and f along one direction, accumulated into `psi` and `f`; with g ≠ 0 the direction's
 // share of the moment into `moment`.
@@ -92,24 +126,7 @@ void march_direction(vec3 x, vec3 w, inout vec3 psi, inout vec3 f, inout vec3 mo
         float x_seg = sigma * seg;
         // ∫ over the segment of T σs ds = T(start) · a · (1 − e^(−σ seg)).
         vec3 weight = exp(-tau) * a * (1.0 - exp(-x_seg));
-        vec3 src;
-        if (S.stage == 0u) {
-            src = light_transmittance(q) * P.light_color;
-            if (P1 && LIGHT_KIND != LIGHT_NONE) {
-                // The sun's light, travelling −l, scattered at q towards x (travel −w).
-                float dist;
-                src *= phase_hg_4pi(dot(w, toward_light(q, dist)), P.phase_g);
-            }
-            if (SKY) {
-                src += texture(occlusion_tex, q).r * P.sky;
-            }
-        } else {
-            src = texture(prev_order_tex, q).rgb;
-            if (P1) {
-                src *= p1_gain(src, texture(prev_order_moment_tex, q).xyz, w);
-            }
-        }
-        psi += weight * src;
+        psi += weight * source(q, w);
         f += weight;
         tau += x_seg;
         if (tau > TAU_OPAQUE) {
@@ -142,8 +159,103 @@ vec3 octaves(vec3 x) {
     return ms;
 }
 
+// ORDINATES, one sweep step: voxel (u, v) of the S.step-th slice of direction j = id.z,
+// counted from the side the direction's light comes from (the slice before it lies
+// upwind). What arrives at its centre x from w is what arrives at the point p where the
+// ray x + s·w crosses the slice upwind (bilinear in that slice's voxels, clamped to its
+// outer centres), attenuated over the segment x → p, plus what the segment scatters
+// towards x (midpoint substeps no longer than the scatter step; clipped to the material,
+// and nothing from beyond where the ray leaves it). Slice 0 integrates to the material's
+// end. Its error beside the transfer's march is the interpolation's diffusion.
+void sweep_voxel(uvec3 id) {
+    uint n = P.scatter_res;
+    uint dirs = P.scatter_dirs;
+    if (id.x >= n || id.y >= n || id.z >= dirs) {
+        return;
+    }
+    vec3 w = fibonacci_dir(id.z, dirs);
+    vec3 dv = w / P.vol_size;
+    vec3 adv = abs(dv);
+    uint a = adv.x >= adv.y && adv.x >= adv.z ? 0u : (adv.y >= adv.z ? 1u : 2u);
+    uint b = (a + 1u) % 3u;
+    uint c = (a + 2u) % 3u;
+    ivec3 node;
+    node[a] = dv[a] > 0.0 ? int(n - 1u - S.step) : int(S.step);
+    node[b] = int(id.x);
+    node[c] = int(id.y);
+    vec3 x = (vec3(node) + 0.5) / float(n);
+    // World length to the upwind slice, and where the ray crosses it in that slice's
+    // voxel coordinates.
+    float t_up = 1.0 / (float(n) * adv[a]);
+    vec2 at = vec2(float(id.x), float(id.y)) + vec2(dv[b], dv[c]) / adv[a];
+    vec2 span = material_interval(x, dv);
+    float t_lo = max(span.x, 0.0);
+    // The slice upwind is used where the crossing lies between its voxels' centres; past
+    // the outer centres (within half a voxel of a side face, where the ray soon leaves
+    // the box) the voxel integrates its own ray to the end instead, as at the first slice:
+    // clamping to the outer voxel would carry light along the face from the whole slab.
+    bool inside = all(greaterThanEqual(at, vec2(0.0))) && all(lessThanEqual(at, vec2(float(n - 1u))));
+    bool upwind = S.step > 0u && span.y >= t_up && inside;
+    float t_hi = upwind ? t_up : span.y;
+    float diffuse = P.diffuse;
+    vec3 psi = vec3(0.0);
+    vec3 f = vec3(0.0);
+    float tau = 0.0;
+    uint samples = 0u;
+    if (t_hi > t_lo) {
+        uint steps = uint(ceil((t_hi - t_lo) / P.scatter_step));
+        float seg = (t_hi - t_lo) / float(steps);
+        for (uint i = 0u; i < steps; ++i) {
+            vec3 q = x + dv * (t_lo + (float(i) + 0.5) * seg);
+            samples += 1u;
+            float crust;
+            float sigma = P.extinction * material_density(q, crust);
+            if (sigma <= 0.0) {
+                continue;
+            }
+            vec3 alb = albedo_at(browning_at(q)) * diffuse;
+            float x_seg = sigma * seg;
+            vec3 weight = exp(-tau) * alb * (1.0 - exp(-x_seg));
+            psi += weight * source(q, w);
+            f += weight;
+            tau += x_seg;
+        }
+    }
+    if (upwind) {
+        ivec2 lo = min(ivec2(floor(at)), ivec2(int(n) - 2));
+        lo = max(lo, ivec2(0));
+        vec2 fr = at - vec2(lo);
+        ivec3 up;
+        up[a] = node[a] + (dv[a] > 0.0 ? 1 : -1);
+        vec3 l_up = vec3(0.0);
+        vec3 f_up = vec3(0.0);
+        for (int k = 0; k < 4; ++k) {
+            ivec2 o = ivec2(k & 1, k >> 1);
+            float wgt = (o.x == 1 ? fr.x : 1.0 - fr.x) * (o.y == 1 ? fr.y : 1.0 - fr.y);
+            up[b] = lo.x + o.x;
+            up[c] = lo.y + o.y;
+            uint e = id.z * n * n * n + (uint(up.z) * n + uint(up.y)) * n + uint(up.x);
+            l_up += wgt * radiance.entries[2u * e].rgb;
+            f_up += wgt * radiance.entries[2u * e + 1u].rgb;
+        }
+        float t = exp(-tau);
+        psi += t * l_up;
+        f += t * f_up;
+    }
+    uint e = id.z * n * n * n + (uint(node.z) * n + uint(node.y)) * n + uint(node.x);
+    radiance.entries[2u * e] = vec4(psi, 0.0);
+    radiance.entries[2u * e + 1u] = vec4(f, 0.0);
+    if (COUNT_SAMPLES) {
+        atomicAdd(counters.rows[id.y % n], samples);
+    }
+}
+
 void main() {
     uvec3 id = gl_GlobalInvocationID;
+    if (ORDINATES && S.sweeping != 0u) {
+        sweep_voxel(id);
+        return;
+    }
     uint n = P.scatter_res;
     if (any(greaterThanEqual(id, uvec3(n)))) {
         return;
@@ -159,8 +271,21 @@ void main() {
     vec3 psi = vec3(0.0);
     vec3 f = vec3(0.0);
     vec3 moment = vec3(0.0);
-    for (uint j = 0u; j < dirs; ++j) {
-        march_direction(x, fibonacci_dir(j, dirs), psi, f, moment);
+    if (ORDINATES) {
+        uint voxel = (id.z * n + id.y) * n + id.x;
+        for (uint j = 0u; j < dirs; ++j) {
+            uint e = j * n * n * n + voxel;
+            vec3 brought = radiance.entries[2u * e].rgb;
+            psi += brought;
+            f += radiance.entries[2u * e + 1u].rgb;
+            if (P1) {
+                moment += fibonacci_dir(j, dirs) * ((brought.r + brought.g + brought.b) / 3.0);
+            }
+        }
+    } else {
+        for (uint j = 0u; j < dirs; ++j) {
+            march_direction(x, fibonacci_dir(j, dirs), psi, f, moment);
+        }
     }
     psi /= float(dirs);
     f /= float(dirs);
@@ -180,7 +305,7 @@ void main() {
     imageStore(sum_img, ivec3(id), vec4(sum, 1.0));
     imageStore(order_moment_img, ivec3(id), vec4(moment, 0.0));
     imageStore(sum_moment_img, ivec3(id), vec4(sum_moment, 0.0));
-    if (COUNT_SAMPLES) {
+    if (COUNT_SAMPLES && !ORDINATES) {
         atomicAdd(counters.rows[id.z], g_shadow_samples);
     }
 }

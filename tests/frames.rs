@@ -49,7 +49,11 @@ fn scenes() -> Vec<(&'static str, Scene)> {
     multiple.sky.radiance = [0.2; 3];
     multiple.render.scatter_res = 8;
     multiple.render.occlusion_res = 8;
+    let mut ordinates = multiple.clone();
+    ordinates.render.scatter_method = miga::model::scene::ScatterMethod::Ordinates;
+    ordinates.render.scatter_dirs = 12;
     out.push(("multiple+sky", multiple));
+    out.push(("ordinates", ordinates));
     let mut unlit = small(20, 20);
     unlit.light.kind = LightKind::None;
     out.push(("no light", unlit));

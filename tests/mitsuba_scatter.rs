@@ -81,3 +81,31 @@ fn sky_matches_the_constant_emitter() {
     assert_within(&compare_golden("sky_multi"), &measured(0.05, 2.75));
     assert_within(&compare_golden("sky_single"), &measured(0.05, 9.5));
 }
+
+/// `golden(name)`'s comparison with the discrete ordinates (`scatter_method =
+/// "ordinates"`) on a `res`³ grid with `dirs` directions.
+fn compare_ordinates(name: &str, res: u32, dirs: u32) -> common::mitsuba::Comparison {
+    let g = golden(name);
+    let (mut scene, volume) = scene_and_volume(&g);
+    scene.render.scatter_method = miga::model::scene::ScatterMethod::Ordinates;
+    (scene.render.scatter_res, scene.render.scatter_dirs) = (res, dirs);
+    let img = render_box_filtered(&scene, &volume, SUPERSAMPLE);
+    let c = compare(&g, &img);
+    eprintln!("ordinates {res}³ / {dirs}: {}", c.row());
+    c
+}
+
+/// The discrete ordinates sweep each direction through the grid instead of marching it from
+/// every voxel, so directions cost less: backlit at g = 0.5 with 64 directions on 16³ they
+/// measured −1.7%, RMSE 2.16× the noise, where the transfer's 16 directions are −12.7%,
+/// 5.3× (the failure above is the 16 directions' quadrature of the forward-peaked orders,
+/// not P1: the transfer too is −0.2% with 20 and −4.0% with 32); asserted at 5% and 2.4×.
+/// g = 0 with 32 directions: +0.1%, 2.42× (asserted at 2.6×), the transfer's 16 / 16 2.52×.
+#[test]
+fn ordinates_with_more_directions_close_the_backlit_gap() {
+    assert_within(
+        &compare_ordinates("multi_backlit_g05", 16, 64),
+        &measured(0.05, 2.4),
+    );
+    assert_within(&compare_ordinates("multi_g0", 16, 32), &measured(0.05, 2.6));
+}

@@ -290,3 +290,49 @@ fn sweep_golden_of_the_wrong_size_exits_2() {
         "{err}"
     );
 }
+
+/// The discrete ordinates (`scatter_method = "ordinates"`) compute the transfer's orders on
+/// the same grid and directions, each direction by one sweep of the grid (short
+/// characteristics) instead of a march per voxel: against the reference's exact transfer
+/// they differ by the sweep's interpolation (measured 2.5% of the light the passes add,
+/// bounded at the transfer's 5%). In a white furnace at k = 2 they make no light and lose at
+/// most 1.2% (measured; the transfer 0.1%): the interpolation between a slice's voxels
+/// blurs what arrives, and near the box's faces that loses light. Asserted at 2%.
+#[test]
+fn ordinates_match_the_reference_transfer_and_keep_the_furnace() {
+    let v = smooth_volume(12);
+    let mut s = physical_scene();
+    s.render.scatter_method = miga::model::scene::ScatterMethod::Ordinates;
+    let mut single = s.clone();
+    single.render.scattering = Scattering::Single;
+    single.sky.radiance = [0.0; 3];
+    let mut furnace = s.clone();
+    furnace.material.extinction = 2.0;
+    furnace.material.crumb_color = [1.0; 3];
+    furnace.material.phase_g = 0.0;
+    furnace.light.kind = LightKind::None;
+    furnace.sky.radiance = [0.5; 3];
+    furnace.image.background = [0.5; 3];
+    furnace.render.scatter_res = 16;
+    furnace.render.occlusion_res = 16;
+    furnace.render.scatter_dirs = 16;
+    furnace.render.scatter_orders = 6;
+    let frames = render_validated(&v, &[s.clone(), single.clone(), furnace]);
+    let pixels = stratified_pixels(24, 16, 24 * 16, 1);
+    let reference = Model::new(&s, &v).evaluate(&pixels);
+    let reference_single = Model::new(&single, &v).evaluate(&pixels);
+    let added = rms_diff(&reference, &reference_single);
+    let e = error_stats(&frames[0], &pixels, &reference);
+    eprintln!("ordinates: RMSE {e:?} against the reference transfer; light added {added}");
+    assert!(added > 0.05, "{added}");
+    assert!(e.rmse < 0.05 * added, "{e:?} against {added}");
+    let rgb: Vec<f32> = frames[2]
+        .rgba
+        .chunks(4)
+        .flat_map(|p| p[..3].to_vec())
+        .collect();
+    let lo = rgb.iter().copied().fold(f32::MAX, f32::min) / 0.5;
+    let hi = rgb.iter().copied().fold(f32::MIN, f32::max) / 0.5;
+    eprintln!("ordinates furnace k = 2: pixels / sky in [{lo}, {hi}]");
+    assert!(lo > 0.98 && hi < 1.005, "[{lo}, {hi}]");
+}

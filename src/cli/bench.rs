@@ -74,14 +74,19 @@ fn runs(scene: &Scene, compare: bool) -> Vec<(String, Scene)> {
             .map(|mode| (mode.name().to_string(), with(&|s| s.render.shadows = mode)))
             .collect();
     if scene.render.scattering == Scattering::Multiple {
-        let other = match scene.render.scatter_method {
-            ScatterMethod::Transfer => ScatterMethod::Octaves,
-            ScatterMethod::Octaves => ScatterMethod::Transfer,
-        };
-        runs.push((
-            format!("multiple_{}", other.name()),
-            with(&|s| s.render.scatter_method = other),
-        ));
+        let others = [
+            ScatterMethod::Transfer,
+            ScatterMethod::Ordinates,
+            ScatterMethod::Octaves,
+        ]
+        .into_iter()
+        .filter(|&m| m != scene.render.scatter_method);
+        for other in others {
+            runs.push((
+                format!("multiple_{}", other.name()),
+                with(&|s| s.render.scatter_method = other),
+            ));
+        }
         // With g ≠ 0, the transfer's other phase treatment (P1 moments or isotropic orders).
         if scene.material.phase_g != 0.0 && scene.render.scatter_method == ScatterMethod::Transfer {
             let phase = match scene.render.scatter_phase {

@@ -37,7 +37,8 @@ pub struct Args {
     #[arg(long)]
     pub json: bool,
     /// Sweep the multiple-scattering pass instead of the shadow methods: the transfer over
-    /// scatter_res, scatter_dirs and scatter_orders, and the octaves (the scene's light
+    /// scatter_res, scatter_dirs and scatter_orders, the discrete ordinates over
+    /// scatter_res and scatter_dirs, and the octaves (the scene's light
     /// method; `scattering = "multiple"` is set).
     #[arg(long)]
     pub scattering: bool,
@@ -68,6 +69,13 @@ fn scatter_configurations(base: &Scene) -> Vec<Scene> {
         c.render.scatter_method = miga::model::scene::ScatterMethod::Transfer;
         (c.render.scatter_res, c.render.scatter_dirs) = (res, dirs);
         c.render.scatter_orders = orders;
+        out.push(c);
+    }
+    // The discrete ordinates: the same orders, each direction swept through the grid.
+    for (res, dirs) in [(16, 16), (16, 32), (16, 64), (24, 32), (32, 32)] {
+        let mut c = s.clone();
+        c.render.scatter_method = miga::model::scene::ScatterMethod::Ordinates;
+        (c.render.scatter_res, c.render.scatter_dirs) = (res, dirs);
         out.push(c);
     }
     let mut c = s;
@@ -292,7 +300,14 @@ type PlotPoint<'a> = (&'a str, f64, f64, bool);
 /// colour), with the frontier ringed and joined; `size` is the image's, when known.
 fn figure(points: &[PlotPoint], size: Option<(u32, u32)>) -> plot::Figure {
     let names = [
-        "none", "naive", "march", "sweep", "shear", "transfer", "octaves",
+        "none",
+        "naive",
+        "march",
+        "sweep",
+        "shear",
+        "transfer",
+        "ordinates",
+        "octaves",
     ];
     let mut series: Vec<plot::Series> = names
         .iter()

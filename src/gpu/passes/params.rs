@@ -44,6 +44,9 @@ pub struct Features {
     pub octaves: bool,
     /// The transfer's orders carry their first moments (g ≠ 0, `scatter_phase = "p1"`).
     pub p1: bool,
+    /// The multiple-scattering pass finds each direction's radiance by sweeping the grid
+    /// (discrete ordinates) instead of marching from every voxel.
+    pub ordinates: bool,
 }
 
 impl Features {
@@ -83,8 +86,10 @@ impl Features {
             octaves: needs_multiple(scene) && scene.render.scatter_method == ScatterMethod::Octaves,
             p1: needs_multiple(scene)
                 && scene.material.phase_g != 0.0
-                && scene.render.scatter_method == ScatterMethod::Transfer
+                && scene.render.scatter_method != ScatterMethod::Octaves
                 && scene.render.scatter_phase == ScatterPhase::P1,
+            ordinates: needs_multiple(scene)
+                && scene.render.scatter_method == ScatterMethod::Ordinates,
         }
     }
 
@@ -108,6 +113,7 @@ impl Features {
         c[spec_id::SKY] = self.sky.into();
         c[spec_id::OCTAVES] = self.octaves.into();
         c[spec_id::P1] = self.p1.into();
+        c[spec_id::ORDINATES] = self.ordinates.into();
         c
     }
 

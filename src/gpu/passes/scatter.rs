@@ -33,6 +33,11 @@ pub struct ScatterInputs<'a> {
     pub stages: u32,
     pub occupancy: &'a Buffer,
     pub counters: &'a Buffer,
+    /// Every direction's radiance at every voxel (with ORDINATES; a placeholder otherwise).
+    pub radiance: &'a Buffer,
+    /// Resolution and directions of the grid (the sweeps' dispatch).
+    pub res: u32,
+    pub dirs: u32,
 }
 
 /// The multiple-scattering pass for one set of shader features: two pipelines of the same
@@ -41,6 +46,7 @@ pub struct ScatterInputs<'a> {
 pub struct ScatterPass {
     pipelines: Vec<ComputePipeline>,
     constants: Vec<u32>,
+    ordinates: bool,
 }
 
 impl ScatterPass {
@@ -49,6 +55,7 @@ impl ScatterPass {
         let mut pass = ScatterPass {
             pipelines: Vec::new(),
             constants: features.constants().to_vec(),
+            ordinates: features.ordinates,
         };
         pass.ensure(ctx, 1)?;
         Ok(pass)
@@ -64,7 +71,7 @@ impl ScatterPass {
                 &descriptor_types(&SCATTER),
                 &self.constants,
                 [8, 8, 1],
-                8,
+                16,
             )?);
         }
         Ok(())
@@ -111,6 +118,7 @@ impl ScatterPass {
                         ("SUM_MOMENT", Resource::Storage(sum_moment)),
                         ("OCCUPANCY", Resource::Buffer(i.occupancy.handle)),
                         ("COUNTERS", Resource::Buffer(i.counters.handle)),
+                        ("RADIANCE", Resource::Buffer(i.radiance.handle)),
                     ],
                 )
             })
@@ -131,18 +139,38 @@ impl ScatterPass {
                 // (write after read), discard, make it writable.
                 bindings[n].acquire(ctx, cmd, written, Some(next));
             }
-            let push = [k, u32::from(k + 1 == stages)];
-            let bytes: Vec<u8> = push.iter().flat_map(|w| w.to_le_bytes()).collect();
-            pipeline.push(cmd, &bytes);
+            let last = u32::from(k + 1 == stages);
+            if self.ordinates {
+                // Slice by slice, every direction at once; each step reads the one before.
+                for step in 0..i.res {
+                    push(pipeline, cmd, [k, last, step, 1]);
+                    pipeline.dispatch(cmd, [i.res, i.res, i.dirs]);
+                    bindings[n].release(ctx, cmd, "RADIANCE", RADIANCE);
+                }
+            }
+            push(pipeline, cmd, [k, last, 0, 0]);
             let e = i.volumes[n][0].extent;
             pipeline.dispatch(cmd, [e.width, e.height, e.depth]);
             for (written, _, next) in STAGES {
                 // The next stage (or the march, alike) samples what this stage wrote.
                 bindings[n].release(ctx, cmd, written, next);
             }
+            if self.ordinates {
+                // The next stage's sweeps overwrite what this sum read.
+                bindings[n].release(ctx, cmd, "RADIANCE", RADIANCE);
+            }
         }
     }
 }
+
+/// Records `words` as the stage's push constants.
+fn push(pipeline: &ComputePipeline, cmd: vk::CommandBuffer, words: [u32; 4]) {
+    let bytes: Vec<u8> = words.iter().flat_map(|w| w.to_le_bytes()).collect();
+    pipeline.push(cmd, &bytes);
+}
+
+/// How every sweep step and the sum use the radiance buffer.
+const RADIANCE: Usage = Usage::of(&SCATTER.slot("RADIANCE"));
 
 /// Each stage's written slot, the slot through which the next stage reads it, and how.
 const STAGES: [(&str, &str, Usage); 4] = [

@@ -62,6 +62,10 @@ pub(super) fn plan(
             VOLUMES
                 .into_iter()
                 .chain(["scatter sample counters"])
+                .chain(
+                    (r.scatter_method == ScatterMethod::Ordinates)
+                        .then_some("scattering radiance per direction"),
+                )
                 .collect()
         } else {
             Vec::new()
@@ -85,14 +89,45 @@ pub(super) fn plan(
                     ""
                 }
             ),
+            (None, ScatterMethod::Ordinates) => format!(
+                "orders 2..{} by discrete ordinates: {dirs} sweeps of {}³ voxels a slice at a \
+                 time, summed per voxel{}, then the transfer's geometric tail (skipped when \
+                 the cached volume still matches)",
+                r.scatter_orders,
+                r.scatter_res,
+                if Features::of(scene).p1 {
+                    " with its first moment (P1, g != 0)"
+                } else {
+                    ""
+                }
+            ),
         },
     });
     match why_not {
         Some(why) => left_out.push(format!("multiple-scattering pass and volumes: {why}")),
-        None => resources.extend(VOLUMES.map(|name| {
-            let n = r.scatter_res;
-            PlannedResource::image3d(name, [n; 3], Format::Rgba16f, Lifetime::Cached)
-        })),
+        None => {
+            resources.extend(VOLUMES.map(|name| {
+                let n = r.scatter_res;
+                PlannedResource::image3d(name, [n; 3], Format::Rgba16f, Lifetime::Cached)
+            }));
+            resources.push(if r.scatter_method == ScatterMethod::Ordinates {
+                // Two RGBA f32 per direction and voxel.
+                PlannedResource::buffer(
+                    "scattering radiance per direction",
+                    2 * u64::from(r.scatter_res).pow(3) * u64::from(dirs),
+                    Format::Rgba32f,
+                    Lifetime::Cached,
+                )
+            } else {
+                // Bound to the pass's unread RADIANCE slot.
+                PlannedResource::buffer(
+                    "scattering radiance placeholder",
+                    32,
+                    Format::Bytes,
+                    Lifetime::Cached,
+                )
+            });
+        }
     }
     if on || why_not.is_none() {
         // One word per slice of the larger grid, written when the passes count samples.

@@ -204,11 +204,28 @@ fn occlusion_and_scattering_passes_run_only_when_the_scene_needs_them() {
     let volumes: u64 = plan
         .resources
         .iter()
-        .filter(|r| r.name.starts_with("scattering "))
+        .filter(|r| r.name.starts_with("scattering order") || r.name.starts_with("scattering sum"))
         .map(|r| r.bytes)
         .sum();
     // Two sets of (order, sum) and their first moments, rgba16f.
     assert_eq!(volumes, 8 * 8 * u64::from(r.scatter_res).pow(3));
+    let bytes = |plan: &FramePlan, name: &str| {
+        let found = plan.resources.iter().find(|r| r.name == name);
+        found.map(|r| r.bytes)
+    };
+    // The transfer binds a placeholder where the ordinates keep every direction's
+    // radiance: two RGBA f32 per direction and voxel.
+    assert_eq!(bytes(&plan, "scattering radiance placeholder"), Some(32));
+    assert_eq!(bytes(&plan, "scattering radiance per direction"), None);
+    let mut ordinates = s.clone();
+    ordinates.render.scatter_method = crate::model::scene::ScatterMethod::Ordinates;
+    let o = FramePlan::of(&ordinates, [64; 3]);
+    let per_direction = 32 * u64::from(r.scatter_res).pow(3) * u64::from(r.scatter_dirs);
+    assert_eq!(
+        bytes(&o, "scattering radiance per direction"),
+        Some(per_direction)
+    );
+    assert_eq!(bytes(&o, "scattering radiance placeholder"), None);
     // Albedo 0: nothing scatters, so the pass is left out with that reason.
     s.material.diffuse = 0.0;
     let plan = FramePlan::of(&s, [64; 3]);

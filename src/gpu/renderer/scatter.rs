@@ -82,6 +82,9 @@ pub(super) struct ScatterVolumes {
     /// Two sets of (order, running sum, their moments) volumes and the stages that filled
     /// them.
     scatter: Option<(ScatterKey, [Image; 8], u32)>,
+    /// Every direction's radiance at every voxel for the ordinates (a 32-byte placeholder
+    /// for the other methods).
+    radiance: Option<Buffer>,
     occlusion_passes: HashMap<Features, OcclusionPass>,
     scatter_passes: HashMap<Features, ScatterPass>,
     /// Sample counters the passes write when counting (one word per slice), not reported.
@@ -141,6 +144,7 @@ impl ScatterVolumes {
         }
         if !f.multiple {
             self.scatter = None;
+            self.radiance = None;
         }
         if !f.needs_occlusion() && !f.multiple {
             self.counters = None;
@@ -187,6 +191,21 @@ impl ScatterVolumes {
                     crate::error::Error::Internal("eight scattering volumes".into())
                 })?;
                 self.scatter = Some((key, images, stages));
+                self.radiance = None;
+                let (name, bytes) = if f.ordinates {
+                    let n = u64::from(res).pow(3) * u64::from(scene.render.scatter_dirs);
+                    ("scattering radiance per direction", 32 * n)
+                } else {
+                    ("scattering radiance placeholder", 32)
+                };
+                check_memory(ctx, name, bytes)?;
+                self.radiance = Some(Buffer::new(
+                    ctx,
+                    name,
+                    bytes,
+                    vk::BufferUsageFlags::STORAGE_BUFFER,
+                    gpu_allocator::MemoryLocation::GpuOnly,
+                )?);
                 runs.scatter = true;
             }
             if !self.scatter_passes.contains_key(f) {
@@ -257,7 +276,8 @@ impl ScatterVolumes {
             }
         }
         if runs.scatter {
-            if let (Some(pass), Some((_, v, stages))) = (self.scatter_passes.get(f), &self.scatter)
+            if let (Some(pass), Some((key, v, stages)), Some(radiance)) =
+                (self.scatter_passes.get(f), &self.scatter, &self.radiance)
             {
                 let inputs = ScatterInputs {
                     params,
@@ -269,6 +289,9 @@ impl ScatterVolumes {
                     stages: *stages,
                     occupancy,
                     counters,
+                    radiance,
+                    res: v[0].extent.width,
+                    dirs: key.occlusion.dirs,
                 };
                 profiler.pass(cmd, "scatter", |cmd| pass.record(ctx, cmd, &inputs));
             }

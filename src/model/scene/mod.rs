@@ -152,6 +152,11 @@ pub enum ScatterMethod {
     /// Wrenninge et al. (2013)'s octaves from the light volume alone: Σₙ aⁿ T_L^(bⁿ),
     /// n = 1 … 3, with a = 0.5 and b = 0.5 (no directions marched).
     Octaves,
+    /// Discrete ordinates: the transfer's orders and tail, but each direction's radiance
+    /// at every voxel found by one sweep of the grid along it (short characteristics: a
+    /// voxel takes the voxel slice upwind of it, interpolated, plus the segment between),
+    /// O(N³) per direction instead of a march per voxel.
+    Ordinates,
 }
 
 impl ScatterMethod {
@@ -160,6 +165,7 @@ impl ScatterMethod {
         match self {
             ScatterMethod::Transfer => "transfer",
             ScatterMethod::Octaves => "octaves",
+            ScatterMethod::Ordinates => "ordinates",
         }
     }
 }
@@ -759,7 +765,11 @@ named!(
 named!(Scattering, [Scattering::Single, Scattering::Multiple]);
 named!(
     ScatterMethod,
-    [ScatterMethod::Transfer, ScatterMethod::Octaves]
+    [
+        ScatterMethod::Transfer,
+        ScatterMethod::Octaves,
+        ScatterMethod::Ordinates
+    ]
 );
 named!(ScatterPhase, [ScatterPhase::P1, ScatterPhase::Isotropic]);
 named!(

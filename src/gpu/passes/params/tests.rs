@@ -88,12 +88,12 @@ fn features_leave_out_what_the_scene_lacks() {
     s.image.background = [0.0; 3];
     s.render.clip_to_material = false;
     let f = Features::of(&s);
-    assert_eq!(f.constants(), [0; 17]);
+    assert_eq!(f.constants(), [0; 18]);
     assert!(!f.needs_light_volume());
     let f = Features::of(&Scene::builtin_default());
     assert_eq!(
         f.constants(),
-        [1, 1, 1, 1, 1, 1, 0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 0]
+        [1, 1, 1, 1, 1, 1, 0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0]
     );
     assert!(f.needs_light_volume());
     // A point light's shear reads the cube grid; its march, the voxel grid.
@@ -134,6 +134,12 @@ fn scattering_features_follow_the_scene() {
     let mut octaves = s.clone();
     octaves.render.scatter_method = ScatterMethod::Octaves;
     assert!(!Features::of(&octaves).p1);
+    // The ordinates sweep the same orders, moments and all.
+    let mut ordinates = s.clone();
+    ordinates.render.scatter_method = ScatterMethod::Ordinates;
+    let f = Features::of(&ordinates);
+    assert!(f.p1 && f.ordinates && !f.octaves);
+    assert!(!Features::of(&s).ordinates);
     let mut g0 = s.clone();
     g0.material.phase_g = 0.0;
     assert!(!Features::of(&g0).p1);
