@@ -207,7 +207,7 @@ pub const PARAMS: &[Member] = &[
     one("scatter_res", Ty::Uint, "Resolution of the multiple-scattering volume."),
     one("scatter_dirs", Ty::Uint, "Directions of the occlusion and scatter passes."),
     one("occlusion_res", Ty::Uint, "Resolution of the occlusion volume."),
-    one("_pad10", Ty::Uint, ""),
+    one("scatter_hop", Ty::Uint, "Slices one characteristic of the discrete ordinates spans (the slice it reads lies this many upwind)."),
 ];
 
 /// How a specialization constant is declared in GLSL.

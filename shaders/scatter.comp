@@ -160,13 +160,17 @@ vec3 octaves(vec3 x) {
 }
 
 // ORDINATES, one sweep step: voxel (u, v) of the S.step-th slice of direction j = id.z,
-// counted from the side the direction's light comes from (the slice before it lies
-// upwind). What arrives at its centre x from w is what arrives at the point p where the
-// ray x + s·w crosses the slice upwind (bilinear in that slice's voxels, clamped to its
-// outer centres), attenuated over the segment x → p, plus what the segment scatters
-// towards x (midpoint substeps no longer than the scatter step; clipped to the material,
-// and nothing from beyond where the ray leaves it). Slice 0 integrates to the material's
-// end. Its error beside the transfer's march is the interpolation's diffusion.
+// counted from the side the direction's light comes from. What arrives at its centre x from
+// w is what arrives at the point p where the ray x + s·w crosses the slice h = P.scatter_hop
+// slices upwind (bilinear in that slice's voxels), attenuated over the segment x → p, plus
+// what the segment scatters towards x (midpoint substeps no longer than the scatter step;
+// clipped to the material, and nothing from beyond where the ray leaves it). The first h
+// slices, and voxels whose crossing lies past the slice's outer voxel centres (within half a
+// voxel of a side face), integrate their own ray to the end instead. Its error beside the
+// transfer's march is the interpolation: once per h slices it mixes neighbouring rays, which
+// diffuses what arrives and, in walls thinner than h voxels, decorrelates a segment's
+// attenuation from what lies beyond it (darker at 1, within the transfer's noise at 4 on
+// the 16³ goldens; docs/light-methods.md).
 void sweep_voxel(uvec3 id) {
     uint n = P.scatter_res;
     uint dirs = P.scatter_dirs;
@@ -186,8 +190,9 @@ void sweep_voxel(uvec3 id) {
     vec3 x = (vec3(node) + 0.5) / float(n);
     // World length to the upwind slice, and where the ray crosses it in that slice's
     // voxel coordinates.
-    float t_up = 1.0 / (float(n) * adv[a]);
-    vec2 at = vec2(float(id.x), float(id.y)) + vec2(dv[b], dv[c]) / adv[a];
+    uint hop = P.scatter_hop;
+    float t_up = float(hop) / (float(n) * adv[a]);
+    vec2 at = vec2(float(id.x), float(id.y)) + float(hop) * vec2(dv[b], dv[c]) / adv[a];
     vec2 span = material_interval(x, dv);
     float t_lo = max(span.x, 0.0);
     // The slice upwind is used where the crossing lies between its voxels' centres; past
@@ -195,7 +200,7 @@ void sweep_voxel(uvec3 id) {
     // the box) the voxel integrates its own ray to the end instead, as at the first slice:
     // clamping to the outer voxel would carry light along the face from the whole slab.
     bool inside = all(greaterThanEqual(at, vec2(0.0))) && all(lessThanEqual(at, vec2(float(n - 1u))));
-    bool upwind = S.step > 0u && span.y >= t_up && inside;
+    bool upwind = S.step >= hop && span.y >= t_up && inside;
     float t_hi = upwind ? t_up : span.y;
     float diffuse = P.diffuse;
     vec3 psi = vec3(0.0);
@@ -226,7 +231,7 @@ void sweep_voxel(uvec3 id) {
         lo = max(lo, ivec2(0));
         vec2 fr = at - vec2(lo);
         ivec3 up;
-        up[a] = node[a] + (dv[a] > 0.0 ? 1 : -1);
+        up[a] = node[a] + (dv[a] > 0.0 ? int(hop) : -int(hop));
         vec3 l_up = vec3(0.0);
         vec3 f_up = vec3(0.0);
         for (int k = 0; k < 4; ++k) {

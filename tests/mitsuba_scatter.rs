@@ -83,29 +83,42 @@ fn sky_matches_the_constant_emitter() {
 }
 
 /// `golden(name)`'s comparison with the discrete ordinates (`scatter_method =
-/// "ordinates"`) on a `res`³ grid with `dirs` directions.
-fn compare_ordinates(name: &str, res: u32, dirs: u32) -> common::mitsuba::Comparison {
+/// "ordinates"`) on a `res`³ grid with `dirs` directions and characteristics of `hop`
+/// slices.
+fn compare_ordinates(name: &str, res: u32, dirs: u32, hop: u32) -> common::mitsuba::Comparison {
     let g = golden(name);
     let (mut scene, volume) = scene_and_volume(&g);
     scene.render.scatter_method = miga::model::scene::ScatterMethod::Ordinates;
     (scene.render.scatter_res, scene.render.scatter_dirs) = (res, dirs);
+    scene.render.scatter_hop = hop;
     let img = render_box_filtered(&scene, &volume, SUPERSAMPLE);
     let c = compare(&g, &img);
-    eprintln!("ordinates {res}³ / {dirs}: {}", c.row());
+    eprintln!("ordinates {res}³ / {dirs} / hop {hop}: {}", c.row());
     c
 }
 
 /// The discrete ordinates sweep each direction through the grid instead of marching it from
-/// every voxel, so directions cost less: backlit at g = 0.5 with 64 directions on 16³ they
-/// measured −1.7%, RMSE 2.16× the noise, where the transfer's 16 directions are −12.7%,
-/// 5.3× (the failure above is the 16 directions' quadrature of the forward-peaked orders,
-/// not P1: the transfer too is −0.2% with 20 and −4.0% with 32); asserted at 5% and 2.4×.
-/// g = 0 with 32 directions: +0.1%, 2.42× (asserted at 2.6×), the transfer's 16 / 16 2.52×.
+/// every voxel, so grids and directions cost less (docs/light-methods.md):
+/// - g = 0 on 32³ with 32 directions and 4-slice characteristics meets issue #15's bound:
+///   measured −1.13%, RMSE 1.89× the noise (the default transfer 16 / 16: 2.52×); asserted
+///   at the issue's 5% and 2×.
+/// - backlit at g = 0.5 with 64 directions on 16³: −1.97%, 2.29× (asserted at 5%, 2.5×),
+///   where the transfer's 16 directions are −12.7%, 5.3×: that failure is the 16
+///   directions' quadrature of the forward-peaked orders (the transfer too is −0.2% with 20
+///   and −4.0% with 32).
+/// - 1-slice characteristics diffuse: g = 0 on 32³ / 32 is −2.34%, 2.33× (asserted as that
+///   shortfall, so that the hop's effect stays visible).
 #[test]
-fn ordinates_with_more_directions_close_the_backlit_gap() {
+fn ordinates_meet_the_bound_at_g0_and_close_the_backlit_gap() {
     assert_within(
-        &compare_ordinates("multi_backlit_g05", 16, 64),
-        &measured(0.05, 2.4),
+        &compare_ordinates("multi_g0", 32, 32, 4),
+        &measured(0.05, 2.0),
     );
-    assert_within(&compare_ordinates("multi_g0", 16, 32), &measured(0.05, 2.6));
+    assert_within(
+        &compare_ordinates("multi_backlit_g05", 16, 64, 4),
+        &measured(0.05, 2.5),
+    );
+    let short = compare_ordinates("multi_g0", 32, 32, 1);
+    assert!(short.rmse > 2.1 * short.noise_rmse, "{}", short.row());
+    assert_within(&short, &measured(0.05, 2.5));
 }

@@ -292,12 +292,12 @@ fn sweep_golden_of_the_wrong_size_exits_2() {
 }
 
 /// The discrete ordinates (`scatter_method = "ordinates"`) compute the transfer's orders on
-/// the same grid and directions, each direction by one sweep of the grid (short
-/// characteristics) instead of a march per voxel: against the reference's exact transfer
-/// they differ by the sweep's interpolation (measured 2.5% of the light the passes add,
-/// bounded at the transfer's 5%). In a white furnace at k = 2 they make no light and lose at
-/// most 1.2% (measured; the transfer 0.1%): the interpolation between a slice's voxels
-/// blurs what arrives, and near the box's faces that loses light. Asserted at 2%.
+/// the same grid and directions, each direction by one sweep of the grid (characteristics of
+/// `scatter_hop` slices, default 4) instead of a march per voxel. Against the reference's
+/// exact transfer they differ by the sweep's interpolation: measured 0.9% of the light the
+/// passes add (2.5% with 1-slice characteristics), asserted at 2%. In a white furnace at
+/// k = 2 they make no light and lose at most 0.26% (1.2% with 1-slice characteristics; the
+/// transfer 0.1%), asserted at 0.5%.
 #[test]
 fn ordinates_match_the_reference_transfer_and_keep_the_furnace() {
     let v = smooth_volume(12);
@@ -325,7 +325,7 @@ fn ordinates_match_the_reference_transfer_and_keep_the_furnace() {
     let e = error_stats(&frames[0], &pixels, &reference);
     eprintln!("ordinates: RMSE {e:?} against the reference transfer; light added {added}");
     assert!(added > 0.05, "{added}");
-    assert!(e.rmse < 0.05 * added, "{e:?} against {added}");
+    assert!(e.rmse < 0.02 * added, "{e:?} against {added}");
     let rgb: Vec<f32> = frames[2]
         .rgba
         .chunks(4)
@@ -334,5 +334,5 @@ fn ordinates_match_the_reference_transfer_and_keep_the_furnace() {
     let lo = rgb.iter().copied().fold(f32::MAX, f32::min) / 0.5;
     let hi = rgb.iter().copied().fold(f32::MIN, f32::max) / 0.5;
     eprintln!("ordinates furnace k = 2: pixels / sky in [{lo}, {hi}]");
-    assert!(lo > 0.98 && hi < 1.005, "[{lo}, {hi}]");
+    assert!(lo > 0.995 && hi < 1.005, "[{lo}, {hi}]");
 }

@@ -38,7 +38,7 @@ pub struct Args {
     pub json: bool,
     /// Sweep the multiple-scattering pass instead of the shadow methods: the transfer over
     /// scatter_res, scatter_dirs and scatter_orders, the discrete ordinates over
-    /// scatter_res and scatter_dirs, and the octaves (the scene's light
+    /// scatter_res, scatter_dirs and scatter_hop, and the octaves (the scene's light
     /// method; `scattering = "multiple"` is set).
     #[arg(long)]
     pub scattering: bool,
@@ -72,10 +72,17 @@ fn scatter_configurations(base: &Scene) -> Vec<Scene> {
         out.push(c);
     }
     // The discrete ordinates: the same orders, each direction swept through the grid.
-    for (res, dirs) in [(16, 16), (16, 32), (16, 64), (24, 32), (32, 32)] {
+    for (res, dirs, hop) in [
+        (16, 16, 1),
+        (16, 16, 4),
+        (16, 64, 4),
+        (32, 32, 1),
+        (32, 32, 4),
+    ] {
         let mut c = s.clone();
         c.render.scatter_method = miga::model::scene::ScatterMethod::Ordinates;
         (c.render.scatter_res, c.render.scatter_dirs) = (res, dirs);
+        c.render.scatter_hop = hop;
         out.push(c);
     }
     let mut c = s;
@@ -460,8 +467,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             ));
             if args.scattering {
                 bar.note(&format!(
-                    "miga:   scatter_res {} dirs {} orders {}",
-                    r.scatter_res, r.scatter_dirs, r.scatter_orders
+                    "miga:   scatter_res {} dirs {} orders {} hop {}",
+                    r.scatter_res, r.scatter_dirs, r.scatter_orders, r.scatter_hop
                 ));
             }
             rows.push(Row {

@@ -22,7 +22,8 @@ pub struct ScatterRun {
     pub occlusion_res: u32,
     /// Occlusion work: occlusion nodes × directions (0 without a sky).
     pub occlusion_work: f64,
-    /// Scatter work: nodes × directions × propagated orders (0 without multiple scattering
+    /// Scatter work: nodes × directions × propagated orders (× scatter_hop for the
+    /// ordinates; 0 without multiple scattering
     /// or for the octaves, which march no directions).
     pub scatter_work: f64,
     pub occlusion_ms: f64,
@@ -71,9 +72,15 @@ fn work(s: &Scene) -> (f64, f64) {
         0.0
     };
     let multiple =
-        r.scattering == Scattering::Multiple && r.scatter_method == ScatterMethod::Transfer;
+        r.scattering == Scattering::Multiple && r.scatter_method != ScatterMethod::Octaves;
+    // The ordinates integrate `scatter_hop` slices per voxel and direction; the transfer's
+    // march length per voxel is the fit's slope.
+    let hop = match r.scatter_method {
+        ScatterMethod::Ordinates => f64::from(r.scatter_hop),
+        _ => 1.0,
+    };
     let scatter = if multiple {
-        cube(r.scatter_res) * f64::from(r.scatter_dirs) * f64::from(r.scatter_orders - 1)
+        cube(r.scatter_res) * f64::from(r.scatter_dirs) * f64::from(r.scatter_orders - 1) * hop
     } else {
         0.0
     };

@@ -343,6 +343,7 @@ pub fn gpu_params(scene: &Scene) -> GpuParams {
         scatter_res: r.scatter_res,
         scatter_dirs: r.scatter_dirs,
         occlusion_res: r.occlusion_res,
+        scatter_hop: r.scatter_hop,
         ..GpuParams::default()
     }
 }

@@ -148,6 +148,11 @@ fn remedy(name: &str) -> &'static str {
         "density" => "use --density-format r8 or r16, or a smaller --size",
         "light volume" => "lower --light-res or use --light-format r16f",
         "frame" | "frame readback" => "lower --width/--height",
+        "scattering radiance per direction" => {
+            "lower render.scatter_res or render.scatter_dirs, or use scatter_method = \"transfer\""
+        }
+        "occlusion volume" => "lower render.occlusion_res",
+        n if n.starts_with("scattering ") => "lower render.scatter_res",
         _ => "use a smaller --size",
     }
 }

@@ -62,6 +62,7 @@ impl ScatterKey {
         shading.push(scene.render.scatter_orders as f32);
         shading.push(scene.render.scatter_method as u32 as f32);
         shading.push(scene.render.scatter_phase as u32 as f32);
+        shading.push(scene.render.scatter_hop as f32);
         shading.extend(l.color);
         shading.extend(scene.sky.radiance);
         ScatterKey {

@@ -419,6 +419,10 @@ pub struct RenderCfg {
     pub scatter_phase: ScatterPhase,
     /// Steps across the box's diagonal of the occlusion and scatter passes' marches.
     pub scatter_steps: u32,
+    /// Slices each characteristic of the discrete ordinates spans: a voxel reads the slice
+    /// this many upwind and integrates its ray that far (1: shortest and most diffusive;
+    /// at least `scatter_res`: every voxel marches its whole ray, as the transfer does).
+    pub scatter_hop: u32,
 }
 
 impl Default for ImageCfg {
@@ -526,6 +530,7 @@ impl Default for RenderCfg {
             scatter_method: ScatterMethod::Transfer,
             scatter_phase: ScatterPhase::P1,
             scatter_steps: 64,
+            scatter_hop: 4,
         }
     }
 }
@@ -671,6 +676,7 @@ impl Scene {
         range_u32("render.scatter_dirs", r.scatter_dirs, 1, 1024)?;
         range_u32("render.scatter_orders", r.scatter_orders, 2, 16)?;
         range_u32("render.scatter_steps", r.scatter_steps, 1, 100_000)?;
+        range_u32("render.scatter_hop", r.scatter_hop, 1, 256)?;
         if r.light_method == LightMethod::Sweep
             && r.shadows == ShadowMode::Precomputed
             && l.kind == LightKind::Point

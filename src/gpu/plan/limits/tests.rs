@@ -132,3 +132,25 @@ fn a_storage_buffer_over_its_range_is_refused() {
     );
     checked(&s, [32; 3], &limits).unwrap();
 }
+
+#[test]
+fn the_ordinates_radiance_buffer_names_its_keys_when_too_large() {
+    let mut s = Scene::builtin_default();
+    s.render.scattering = crate::model::scene::Scattering::Multiple;
+    s.material.diffuse = 1.0;
+    s.render.scatter_method = crate::model::scene::ScatterMethod::Ordinates;
+    // 128³ voxels × 256 directions × 32 bytes: 16 GiB in one buffer.
+    s.render.scatter_res = 128;
+    s.render.scatter_dirs = 256;
+    let err = message(checked(&s, [128; 3], &roomy()));
+    for part in [
+        "scattering radiance per direction",
+        "16.00 GiB",
+        "render.scatter_res or render.scatter_dirs",
+    ] {
+        assert!(err.contains(part), "{part}: {err}");
+    }
+    // The transfer keeps no per-direction radiance: the same grid fits.
+    s.render.scatter_method = crate::model::scene::ScatterMethod::Transfer;
+    checked(&s, [128; 3], &roomy()).unwrap();
+}
