@@ -92,6 +92,21 @@ fn scatter_configurations(base: &Scene) -> Vec<Scene> {
     out.into_iter().filter(|c| c.validate().is_ok()).collect()
 }
 
+/// The scattering pass's grid of `s`: res/dirs/orders, with the ordinates' hop.
+fn scatter_grid(s: &Scene) -> String {
+    let r = &s.render;
+    match r.scatter_method {
+        miga::model::scene::ScatterMethod::Octaves => format!("{}", r.scatter_res),
+        miga::model::scene::ScatterMethod::Transfer => {
+            format!("{}/{}/{}", r.scatter_res, r.scatter_dirs, r.scatter_orders)
+        }
+        miga::model::scene::ScatterMethod::Ordinates => format!(
+            "{}/{}/{} hop {}",
+            r.scatter_res, r.scatter_dirs, r.scatter_orders, r.scatter_hop
+        ),
+    }
+}
+
 /// A row's series: the shadow method, or the scattering method under `--scattering`.
 fn label(s: &Scene, scattering: bool) -> &'static str {
     if scattering {
@@ -138,6 +153,10 @@ pub struct Row {
     #[serde(flatten)]
     pub measured: Measured,
     pub frontier: bool,
+    /// Under `--scattering`: the pass's grid, `res/dirs/orders` (and `hop` for the
+    /// ordinates).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub scatter: Option<String>,
 }
 
 /// The configurations to run: for every method the primary steps, and for the light-volume
@@ -242,7 +261,7 @@ fn table(rows: &[Row]) -> String {
     let mut t = String::new();
     let _ = writeln!(
         t,
-        "  {:<6} {:>5} {:>6} {:>5} {:>5} {:>10} {:>10} {:>10} {:>9} {:>8}  frontier",
+        "  {:<9} {:>5} {:>6} {:>5} {:>5} {:>10} {:>10} {:>10} {:>9} {:>8}  frontier{}",
         "method",
         "steps",
         "shadow",
@@ -252,13 +271,17 @@ fn table(rows: &[Row]) -> String {
         "march ms",
         "total ms",
         "RMSE",
-        "max"
+        "max",
+        if rows.iter().any(|r| r.scatter.is_some()) {
+            "  grid"
+        } else {
+            ""
+        }
     );
     for r in rows {
         let m = &r.measured;
-        let _ = writeln!(
-            t,
-            "  {:<6} {:>5} {:>6} {:>5} {:>5} {:>10.2} {:>10.2} {:>10.2} {:>9.5} {:>8.4}  {}",
+        let line = format!(
+            "  {:<9} {:>5} {:>6} {:>5} {:>5} {:>10.2} {:>10.2} {:>10.2} {:>9.5} {:>8.4}  {:<8}  {}",
             r.method,
             r.steps,
             r.shadow_steps,
@@ -269,8 +292,10 @@ fn table(rows: &[Row]) -> String {
             m.total_gpu_ms,
             m.rmse,
             m.max_err,
-            if r.frontier { "*" } else { "" }
+            if r.frontier { "*" } else { "" },
+            r.scatter.as_deref().unwrap_or("")
         );
+        let _ = writeln!(t, "{}", line.trim_end());
     }
     t
 }
@@ -479,6 +504,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 light_format: r.light_format,
                 measured: m,
                 frontier: false,
+                scatter: args.scattering.then(|| scatter_grid(s)),
             });
         }
         bar.finish();
