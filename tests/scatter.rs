@@ -135,6 +135,22 @@ fn anisotropic_orders_match_the_reference_method() {
     assert!(e_iso.rmse < 0.15 * moments, "{e_iso:?} against {moments}");
 }
 
+/// `s` made a white furnace at extinction `k`: albedo 1, g = 0, no light, a sky of 0.5 and
+/// the same behind, on 16³ grids with 16 directions and 6 orders.
+fn furnace(mut s: Scene, k: f32) -> Scene {
+    s.material.extinction = k;
+    s.material.crumb_color = [1.0; 3];
+    s.material.phase_g = 0.0;
+    s.light.kind = LightKind::None;
+    s.sky.radiance = [0.5; 3];
+    s.image.background = [0.5; 3];
+    s.render.scatter_res = 16;
+    s.render.occlusion_res = 16;
+    s.render.scatter_dirs = 16;
+    s.render.scatter_orders = 6;
+    s
+}
+
 /// A white furnace: an albedo-1 medium under a uniform sky, nothing else, and the sky
 /// behind it: every pixel is the sky, whatever the medium. Lost energy (orders cut off, a
 /// coarse occlusion) shows as pixels darker than the sky; made-up energy as brighter.
@@ -149,18 +165,7 @@ fn white_furnace_is_uniformly_the_sky() {
     for (k, lo_bound, hi_bound, mean_bound) in
         [(2.0f32, 0.995, 1.005, 0.005), (8.0, 0.93, 1.15, 0.02)]
     {
-        let mut s = physical_scene();
-        s.material.extinction = k;
-        s.material.crumb_color = [1.0; 3];
-        s.material.phase_g = 0.0;
-        s.light.kind = LightKind::None;
-        s.sky.radiance = [0.5; 3];
-        s.image.background = [0.5; 3];
-        s.render.scatter_res = 16;
-        s.render.occlusion_res = 16;
-        s.render.scatter_dirs = 16;
-        s.render.scatter_orders = 6;
-        scenes.push((s, lo_bound, hi_bound, mean_bound));
+        scenes.push((furnace(physical_scene(), k), lo_bound, hi_bound, mean_bound));
     }
     let list: Vec<Scene> = scenes.iter().map(|(s, ..)| s.clone()).collect();
     let frames = render_validated(&v, &list);
@@ -306,18 +311,7 @@ fn ordinates_match_the_reference_transfer_and_keep_the_furnace() {
     let mut single = s.clone();
     single.render.scattering = Scattering::Single;
     single.sky.radiance = [0.0; 3];
-    let mut furnace = s.clone();
-    furnace.material.extinction = 2.0;
-    furnace.material.crumb_color = [1.0; 3];
-    furnace.material.phase_g = 0.0;
-    furnace.light.kind = LightKind::None;
-    furnace.sky.radiance = [0.5; 3];
-    furnace.image.background = [0.5; 3];
-    furnace.render.scatter_res = 16;
-    furnace.render.occlusion_res = 16;
-    furnace.render.scatter_dirs = 16;
-    furnace.render.scatter_orders = 6;
-    let frames = render_validated(&v, &[s.clone(), single.clone(), furnace]);
+    let frames = render_validated(&v, &[s.clone(), single.clone(), furnace(s.clone(), 2.0)]);
     let pixels = stratified_pixels(24, 16, 24 * 16, 1);
     let reference = Model::new(&s, &v).evaluate(&pixels);
     let reference_single = Model::new(&single, &v).evaluate(&pixels);

@@ -55,34 +55,31 @@ fn scatter_configurations(base: &Scene) -> Vec<Scene> {
     let mut out = Vec::new();
     let mut s = base.clone();
     s.render.scattering = miga::model::scene::Scattering::Multiple;
-    for (res, dirs, orders) in [
-        (16, 16, 2),
-        (16, 16, 4),
-        (16, 8, 6),
-        (16, 16, 6),
-        (16, 32, 6),
-        (16, 16, 10),
-        (24, 16, 6),
-        (32, 16, 6),
+    // The transfer around its defaults, then the discrete ordinates (the same orders, each
+    // direction swept through the grid) at both ends of their hop.
+    use miga::model::scene::ScatterMethod::{Ordinates, Transfer};
+    for (method, res, dirs, orders, hop) in [
+        (Transfer, 16, 16, 2, 1),
+        (Transfer, 16, 16, 4, 1),
+        (Transfer, 16, 8, 6, 1),
+        (Transfer, 16, 16, 6, 1),
+        (Transfer, 16, 32, 6, 1),
+        (Transfer, 16, 16, 10, 1),
+        (Transfer, 24, 16, 6, 1),
+        (Transfer, 32, 16, 6, 1),
+        (Ordinates, 16, 16, 6, 1),
+        (Ordinates, 16, 16, 6, 4),
+        (Ordinates, 16, 64, 6, 4),
+        (Ordinates, 32, 32, 6, 1),
+        (Ordinates, 32, 32, 6, 4),
     ] {
         let mut c = s.clone();
-        c.render.scatter_method = miga::model::scene::ScatterMethod::Transfer;
+        c.render.scatter_method = method;
         (c.render.scatter_res, c.render.scatter_dirs) = (res, dirs);
         c.render.scatter_orders = orders;
-        out.push(c);
-    }
-    // The discrete ordinates: the same orders, each direction swept through the grid.
-    for (res, dirs, hop) in [
-        (16, 16, 1),
-        (16, 16, 4),
-        (16, 64, 4),
-        (32, 32, 1),
-        (32, 32, 4),
-    ] {
-        let mut c = s.clone();
-        c.render.scatter_method = miga::model::scene::ScatterMethod::Ordinates;
-        (c.render.scatter_res, c.render.scatter_dirs) = (res, dirs);
-        c.render.scatter_hop = hop;
+        if method == Ordinates {
+            c.render.scatter_hop = hop;
+        }
         out.push(c);
     }
     let mut c = s;
