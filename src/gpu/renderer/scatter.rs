@@ -80,12 +80,10 @@ impl ScatterKey {
 #[derive(Default)]
 pub(super) struct ScatterVolumes {
     occlusion: Option<(OcclusionKey, Image)>,
-    /// Two sets of (order, running sum, their moments) volumes and the stages that filled
-    /// them.
-    scatter: Option<(ScatterKey, [Image; 8], u32)>,
-    /// Every direction's radiance at every voxel for the ordinates (a 32-byte placeholder
-    /// for the other methods).
-    radiance: Option<Buffer>,
+    /// Two sets of (order, running sum, their moments) volumes, the stages that filled
+    /// them, and every direction's radiance at every voxel for the ordinates (a 32-byte
+    /// placeholder for the other methods).
+    scatter: Option<(ScatterKey, [Image; 8], u32, Buffer)>,
     occlusion_passes: HashMap<Features, OcclusionPass>,
     scatter_passes: HashMap<Features, ScatterPass>,
     /// Sample counters the passes write when counting (one word per slice), not reported.
@@ -145,7 +143,6 @@ impl ScatterVolumes {
         }
         if !f.multiple {
             self.scatter = None;
-            self.radiance = None;
         }
         if !f.needs_occlusion() && !f.multiple {
             self.counters = None;
@@ -171,7 +168,7 @@ impl ScatterVolumes {
             } else {
                 scene.render.scatter_orders - 1
             };
-            if runs.occlusion || !self.scatter.as_ref().is_some_and(|(k, _, _)| *k == key) {
+            if runs.occlusion || !self.scatter.as_ref().is_some_and(|(k, ..)| *k == key) {
                 self.scatter = None;
                 let format = vk::Format::R16G16B16A16_SFLOAT;
                 let names = [
@@ -191,8 +188,6 @@ impl ScatterVolumes {
                 let images: [Image; 8] = images.try_into().map_err(|_| {
                     crate::error::Error::Internal("eight scattering volumes".into())
                 })?;
-                self.scatter = Some((key, images, stages));
-                self.radiance = None;
                 let (name, bytes) = if f.ordinates {
                     let n = u64::from(res).pow(3) * u64::from(scene.render.scatter_dirs);
                     ("scattering radiance per direction", 32 * n)
@@ -200,13 +195,14 @@ impl ScatterVolumes {
                     ("scattering radiance placeholder", 32)
                 };
                 check_memory(ctx, name, bytes)?;
-                self.radiance = Some(Buffer::new(
+                let radiance = Buffer::new(
                     ctx,
                     name,
                     bytes,
                     vk::BufferUsageFlags::STORAGE_BUFFER,
                     gpu_allocator::MemoryLocation::GpuOnly,
-                )?);
+                )?;
+                self.scatter = Some((key, images, stages, radiance));
                 runs.scatter = true;
             }
             if !self.scatter_passes.contains_key(f) {
@@ -237,7 +233,7 @@ impl ScatterVolumes {
     /// The multiple-scattering volume and its moment for the march (or `placeholder`).
     pub fn scatter<'a>(&'a self, f: &Features, placeholder: &'a Image) -> [&'a Image; 2] {
         match (&self.scatter, f.multiple) {
-            (Some((_, images, stages)), true) => {
+            (Some((_, images, stages, _)), true) => {
                 let set = 4 * ScatterPass::result_index(*stages);
                 [&images[set + 1], &images[set + 3]]
             }
@@ -277,8 +273,8 @@ impl ScatterVolumes {
             }
         }
         if runs.scatter {
-            if let (Some(pass), Some((key, v, stages)), Some(radiance)) =
-                (self.scatter_passes.get(f), &self.scatter, &self.radiance)
+            if let (Some(pass), Some((key, v, stages, radiance))) =
+                (self.scatter_passes.get(f), &self.scatter)
             {
                 let inputs = ScatterInputs {
                     params,
