@@ -95,6 +95,23 @@ vec3 source(vec3 q, vec3 w) {
     return src;
 }
 
+// One substep of length seg centred at q on a ray that reaches x travelling −w: what it
+// scatters towards x, ∫ T σs ds = T(start) · a · (1 − e^(−σ seg)) times the source, into
+// psi (and the bare weight into f), behind the optical depth tau it then extends.
+void scatter_segment(vec3 q, float seg, vec3 w, inout float tau, inout vec3 psi, inout vec3 f) {
+    float crust;
+    float sigma = P.extinction * material_density(q, crust);
+    if (sigma <= 0.0) {
+        return;
+    }
+    vec3 a = albedo_at(browning_at(q)) * P.diffuse;
+    float x_seg = sigma * seg;
+    vec3 weight = exp(-tau) * a * (1.0 - exp(-x_seg));
+    psi += weight * source(q, w);
+    f += weight;
+    tau += x_seg;
+}
+
 // Ψ₂ and f along one direction, accumulated into `psi` and `f`; with g ≠ 0 the direction's
 // share of the moment into `moment`.
 void march_direction(vec3 x, vec3 w, inout vec3 psi, inout vec3 f, inout vec3 moment) {
@@ -104,7 +121,6 @@ void march_direction(vec3 x, vec3 w, inout vec3 psi, inout vec3 f, inout vec3 mo
     float t_start = max(span.x, 0.0);
     float t_end = span.y;
     float h = P.scatter_step;
-    float diffuse = P.diffuse;
     float tau = 0.0;
     uint n = t_end > t_start ? uint(ceil((t_end - t_start) / h)) : 0u;
     for (uint i = 0u; i < n; ++i) {
@@ -117,18 +133,7 @@ void march_direction(vec3 x, vec3 w, inout vec3 psi, inout vec3 f, inout vec3 mo
             continue;
         }
         g_shadow_samples += 1u;
-        float crust;
-        float sigma = P.extinction * material_density(q, crust);
-        if (sigma <= 0.0) {
-            continue;
-        }
-        vec3 a = albedo_at(browning_at(q)) * diffuse;
-        float x_seg = sigma * seg;
-        // ∫ over the segment of T σs ds = T(start) · a · (1 − e^(−σ seg)).
-        vec3 weight = exp(-tau) * a * (1.0 - exp(-x_seg));
-        psi += weight * source(q, w);
-        f += weight;
-        tau += x_seg;
+        scatter_segment(q, seg, w, tau, psi, f);
         if (tau > TAU_OPAQUE) {
             break;
         }
@@ -202,7 +207,6 @@ void sweep_voxel(uvec3 id) {
     bool inside = all(greaterThanEqual(at, vec2(0.0))) && all(lessThanEqual(at, vec2(float(n - 1u))));
     bool upwind = S.step >= hop && span.y >= t_up && inside;
     float t_hi = upwind ? t_up : span.y;
-    float diffuse = P.diffuse;
     vec3 psi = vec3(0.0);
     vec3 f = vec3(0.0);
     float tau = 0.0;
@@ -211,19 +215,8 @@ void sweep_voxel(uvec3 id) {
         uint steps = uint(ceil((t_hi - t_lo) / P.scatter_step));
         float seg = (t_hi - t_lo) / float(steps);
         for (uint i = 0u; i < steps; ++i) {
-            vec3 q = x + dv * (t_lo + (float(i) + 0.5) * seg);
             samples += 1u;
-            float crust;
-            float sigma = P.extinction * material_density(q, crust);
-            if (sigma <= 0.0) {
-                continue;
-            }
-            vec3 alb = albedo_at(browning_at(q)) * diffuse;
-            float x_seg = sigma * seg;
-            vec3 weight = exp(-tau) * alb * (1.0 - exp(-x_seg));
-            psi += weight * source(q, w);
-            f += weight;
-            tau += x_seg;
+            scatter_segment(x + dv * (t_lo + (float(i) + 0.5) * seg), seg, w, tau, psi, f);
         }
     }
     if (upwind) {

@@ -6,7 +6,7 @@ use super::common::{load_volume, open_context, SceneArgs};
 use super::measure::{measure, method_label, MeasureArgs, Measured, Reference};
 use super::plot;
 use miga::gpu::renderer::Renderer;
-use miga::model::scene::{LightFormat, LightMethod, Scene, ShadowMode};
+use miga::model::scene::{LightFormat, LightMethod, ScatterMethod, Scene, ShadowMode};
 use serde::Serialize;
 use serde_json::json;
 use std::fmt::Write as _;
@@ -55,18 +55,18 @@ fn scatter_configurations(base: &Scene) -> Vec<Scene> {
     let mut out = Vec::new();
     let mut s = base.clone();
     s.render.scattering = miga::model::scene::Scattering::Multiple;
-    // The transfer around its defaults, then the discrete ordinates (the same orders, each
-    // direction swept through the grid) at both ends of their hop.
-    use miga::model::scene::ScatterMethod::{Ordinates, Transfer};
+    // The transfer around its defaults (which reads no hop), then the discrete ordinates
+    // (the same orders, each direction swept through the grid) at both ends of their hop.
+    use ScatterMethod::{Ordinates, Transfer};
     for (method, res, dirs, orders, hop) in [
-        (Transfer, 16, 16, 2, 1),
-        (Transfer, 16, 16, 4, 1),
-        (Transfer, 16, 8, 6, 1),
-        (Transfer, 16, 16, 6, 1),
-        (Transfer, 16, 32, 6, 1),
-        (Transfer, 16, 16, 10, 1),
-        (Transfer, 24, 16, 6, 1),
-        (Transfer, 32, 16, 6, 1),
+        (Transfer, 16, 16, 2, 4),
+        (Transfer, 16, 16, 4, 4),
+        (Transfer, 16, 8, 6, 4),
+        (Transfer, 16, 16, 6, 4),
+        (Transfer, 16, 32, 6, 4),
+        (Transfer, 16, 16, 10, 4),
+        (Transfer, 24, 16, 6, 4),
+        (Transfer, 32, 16, 6, 4),
         (Ordinates, 16, 16, 6, 1),
         (Ordinates, 16, 16, 6, 4),
         (Ordinates, 16, 64, 6, 4),
@@ -77,13 +77,11 @@ fn scatter_configurations(base: &Scene) -> Vec<Scene> {
         c.render.scatter_method = method;
         (c.render.scatter_res, c.render.scatter_dirs) = (res, dirs);
         c.render.scatter_orders = orders;
-        if method == Ordinates {
-            c.render.scatter_hop = hop;
-        }
+        c.render.scatter_hop = hop;
         out.push(c);
     }
     let mut c = s;
-    c.render.scatter_method = miga::model::scene::ScatterMethod::Octaves;
+    c.render.scatter_method = ScatterMethod::Octaves;
     c.render.scatter_res = 64;
     out.push(c);
     out.into_iter().filter(|c| c.validate().is_ok()).collect()
@@ -93,11 +91,11 @@ fn scatter_configurations(base: &Scene) -> Vec<Scene> {
 fn scatter_grid(s: &Scene) -> String {
     let r = &s.render;
     match r.scatter_method {
-        miga::model::scene::ScatterMethod::Octaves => format!("{}", r.scatter_res),
-        miga::model::scene::ScatterMethod::Transfer => {
+        ScatterMethod::Octaves => format!("{}", r.scatter_res),
+        ScatterMethod::Transfer => {
             format!("{}/{}/{}", r.scatter_res, r.scatter_dirs, r.scatter_orders)
         }
-        miga::model::scene::ScatterMethod::Ordinates => format!(
+        ScatterMethod::Ordinates => format!(
             "{}/{}/{} hop {}",
             r.scatter_res, r.scatter_dirs, r.scatter_orders, r.scatter_hop
         ),

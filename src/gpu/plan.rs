@@ -666,5 +666,6 @@ fn human_bytes(b: u64) -> String {
 pub mod limits;
 pub mod scale;
 mod scatter;
+pub use scatter::radiance_entries;
 #[cfg(test)]
 mod tests;

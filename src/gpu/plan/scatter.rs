@@ -111,10 +111,9 @@ pub(super) fn plan(
                 PlannedResource::image3d(name, [n; 3], Format::Rgba16f, Lifetime::Cached)
             }));
             resources.push(if r.scatter_method == ScatterMethod::Ordinates {
-                // Two RGBA f32 per direction and voxel.
                 PlannedResource::buffer(
                     "scattering radiance per direction",
-                    2 * u64::from(r.scatter_res).pow(3) * u64::from(dirs),
+                    radiance_entries(scene),
                     Format::Rgba32f,
                     Lifetime::Cached,
                 )
@@ -139,6 +138,13 @@ pub(super) fn plan(
             Lifetime::Cached,
         ));
     }
+}
+
+/// RGBA f32 entries of the ordinates' radiance buffer: two per direction and voxel (what
+/// arrived, and the transfer's weight along it).
+pub fn radiance_entries(scene: &Scene) -> u64 {
+    let r = &scene.render;
+    2 * u64::from(r.scatter_res).pow(3) * u64::from(r.scatter_dirs)
 }
 
 /// The scatter pass's two sets of (order, running sum, their first moments) volumes, as

@@ -189,8 +189,8 @@ impl ScatterVolumes {
                     crate::error::Error::Internal("eight scattering volumes".into())
                 })?;
                 let (name, bytes) = if f.ordinates {
-                    let n = u64::from(res).pow(3) * u64::from(scene.render.scatter_dirs);
-                    ("scattering radiance per direction", 32 * n)
+                    let entries = crate::gpu::plan::radiance_entries(scene);
+                    ("scattering radiance per direction", 16 * entries)
                 } else {
                     ("scattering radiance placeholder", 32)
                 };
