@@ -255,7 +255,8 @@ pub const SPEC_CONSTANTS: &[SpecConstant] = &[
     spec("MULTIPLE", SpecTy::Bool, 0, "Add the multiple-scattering volume's in-scattered radiance (shaders/scatter.comp)."),
     spec("SKY", SpecTy::Bool, 0, "A sky (constant environment radiance P.sky) seen through the occlusion volume."),
     spec("OCTAVES", SpecTy::Bool, 0, "The multiple-scattering pass uses Wrenninge's octaves instead of the transfer."),
-    spec("P1", SpecTy::Bool, 0, "The transfer's orders carry their first moments and scatter by HG's first two Legendre terms (g != 0, scatter_phase = \"p1\")."),
+    spec("P1", SpecTy::Bool, 0, "The transfer's orders carry their first moments and scatter by HG's first two Legendre terms (g != 0, scatter_phase = \"p1\" or \"p2\")."),
+    spec("P2", SpecTy::Bool, 0, "With P1, the sum of the orders also carries its quadrupole moment and the march's last event takes HG's l = 2 term (scatter_phase = \"p2\")."),
     spec("ORDINATES", SpecTy::Bool, 0, "The multiple-scattering pass sweeps the grid once per direction (discrete ordinates) into the RADIANCE buffer, then sums it per voxel."),
 ];
 
@@ -367,6 +368,7 @@ pub const MARCH: PassLayout = PassLayout {
         slot("OCCLUSION", Descriptor::Sampled, Use::Read),
         slot("SCATTER", Descriptor::Sampled, Use::Read),
         slot("SCATTER_MOMENT", Descriptor::Sampled, Use::Read),
+        slot("SCATTER_QUAD", Descriptor::Sampled, Use::Read),
     ],
 };
 
@@ -434,6 +436,8 @@ pub const SCATTER: PassLayout = PassLayout {
         OCCUPANCY,
         COUNTERS,
         slot("RADIANCE", Descriptor::StorageBuffer, Use::ReadWrite),
+        slot("PREV_SUM_QUAD", Descriptor::Sampled, Use::Read),
+        slot("SUM_QUAD", Descriptor::StorageImage, Use::Write),
     ],
 };
 

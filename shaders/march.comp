@@ -16,6 +16,7 @@ layout(set = PASS_SET, binding = TARGET_BINDING, rgba32f) uniform writeonly imag
 
 layout(set = PASS_SET, binding = OCCLUSION_BINDING) uniform sampler3D occlusion_tex;
 layout(set = PASS_SET, binding = SCATTER_BINDING) uniform sampler3D scatter_tex;
+layout(set = PASS_SET, binding = SCATTER_QUAD_BINDING) uniform sampler3D scatter_quad_tex;
 layout(set = PASS_SET, binding = SCATTER_MOMENT_BINDING) uniform sampler3D scatter_moment_tex;
 
 // Faint specular from the density gradient (the surface normal of the crumb's walls), by the
@@ -101,9 +102,13 @@ void main() {
         }
         if (MULTIPLE) {
             vec3 ms = texture(scatter_tex, q).rgb;
-            if (P1) {
+            if (P2) {
                 // The last event, light arriving from ω scattered towards the camera
-                // (travel −dir): cos θ = ω·dir.
+                // (travel −dir): cos θ = ω·dir, with HG's l = 2 term.
+                vec4 m = texture(scatter_moment_tex, q);
+                ms *= p2_gain(ms, m.xyz, texture(scatter_quad_tex, q), m.w, dir);
+            } else if (P1) {
+                // The last event, as above, by HG's first two terms.
                 ms *= p1_gain(ms, texture(scatter_moment_tex, q).xyz, dir);
             }
             c += albedo * P.diffuse * ms;

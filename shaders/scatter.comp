@@ -28,6 +28,15 @@
 // front-lit RMSE from 3.5× to 2.7× the noise and the backlit bias from −24% to −13%
 // (docs/light-methods.md). With g = 0 nothing reads the moments and the images are those
 // of the isotropic transfer, bit for bit.
+//
+// With P2 (scatter_phase = "p2", the default) every order's sum also keeps the quadrupole
+// moment of what the directions brought, Q = (1/n) Σ_j (ω_j ω_jᵀ − I/3) L̄_j (five values:
+// Qxx, Qyy, Qxy, Qxz in the SUM_QUAD volume, Qyz in the sum moment's w; Qzz = −Qxx − Qyy),
+// and the march's last event takes HG's l = 2 term too (phase.glsl's p2_gain). The orders
+// among themselves stay P1: measured against Mitsuba at g = 0.5, the last event was where
+// P1's truncation showed (a forward-peaked field seen sideways is too bright under P1),
+// where the exact HG between the ordinates' directions in every order changed the image by
+// under 0.3% at three times the pass's cost (docs/light-methods.md).
 
 layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
@@ -54,6 +63,8 @@ layout(set = PASS_SET, binding = PREV_ORDER_MOMENT_BINDING) uniform sampler3D pr
 layout(set = PASS_SET, binding = PREV_SUM_MOMENT_BINDING) uniform sampler3D prev_sum_moment_tex;
 layout(set = PASS_SET, binding = ORDER_MOMENT_BINDING) uniform writeonly image3D order_moment_img;
 layout(set = PASS_SET, binding = SUM_MOMENT_BINDING) uniform writeonly image3D sum_moment_img;
+layout(set = PASS_SET, binding = PREV_SUM_QUAD_BINDING) uniform sampler3D prev_sum_quad_tex;
+layout(set = PASS_SET, binding = SUM_QUAD_BINDING) uniform writeonly image3D sum_quad_img;
 
 // ORDINATES: every direction's radiance at every voxel, two vec4 per entry (what arrived
 // from the direction, rgb; and the transfer's weight f along it, rgb), entry
@@ -112,9 +123,35 @@ void scatter_segment(vec3 q, float seg, vec3 w, inout float tau, inout vec3 psi,
     tau += x_seg;
 }
 
+// The angular moments of what the directions brought: the first (P1) and the second,
+// ω ωᵀ L̄ summed (P2; its diagonal and off-diagonal xy, xz, yz), the quadrupole once the
+// trace's share is taken out (`quadrupole`).
+struct Moments {
+    vec3 first;
+    vec3 diag;
+    vec3 off;
+};
+
+// Adds direction w's share, the channels' mean of `brought`, to `m`.
+void add_moments(inout Moments m, vec3 w, vec3 brought) {
+    float l = (brought.r + brought.g + brought.b) / 3.0;
+    m.first += w * l;
+    if (P2) {
+        m.diag += w * w * l;
+        m.off += vec3(w.x * w.y, w.x * w.z, w.y * w.z) * l;
+    }
+}
+
+// The quadrupole's five values (Qxx, Qyy, Qxy, Qxz; Qyz) from the second moment and the
+// channels' mean `mean` of the radiance they belong to (both already divided by n).
+vec4 quadrupole(Moments m, float mean, out float qyz) {
+    qyz = m.off.z;
+    return vec4(m.diag.x - mean / 3.0, m.diag.y - mean / 3.0, m.off.x, m.off.y);
+}
+
 // Ψ₂ and f along one direction, accumulated into `psi` and `f`; with g ≠ 0 the direction's
-// share of the moment into `moment`.
-void march_direction(vec3 x, vec3 w, inout vec3 psi, inout vec3 f, inout vec3 moment) {
+// share of the moments into `moments`.
+void march_direction(vec3 x, vec3 w, inout vec3 psi, inout vec3 f, inout Moments moments) {
     vec3 psi_before = psi;
     vec3 dv = w / P.vol_size;
     vec2 span = material_interval(x, dv);
@@ -139,8 +176,7 @@ void march_direction(vec3 x, vec3 w, inout vec3 psi, inout vec3 f, inout vec3 mo
         }
     }
     if (P1) {
-        vec3 brought = psi - psi_before;
-        moment += w * ((brought.r + brought.g + brought.b) / 3.0);
+        add_moments(moments, w, psi - psi_before);
     }
 }
 
@@ -268,7 +304,7 @@ void main() {
     uint dirs = P.scatter_dirs;
     vec3 psi = vec3(0.0);
     vec3 f = vec3(0.0);
-    vec3 moment = vec3(0.0);
+    Moments moments = Moments(vec3(0.0), vec3(0.0), vec3(0.0));
     if (ORDINATES) {
         uint voxel = (id.z * n + id.y) * n + id.x;
         for (uint j = 0u; j < dirs; ++j) {
@@ -277,32 +313,47 @@ void main() {
             psi += brought;
             f += radiance.entries[2u * e + 1u].rgb;
             if (P1) {
-                moment += fibonacci_dir(j, dirs) * ((brought.r + brought.g + brought.b) / 3.0);
+                add_moments(moments, fibonacci_dir(j, dirs), brought);
             }
         }
     } else {
         for (uint j = 0u; j < dirs; ++j) {
-            march_direction(x, fibonacci_dir(j, dirs), psi, f, moment);
+            march_direction(x, fibonacci_dir(j, dirs), psi, f, moments);
         }
     }
-    psi /= float(dirs);
-    f /= float(dirs);
-    moment /= float(dirs);
+    float n_dirs = float(dirs);
+    psi /= n_dirs;
+    f /= n_dirs;
+    vec3 moment = moments.first / n_dirs;
+    float qyz = 0.0;
+    vec4 quad = vec4(0.0);
+    if (P2) {
+        moments.diag /= n_dirs;
+        moments.off /= n_dirs;
+        quad = quadrupole(moments, (psi.r + psi.g + psi.b) / 3.0, qyz);
+    }
     vec3 sum = psi;
-    vec3 sum_moment = moment;
+    vec4 sum_moment = vec4(moment, qyz);
+    vec4 sum_quad = quad;
     if (S.stage > 0u) {
         sum += texelFetch(prev_sum_tex, ivec3(id), 0).rgb;
-        sum_moment += texelFetch(prev_sum_moment_tex, ivec3(id), 0).xyz;
+        sum_moment += texelFetch(prev_sum_moment_tex, ivec3(id), 0);
+        if (P2) {
+            sum_quad += texelFetch(prev_sum_quad_tex, ivec3(id), 0);
+        }
     }
     if (S.last != 0u) {
         vec3 tail = f / max(1.0 - f, vec3(MIN_ESCAPE));
+        float tail_mean = (tail.r + tail.g + tail.b) / 3.0;
         sum += psi * tail;
-        sum_moment += moment * ((tail.r + tail.g + tail.b) / 3.0);
+        sum_moment += vec4(moment, qyz) * tail_mean;
+        sum_quad += quad * tail_mean;
     }
     imageStore(order_img, ivec3(id), vec4(psi, 1.0));
     imageStore(sum_img, ivec3(id), vec4(sum, 1.0));
     imageStore(order_moment_img, ivec3(id), vec4(moment, 0.0));
-    imageStore(sum_moment_img, ivec3(id), vec4(sum_moment, 0.0));
+    imageStore(sum_moment_img, ivec3(id), sum_moment);
+    imageStore(sum_quad_img, ivec3(id), sum_quad);
     if (COUNT_SAMPLES && !ORDINATES) {
         atomicAdd(counters.rows[id.z], g_shadow_samples);
     }

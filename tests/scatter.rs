@@ -113,18 +113,24 @@ fn anisotropic_orders_match_the_reference_method() {
     // The orders without their moments (the method before P1), kept to compare against.
     let mut iso_orders = s.clone();
     iso_orders.render.scatter_phase = ScatterPhase::Isotropic;
-    let frames = render_validated(&v, &[s.clone(), iso_orders.clone()]);
+    // The last event by the first moment alone (P1), without the default's quadrupole.
+    let mut p1 = s.clone();
+    p1.render.scatter_phase = ScatterPhase::P1;
+    let frames = render_validated(&v, &[s.clone(), iso_orders.clone(), p1.clone()]);
     let pixels = stratified_pixels(24, 16, 24 * 16, 1);
     let reference = Model::new(&s, &v).evaluate(&pixels);
     let isotropic = Model::new(&iso, &v).evaluate(&pixels);
     let reference_iso_orders = Model::new(&iso_orders, &v).evaluate(&pixels);
+    let reference_p1 = Model::new(&p1, &v).evaluate(&pixels);
     let effect = rms_diff(&reference, &isotropic);
     let moments = rms_diff(&reference, &reference_iso_orders);
+    let quadrupole = rms_diff(&reference, &reference_p1);
     let e = error_stats(&frames[0], &pixels, &reference);
     let e_iso = error_stats(&frames[1], &pixels, &reference_iso_orders);
+    let e_p1 = error_stats(&frames[2], &pixels, &reference_p1);
     eprintln!(
-        "g = 0.7 backlit: RMSE {e:?}, isotropic orders {e_iso:?}; effect of g {effect}, of \
-         the moments {moments}"
+        "g = 0.7 backlit: RMSE {e:?}, isotropic orders {e_iso:?}, P1 {e_p1:?}; effect of g \
+         {effect}, of the moments {moments}, of the quadrupole {quadrupole}"
     );
     assert!(effect > 0.02, "g must change the image: {effect}");
     assert!(
@@ -133,6 +139,36 @@ fn anisotropic_orders_match_the_reference_method() {
     );
     assert!(e.rmse < 0.15 * moments, "{e:?} against {moments}");
     assert!(e_iso.rmse < 0.15 * moments, "{e_iso:?} against {moments}");
+    assert!(e_p1.rmse < 0.15 * moments, "{e_p1:?} against {moments}");
+    // The quadrupole's own share: what it changes on the GPU (P2 frame − P1 frame) against
+    // what it changes in the reference, which the error both frames share cancels out of.
+    let at = |f: &miga::gpu::renderer::Frame| -> Vec<[f64; 3]> {
+        pixels
+            .iter()
+            .map(|&(x, y)| f.rgb(x, y).map(f64::from))
+            .collect()
+    };
+    let (gpu_p2, gpu_p1) = (at(&frames[0]), at(&frames[2]));
+    let gpu_change: Vec<[f64; 3]> = gpu_p2
+        .iter()
+        .zip(&gpu_p1)
+        .map(|(a, b)| std::array::from_fn(|c| a[c] - b[c]))
+        .collect();
+    let reference_change: Vec<[f64; 3]> = reference
+        .iter()
+        .zip(&reference_p1)
+        .map(|(a, b)| std::array::from_fn(|c| a[c] - b[c]))
+        .collect();
+    let quad_error = rms_diff(&gpu_change, &reference_change);
+    eprintln!("the quadrupole's change: GPU against reference {quad_error} of {quadrupole}");
+    assert!(
+        quadrupole > 0.01,
+        "the quadrupole must change the image: {quadrupole}"
+    );
+    assert!(
+        quad_error < 0.1 * quadrupole,
+        "{quad_error} against {quadrupole}"
+    );
 }
 
 /// `s` made a white furnace at extinction `k`: albedo 1, g = 0, no light, a sky of 0.5 and

@@ -30,3 +30,19 @@ float p1_gain(vec3 psi, vec3 m, vec3 w) {
     float mean = (psi.r + psi.g + psi.b) / 3.0;
     return mean > 1e-20 ? max(1.0 + 3.0 * P.phase_g * dot(m, w) / mean, 0.0) : 1.0;
 }
+
+// The P2 phase weight for the march's last event: radiance psi whose channels' mean has
+// first moment m and quadrupole q (Qxx, Qyy, Qxy, Qxz) with qyz (shaders/scatter.comp),
+// scattered on in travel direction −w: HG's first three Legendre terms,
+// 1 + (3g m·w + (15/2) g² wᵀQw) / ψ̄ (the l = 2 term of 4π p is 5g² P₂(cos θ), and a
+// radiance (15/2) ωᵀQω has quadrupole Q), never below 0.
+float p2_gain(vec3 psi, vec3 m, vec4 q, float qyz, vec3 w) {
+    float mean = (psi.r + psi.g + psi.b) / 3.0;
+    if (mean <= 1e-20) {
+        return 1.0;
+    }
+    float g = P.phase_g;
+    float wqw = q.x * (w.x * w.x - w.z * w.z) + q.y * (w.y * w.y - w.z * w.z)
+        + 2.0 * (q.z * w.x * w.y + q.w * w.x * w.z + qyz * w.y * w.z);
+    return max(1.0 + (3.0 * g * dot(m, w) + 7.5 * g * g * wqw) / mean, 0.0);
+}

@@ -87,16 +87,18 @@ fn runs(scene: &Scene, compare: bool) -> Vec<(String, Scene)> {
                 with(&|s| s.render.scatter_method = other),
             ));
         }
-        // With g ≠ 0, the transfer's other phase treatment (P1 moments or isotropic orders).
+        // With g ≠ 0, the transfer's other phase treatments (the last event's quadrupole,
+        // P1 throughout, isotropic orders).
         if scene.material.phase_g != 0.0 && scene.render.scatter_method == ScatterMethod::Transfer {
-            let phase = match scene.render.scatter_phase {
-                ScatterPhase::P1 => ScatterPhase::Isotropic,
-                ScatterPhase::Isotropic => ScatterPhase::P1,
-            };
-            runs.push((
-                format!("multiple_transfer_{}", phase.name()),
-                with(&|s| s.render.scatter_phase = phase),
-            ));
+            let phases = [ScatterPhase::P2, ScatterPhase::P1, ScatterPhase::Isotropic]
+                .into_iter()
+                .filter(|&p| p != scene.render.scatter_phase);
+            for phase in phases {
+                runs.push((
+                    format!("multiple_transfer_{}", phase.name()),
+                    with(&|s| s.render.scatter_phase = phase),
+                ));
+            }
         }
         runs.push((
             "single".to_string(),

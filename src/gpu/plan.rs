@@ -433,6 +433,7 @@ fn march_pass(f: &Features) -> PlannedPass {
     if f.multiple {
         reads.push("scattering sum 0|1");
         reads.push("scattering sum moment 0|1");
+        reads.push("scattering sum quadrupole 0|1");
     }
     PlannedPass {
         name: "march",
@@ -666,6 +667,6 @@ fn human_bytes(b: u64) -> String {
 pub mod limits;
 pub mod scale;
 mod scatter;
-pub use scatter::radiance_entries;
+pub use scatter::{radiance_entries, SCATTER_VOLUMES};
 #[cfg(test)]
 mod tests;

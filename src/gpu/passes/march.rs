@@ -25,10 +25,10 @@ pub struct MarchInputs<'a> {
     pub occupancy: &'a Buffer,
     /// Per-row sample counters.
     pub counters: &'a Buffer,
-    /// The occlusion volume (sky), the multiple-scattering volume and its first moment (read
-    /// with g ≠ 0), or placeholders.
+    /// The occlusion volume (sky), the multiple-scattering volume, its first moment and its
+    /// quadrupole (read with g ≠ 0), or placeholders.
     pub occlusion: &'a Image,
-    pub scatter: [&'a Image; 2],
+    pub scatter: [&'a Image; 3],
 }
 
 /// The primary march for one set of shader features.
@@ -75,6 +75,7 @@ impl MarchPass {
                 ("OCCLUSION", Resource::Sampled(occlusion, sampler)),
                 ("SCATTER", Resource::Sampled(scatter[0], sampler)),
                 ("SCATTER_MOMENT", Resource::Sampled(scatter[1], sampler)),
+                ("SCATTER_QUAD", Resource::Sampled(scatter[2], sampler)),
             ],
         );
         bindings.write(ctx, self.pipeline.set);

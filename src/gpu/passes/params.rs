@@ -42,8 +42,12 @@ pub struct Features {
     pub sky: bool,
     /// The multiple-scattering pass uses the octaves instead of the transfer.
     pub octaves: bool,
-    /// The transfer's orders carry their first moments (g ≠ 0, `scatter_phase = "p1"`).
+    /// The transfer's orders carry their first moments (g ≠ 0, `scatter_phase = "p1"` or
+    /// `"p2"`).
     pub p1: bool,
+    /// The sum of the orders also carries its quadrupole moment for the march's last event
+    /// (g ≠ 0, `scatter_phase = "p2"`).
+    pub p2: bool,
     /// The multiple-scattering pass finds each direction's radiance by sweeping the grid
     /// (discrete ordinates) instead of marching from every voxel.
     pub ordinates: bool,
@@ -87,7 +91,11 @@ impl Features {
             p1: needs_multiple(scene)
                 && scene.material.phase_g != 0.0
                 && scene.render.scatter_method != ScatterMethod::Octaves
-                && scene.render.scatter_phase == ScatterPhase::P1,
+                && scene.render.scatter_phase != ScatterPhase::Isotropic,
+            p2: needs_multiple(scene)
+                && scene.material.phase_g != 0.0
+                && scene.render.scatter_method != ScatterMethod::Octaves
+                && scene.render.scatter_phase == ScatterPhase::P2,
             ordinates: needs_multiple(scene)
                 && scene.render.scatter_method == ScatterMethod::Ordinates,
         }
@@ -113,6 +121,7 @@ impl Features {
         c[spec_id::SKY] = self.sky.into();
         c[spec_id::OCTAVES] = self.octaves.into();
         c[spec_id::P1] = self.p1.into();
+        c[spec_id::P2] = self.p2.into();
         c[spec_id::ORDINATES] = self.ordinates.into();
         c
     }

@@ -25,10 +25,10 @@ pub struct ScatterInputs<'a> {
     pub light: &'a Image,
     /// The occlusion volume, or a placeholder without a sky.
     pub occlusion: &'a Image,
-    /// Two sets of (order, running sum, order's moment, sum's moment) volumes: stage k
-    /// writes set k mod 2 and reads the other; the last stage's sum (and its moment, read
-    /// with g ≠ 0) is the multiple-scattering volume.
-    pub volumes: [[&'a Image; 4]; 2],
+    /// Two sets of (order, running sum, order's moment, sum's moment, sum's quadrupole)
+    /// volumes: stage k writes set k mod 2 and reads the other; the last stage's sum (and its
+    /// moments, read with g ≠ 0) is the multiple-scattering volume.
+    pub volumes: [[&'a Image; 5]; 2],
     /// Stages to run (orders computed explicitly, minus one).
     pub stages: u32,
     pub occupancy: &'a Buffer,
@@ -93,8 +93,9 @@ impl ScatterPass {
         };
         let bindings: Vec<_> = (0..self.pipelines.len().min(stages as usize))
             .map(|n| {
-                let [order, sum, order_moment, sum_moment] = i.volumes[n];
-                let [prev_order, prev_sum, prev_order_moment, prev_sum_moment] = i.volumes[1 - n];
+                let [order, sum, order_moment, sum_moment, sum_quad] = i.volumes[n];
+                let [prev_order, prev_sum, prev_order_moment, prev_sum_moment, prev_sum_quad] =
+                    i.volumes[1 - n];
                 PassBindings::new(
                     &SCATTER,
                     &[
@@ -119,6 +120,8 @@ impl ScatterPass {
                         ("OCCUPANCY", Resource::Buffer(i.occupancy.handle)),
                         ("COUNTERS", Resource::Buffer(i.counters.handle)),
                         ("RADIANCE", Resource::Buffer(i.radiance.handle)),
+                        ("PREV_SUM_QUAD", Resource::Sampled(prev_sum_quad, i.sampler)),
+                        ("SUM_QUAD", Resource::Storage(sum_quad)),
                     ],
                 )
             })
@@ -173,7 +176,7 @@ fn push(pipeline: &ComputePipeline, cmd: vk::CommandBuffer, words: [u32; 4]) {
 const RADIANCE: Usage = Usage::of(&SCATTER.slot("RADIANCE"));
 
 /// Each stage's written slot, the slot through which the next stage reads it, and how.
-const STAGES: [(&str, &str, Usage); 4] = [
+const STAGES: [(&str, &str, Usage); 5] = [
     (
         "ORDER",
         "PREV_ORDER",
@@ -189,5 +192,10 @@ const STAGES: [(&str, &str, Usage); 4] = [
         "SUM_MOMENT",
         "PREV_SUM_MOMENT",
         Usage::of(&SCATTER.slot("PREV_SUM_MOMENT")),
+    ),
+    (
+        "SUM_QUAD",
+        "PREV_SUM_QUAD",
+        Usage::of(&SCATTER.slot("PREV_SUM_QUAD")),
     ),
 ];

@@ -59,7 +59,7 @@ pub(super) fn plan(
             "occupancy bricks",
         ],
         writes: if why_not.is_none() {
-            VOLUMES
+            SCATTER_VOLUMES
                 .into_iter()
                 .chain(["scatter sample counters"])
                 .chain(
@@ -106,7 +106,7 @@ pub(super) fn plan(
     match why_not {
         Some(why) => left_out.push(format!("multiple-scattering pass and volumes: {why}")),
         None => {
-            resources.extend(VOLUMES.map(|name| {
+            resources.extend(SCATTER_VOLUMES.map(|name| {
                 let n = r.scatter_res;
                 PlannedResource::image3d(name, [n; 3], Format::Rgba16f, Lifetime::Cached)
             }));
@@ -147,15 +147,17 @@ pub fn radiance_entries(scene: &Scene) -> u64 {
     2 * u64::from(r.scatter_res).pow(3) * u64::from(r.scatter_dirs)
 }
 
-/// The scatter pass's two sets of (order, running sum, their first moments) volumes, as
-/// they are allocated.
-const VOLUMES: [&str; 8] = [
+/// The scatter pass's two sets of (order, running sum, their first moments, the sum's
+/// quadrupole) volumes, as the renderer allocates them.
+pub const SCATTER_VOLUMES: [&str; 10] = [
     "scattering order 0",
     "scattering sum 0",
     "scattering order moment 0",
     "scattering sum moment 0",
+    "scattering sum quadrupole 0",
     "scattering order 1",
     "scattering sum 1",
     "scattering order moment 1",
     "scattering sum moment 1",
+    "scattering sum quadrupole 1",
 ];

@@ -207,8 +207,8 @@ fn occlusion_and_scattering_passes_run_only_when_the_scene_needs_them() {
         .filter(|r| r.name.starts_with("scattering order") || r.name.starts_with("scattering sum"))
         .map(|r| r.bytes)
         .sum();
-    // Two sets of (order, sum) and their first moments, rgba16f.
-    assert_eq!(volumes, 8 * 8 * u64::from(r.scatter_res).pow(3));
+    // Two sets of (order, sum), their first moments and the sum's quadrupole, rgba16f.
+    assert_eq!(volumes, 10 * 8 * u64::from(r.scatter_res).pow(3));
     let bytes = |plan: &FramePlan, name: &str| {
         let found = plan.resources.iter().find(|r| r.name == name);
         found.map(|r| r.bytes)

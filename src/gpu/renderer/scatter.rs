@@ -76,14 +76,17 @@ impl ScatterKey {
     }
 }
 
+/// Volumes in each of the scatter pass's two sets (`plan::SCATTER_VOLUMES`).
+const SET: usize = 5;
+
 /// The cached volumes and their compiled passes.
 #[derive(Default)]
 pub(super) struct ScatterVolumes {
     occlusion: Option<(OcclusionKey, Image)>,
-    /// Two sets of (order, running sum, their moments) volumes, the stages that filled
-    /// them, and every direction's radiance at every voxel for the ordinates (a 32-byte
-    /// placeholder for the other methods).
-    scatter: Option<(ScatterKey, [Image; 8], u32, Buffer)>,
+    /// Two sets of (order, running sum, their moments, the sum's quadrupole) volumes, the
+    /// stages that filled them, and every direction's radiance at every voxel for the
+    /// ordinates (a 32-byte placeholder for the other methods).
+    scatter: Option<(ScatterKey, [Image; SET * 2], u32, Buffer)>,
     occlusion_passes: HashMap<Features, OcclusionPass>,
     scatter_passes: HashMap<Features, ScatterPass>,
     /// Sample counters the passes write when counting (one word per slice), not reported.
@@ -171,23 +174,14 @@ impl ScatterVolumes {
             if runs.occlusion || !self.scatter.as_ref().is_some_and(|(k, ..)| *k == key) {
                 self.scatter = None;
                 let format = vk::Format::R16G16B16A16_SFLOAT;
-                let names = [
-                    "scattering order 0",
-                    "scattering sum 0",
-                    "scattering order moment 0",
-                    "scattering sum moment 0",
-                    "scattering order 1",
-                    "scattering sum 1",
-                    "scattering order moment 1",
-                    "scattering sum moment 1",
-                ];
+                let names = crate::gpu::plan::SCATTER_VOLUMES;
                 let mut images = Vec::with_capacity(names.len());
                 for name in names {
                     images.push(volume(ctx, name, res, format, 8)?);
                 }
-                let images: [Image; 8] = images.try_into().map_err(|_| {
-                    crate::error::Error::Internal("eight scattering volumes".into())
-                })?;
+                let images: [Image; SET * 2] = images
+                    .try_into()
+                    .map_err(|_| crate::error::Error::Internal("ten scattering volumes".into()))?;
                 let (name, bytes) = if f.ordinates {
                     let entries = crate::gpu::plan::radiance_entries(scene);
                     ("scattering radiance per direction", 16 * entries)
@@ -231,13 +225,13 @@ impl ScatterVolumes {
     }
 
     /// The multiple-scattering volume and its moment for the march (or `placeholder`).
-    pub fn scatter<'a>(&'a self, f: &Features, placeholder: &'a Image) -> [&'a Image; 2] {
+    pub fn scatter<'a>(&'a self, f: &Features, placeholder: &'a Image) -> [&'a Image; 3] {
         match (&self.scatter, f.multiple) {
             (Some((_, images, stages, _)), true) => {
-                let set = 4 * ScatterPass::result_index(*stages);
-                [&images[set + 1], &images[set + 3]]
+                let set = SET * ScatterPass::result_index(*stages);
+                [&images[set + 1], &images[set + 3], &images[set + 4]]
             }
-            _ => [placeholder; 2],
+            _ => [placeholder; 3],
         }
     }
 
@@ -282,7 +276,10 @@ impl ScatterVolumes {
                     density,
                     light,
                     occlusion: self.occlusion(f, placeholder),
-                    volumes: [[&v[0], &v[1], &v[2], &v[3]], [&v[4], &v[5], &v[6], &v[7]]],
+                    volumes: [
+                        std::array::from_fn(|i| &v[i]),
+                        std::array::from_fn(|i| &v[SET + i]),
+                    ],
                     stages: *stages,
                     occupancy,
                     counters,

@@ -174,10 +174,14 @@ impl ScatterMethod {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ScatterPhase {
+    /// P1, and the march's last event also takes the HG phase's l = 2 term from the
+    /// multiple-scattered radiance's quadrupole moment (its second angular moment), kept
+    /// for the sum of the orders only: docs/light-methods.md.
+    #[default]
+    P2,
     /// Each order keeps its first angular moment, and every event (the sun's first, each
     /// order's, the march's last) is weighted by the HG phase's first two Legendre terms
     /// (the sun's by the exact phase): docs/light-methods.md.
-    #[default]
     P1,
     /// Orders ≥ 2 scatter isotropically, the sun's phase averaged out (the method before
     /// P1, kept to compare against).
@@ -188,6 +192,7 @@ impl ScatterPhase {
     /// The name used in scene files, on the command line and in JSON.
     pub fn name(self) -> &'static str {
         match self {
+            ScatterPhase::P2 => "p2",
             ScatterPhase::P1 => "p1",
             ScatterPhase::Isotropic => "isotropic",
         }
@@ -528,7 +533,7 @@ impl Default for RenderCfg {
             scatter_dirs: 16,
             scatter_orders: 6,
             scatter_method: ScatterMethod::Transfer,
-            scatter_phase: ScatterPhase::P1,
+            scatter_phase: ScatterPhase::P2,
             scatter_steps: 64,
             scatter_hop: 4,
         }

@@ -107,8 +107,9 @@ pub struct Model<'a> {
     /// Sky radiance, and the occlusion and multiple-scattering grids (see [`scatter`]).
     sky: V3,
     scatter: scatter::Scatter,
-    /// The multiple-scattering field carries its first moment (P1, g ≠ 0).
-    scatter_p1: bool,
+    /// The march's last event on the multiple-scattering field: isotropic (g = 0 or
+    /// isotropic orders), P1, or P2 with its quadrupole.
+    scatter_phase: crate::model::scene::ScatterPhase,
 }
 
 impl<'a> Model<'a> {
@@ -160,7 +161,7 @@ impl<'a> Model<'a> {
                 occlusion: None,
                 multiple: None,
             },
-            scatter_p1: false,
+            scatter_phase: crate::model::scene::ScatterPhase::Isotropic,
         };
         let r = &scene.render;
         let cfg = scatter::ScatterCfg {
@@ -172,11 +173,15 @@ impl<'a> Model<'a> {
             orders: r.scatter_orders,
             // The isotropic orders (`scatter_phase = "isotropic"`) are those of g = 0.
             g: match r.scatter_phase {
-                crate::model::scene::ScatterPhase::P1 => f64::from(m.phase_g),
+                crate::model::scene::ScatterPhase::P1 | crate::model::scene::ScatterPhase::P2 => {
+                    f64::from(m.phase_g)
+                }
                 crate::model::scene::ScatterPhase::Isotropic => 0.0,
             },
         };
-        model.scatter_p1 = cfg.g != 0.0;
+        if cfg.g != 0.0 {
+            model.scatter_phase = r.scatter_phase;
+        }
         if cfg.multiple || scene.sky.active() {
             model.scatter = model.build_scatter(&cfg);
         }
@@ -322,13 +327,16 @@ impl<'a> Model<'a> {
         if let Some(v) = &self.scatter.occlusion {
             inscatter = std::array::from_fn(|i| v.at(p)[i] * self.sky[i]);
         }
-        if let Some((ms, moment)) = &self.scatter.multiple {
-            let psi = ms.at(p);
-            let gain = if self.scatter_p1 {
-                // The last event: light arriving from ω, on towards the camera (−view).
-                scatter::p1_gain(psi, moment.at(p), view, self.phase_g)
-            } else {
+        if let Some(ms) = &self.scatter.multiple {
+            use crate::model::scene::ScatterPhase;
+            let psi = ms.radiance.at(p);
+            // The last event: light arriving from ω, on towards the camera (−view).
+            let quad = (self.scatter_phase == ScatterPhase::P2)
+                .then(|| (ms.quad_diag.at(p), ms.quad_off.at(p)));
+            let gain = if self.scatter_phase == ScatterPhase::Isotropic {
                 1.0
+            } else {
+                scatter::last_event_gain(psi, ms.moment.at(p), quad, view, self.phase_g)
             };
             inscatter = add(inscatter, scale(psi, gain));
         }

@@ -64,13 +64,10 @@ impl Field {
         Self::from_values(n, channels, values.iter())
     }
 
-    /// The two RGB fields of `f` at every node, on all cores.
-    fn fill_pair(n: usize, f: &(impl Fn(V3) -> (V3, V3) + Sync)) -> (Field, Field) {
-        let values = Self::nodes(n, f);
-        (
-            Self::from_values(n, 3, values.iter().map(|v| &v.0)),
-            Self::from_values(n, 3, values.iter().map(|v| &v.1)),
-        )
+    /// The K three-channel fields of `f` at every node, on all cores.
+    fn fill_set<const K: usize>(n: usize, f: &(impl Fn(V3) -> [V3; K] + Sync)) -> [Field; K] {
+        let values = Self::nodes(n, &|p| f(p).to_vec());
+        std::array::from_fn(|k| Self::from_values(n, 3, values.iter().map(|v| &v[k])))
     }
 
     fn from_values<'a>(
@@ -106,22 +103,48 @@ impl Field {
     }
 }
 
-/// The occlusion field (with a sky) and the multiple-scattering field and its first
-/// moment (with `scattering = "multiple"`) of one model.
+/// The occlusion field (with a sky) and the multiple-scattering fields (with
+/// `scattering = "multiple"`) of one model.
 pub(super) struct Scatter {
     pub occlusion: Option<Field>,
-    pub multiple: Option<(Field, Field)>,
+    pub multiple: Option<Multiple>,
 }
 
-/// The P1 phase weight (shaders/common/phase.glsl's `p1_gain`): radiance `psi` whose
-/// channels' mean has first moment `m`, scattered on in travel direction −w.
-pub(super) fn p1_gain(psi: V3, m: V3, w: V3, g: f64) -> f64 {
+/// In-scattered radiance of all orders ≥ 2 and the angular moments of its channels' mean:
+/// the first, and the quadrupole (1/n) Σ_j (ω_j ω_jᵀ − I/3) L̄_j as its diagonal and its
+/// xy, xz, yz entries.
+pub(super) struct Multiple {
+    pub radiance: Field,
+    pub moment: Field,
+    pub quad_diag: Field,
+    pub quad_off: Field,
+}
+
+/// The phase weight of the march's last event (shaders/common/phase.glsl's `p1_gain` and
+/// `p2_gain`): radiance `psi` whose channels' mean has first moment `m` and quadrupole
+/// (`diag`, `off`), scattered on in travel direction −w, by the first two of HG's Legendre
+/// terms, or with `quad` the first three: 1 + (3g m·w + (15/2) g² wᵀQw) / ψ̄, never below 0.
+pub(super) fn last_event_gain(psi: V3, m: V3, quad: Option<(V3, V3)>, w: V3, g: f64) -> f64 {
     let mean = (psi[0] + psi[1] + psi[2]) / 3.0;
-    if mean > 1e-20 {
-        (1.0 + 3.0 * g * super::dot(m, w) / mean).max(0.0)
-    } else {
-        1.0
+    if mean <= 1e-20 {
+        return 1.0;
     }
+    let l2 = quad.map_or(0.0, |(d, o)| {
+        let wqw = d[0] * w[0] * w[0] + d[1] * w[1] * w[1] + d[2] * w[2] * w[2];
+        wqw + 2.0 * (o[0] * w[0] * w[1] + o[1] * w[0] * w[2] + o[2] * w[1] * w[2])
+    });
+    (1.0 + (3.0 * g * super::dot(m, w) + 7.5 * g * g * l2) / mean).max(0.0)
+}
+
+/// What one order brought to a node: its radiance, the transfer f, and the first and
+/// second angular moments of the channels' mean, (1/n) Σ_j ω_j L̄_j and (1/n) Σ_j ω_j ω_jᵀ
+/// L̄_j (diagonal; xy, xz, yz).
+struct Brought {
+    psi: V3,
+    f: V3,
+    first: V3,
+    diag: V3,
+    off: V3,
 }
 
 /// What the grids need from the scene.
@@ -157,11 +180,12 @@ impl Model<'_> {
     }
 
     /// One order of propagation at x: (1/n) Σ_j ∫ T σ a · source ds, the transfer
-    /// (1/n) Σ_j ∫ T σ a ds, per channel, and the first moment (1/n) Σ_j ω_j L̄_j of the
-    /// channels' mean L̄_j that direction j brought. `source(y, ω_j)` is what y sends
-    /// towards x (travel −ω_j).
-    fn propagate(&self, x: V3, dirs: u32, source: &dyn Fn(V3, V3) -> V3) -> (V3, V3, V3) {
+    /// (1/n) Σ_j ∫ T σ a ds, per channel, and the moments of the channels' mean L̄_j that
+    /// direction j brought ([`Brought`]). `source(y, ω_j)` is what y sends towards x
+    /// (travel −ω_j).
+    fn propagate(&self, x: V3, dirs: u32, source: &dyn Fn(V3, V3) -> V3) -> Brought {
         let (mut psi, mut f, mut moment) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+        let (mut diag, mut off) = ([0.0; 3], [0.0; 3]);
         for j in 0..dirs {
             let wj = fibonacci(j, dirs);
             let Some((d, a, b)) = self.ray_span(x, wj) else {
@@ -197,9 +221,20 @@ impl Model<'_> {
             }
             let brought = (0..3).map(|c| psi[c] - before[c]).sum::<f64>() / 3.0;
             moment = add(moment, scale(wj, brought));
+            diag = add(diag, std::array::from_fn(|c| wj[c] * wj[c] * brought));
+            off = add(
+                off,
+                scale([wj[0] * wj[1], wj[0] * wj[2], wj[1] * wj[2]], brought),
+            );
         }
         let n = f64::from(dirs);
-        (psi.map(|v| v / n), f.map(|v| v / n), moment.map(|v| v / n))
+        Brought {
+            psi: psi.map(|v| v / n),
+            f: f.map(|v| v / n),
+            first: moment.map(|v| v / n),
+            diag: diag.map(|v| v / n),
+            off: off.map(|v| v / n),
+        }
     }
 
     /// Builds the grids `cfg` asks for.
@@ -231,51 +266,59 @@ impl Model<'_> {
             };
             // The transfer f does not depend on the source: one field serves every order.
             let transfer = Field::fill(cfg.res, 3, &|p| {
-                self.propagate(p, cfg.dirs, &|_, _| [0.0; 3]).1
+                self.propagate(p, cfg.dirs, &|_, _| [0.0; 3]).f
             });
-            // An order's radiance and its moment, from what each y sends towards x.
+            // An order's radiance, its moment and its quadrupole (diagonal, off-diagonal),
+            // from what each y sends towards x.
             let stage = |source: &(dyn Fn(V3, V3) -> V3 + Sync)| {
-                Field::fill_pair(cfg.res, &|p| {
-                    let (psi, _, moment) = self.propagate(p, cfg.dirs, source);
-                    (psi, moment)
+                Field::fill_set(cfg.res, &|p| {
+                    let b = self.propagate(p, cfg.dirs, source);
+                    let third = (b.psi[0] + b.psi[1] + b.psi[2]) / 9.0;
+                    [b.psi, b.first, b.diag.map(|v| v - third), b.off]
                 })
             };
-            let (mut order, mut order_m) = stage(&first);
-            let mut sum = Field::fill(cfg.res, 3, &|p| order.at(p));
-            let mut sum_m = Field::fill(cfg.res, 3, &|p| order_m.at(p));
+            let mut order = stage(&first);
+            let mut sum = Field::fill_set(cfg.res, &|p| order.each_ref().map(|o| o.at(p)));
             for _ in 3..=cfg.orders {
-                let (prev, prev_m) = (&order, &order_m);
-                let (next, next_m) = stage(&|y, w| {
-                    let psi = prev.at(y);
+                let prev = &order;
+                let next = stage(&|y, w| {
+                    let psi = prev[0].at(y);
                     let gain = if g != 0.0 {
-                        p1_gain(psi, prev_m.at(y), w, g)
+                        last_event_gain(psi, prev[1].at(y), None, w, g)
                     } else {
                         1.0
                     };
                     scale(psi, gain)
                 });
-                sum = Field::fill(cfg.res, 3, &|p| add(sum.at(p), next.at(p)));
-                sum_m = Field::fill(cfg.res, 3, &|p| add(sum_m.at(p), next_m.at(p)));
-                (order, order_m) = (next, next_m);
+                sum = Field::fill_set(cfg.res, &|p| {
+                    std::array::from_fn(|k| add(sum[k].at(p), next[k].at(p)))
+                });
+                order = next;
             }
             // The geometric tail after the last explicit order: Ψ_K f / (1 − f), and for the
-            // moment the channels' mean of f / (1 − f).
+            // moments the channels' mean of f / (1 − f).
             let tail = |p: V3| -> V3 {
                 let f = transfer.at(p);
                 std::array::from_fn(|c| f[c] / (1.0 - f[c]).max(MIN_ESCAPE))
             };
-            let multiple = Field::fill(cfg.res, 3, &|p| {
-                let (psi, s, t) = (order.at(p), sum.at(p), tail(p));
-                std::array::from_fn(|c| s[c] + psi[c] * t[c])
-            });
-            let moment = Field::fill(cfg.res, 3, &|p| {
+            let [radiance, moment, quad_diag, quad_off] = Field::fill_set(cfg.res, &|p| {
                 let t = tail(p);
-                add(
-                    sum_m.at(p),
-                    scale(order_m.at(p), (t[0] + t[1] + t[2]) / 3.0),
-                )
+                let mean = (t[0] + t[1] + t[2]) / 3.0;
+                std::array::from_fn(|k| {
+                    let (o, s) = (order[k].at(p), sum[k].at(p));
+                    if k == 0 {
+                        std::array::from_fn(|c| s[c] + o[c] * t[c])
+                    } else {
+                        add(s, scale(o, mean))
+                    }
+                })
             });
-            (multiple, moment)
+            Multiple {
+                radiance,
+                moment,
+                quad_diag,
+                quad_off,
+            }
         });
         Scatter {
             occlusion,

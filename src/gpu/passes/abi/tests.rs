@@ -383,6 +383,7 @@ fn every_specialization_constant_is_wired_to_a_feature() {
         sky: true,
         octaves: true,
         p1: true,
+        p2: true,
         ordinates: true,
     };
     let c = f.constants();

@@ -88,12 +88,12 @@ fn features_leave_out_what_the_scene_lacks() {
     s.image.background = [0.0; 3];
     s.render.clip_to_material = false;
     let f = Features::of(&s);
-    assert_eq!(f.constants(), [0; 18]);
+    assert_eq!(f.constants(), [0; 19]);
     assert!(!f.needs_light_volume());
     let f = Features::of(&Scene::builtin_default());
     assert_eq!(
         f.constants(),
-        [1, 1, 1, 1, 1, 1, 0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0]
+        [1, 1, 1, 1, 1, 1, 0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0]
     );
     assert!(f.needs_light_volume());
     // A point light's shear reads the cube grid; its march, the voxel grid.
@@ -126,23 +126,27 @@ fn scattering_features_follow_the_scene() {
     s.material.diffuse = 1.0;
     s.sky.radiance = [0.2, 0.3, 0.4];
     let f = Features::of(&s);
-    assert!(f.phase_hg && f.multiple && f.sky && f.needs_occlusion() && f.p1);
-    // P1 needs g ≠ 0 and the transfer with its default phase treatment.
+    assert!(f.phase_hg && f.multiple && f.sky && f.needs_occlusion() && f.p1 && f.p2);
+    // P1 needs g ≠ 0 and the transfer with a phase treatment that is not isotropic; P2, the
+    // default one.
     let mut iso = s.clone();
     iso.render.scatter_phase = crate::model::scene::ScatterPhase::Isotropic;
-    assert!(!Features::of(&iso).p1 && Features::of(&iso).phase_hg);
+    assert!(!Features::of(&iso).p1 && !Features::of(&iso).p2 && Features::of(&iso).phase_hg);
+    let mut p1 = s.clone();
+    p1.render.scatter_phase = crate::model::scene::ScatterPhase::P1;
+    assert!(Features::of(&p1).p1 && !Features::of(&p1).p2);
     let mut octaves = s.clone();
     octaves.render.scatter_method = ScatterMethod::Octaves;
-    assert!(!Features::of(&octaves).p1);
+    assert!(!Features::of(&octaves).p1 && !Features::of(&octaves).p2);
     // The ordinates sweep the same orders, moments and all.
     let mut ordinates = s.clone();
     ordinates.render.scatter_method = ScatterMethod::Ordinates;
     let f = Features::of(&ordinates);
-    assert!(f.p1 && f.ordinates && !f.octaves);
+    assert!(f.p1 && f.p2 && f.ordinates && !f.octaves);
     assert!(!Features::of(&s).ordinates);
     let mut g0 = s.clone();
     g0.material.phase_g = 0.0;
-    assert!(!Features::of(&g0).p1);
+    assert!(!Features::of(&g0).p1 && !Features::of(&g0).p2);
     // A sky alone feeds the orders: P1 without the sun's phase.
     let mut sky_only = s.clone();
     sky_only.light.kind = LightKind::None;

@@ -77,7 +77,7 @@ fn p1_gain_is_the_phase_integral_of_a_linear_radiance() {
         }
         for g in [-0.6, 0.0, 0.3, 0.8] {
             for w in [e, scale(e, -1.0), super::super::norm([1.0, 0.2, 0.1])] {
-                let got = psi * p1_gain([psi; 3], m, w, g);
+                let got = psi * last_event_gain([psi; 3], m, None, w, g);
                 let exact = a + g * b * super::super::dot(e, w);
                 assert!(
                     (got - exact).abs() < 0.01 * a,
@@ -88,7 +88,49 @@ fn p1_gain_is_the_phase_integral_of_a_linear_radiance() {
     }
     // Never negative, whatever the moment: a beam straight away from w at g = 0.9.
     assert_eq!(
-        p1_gain([1.0; 3], [-1.0, 0.0, 0.0], [1.0, 0.0, 0.0], 0.9),
+        last_event_gain([1.0; 3], [-1.0, 0.0, 0.0], None, [1.0, 0.0, 0.0], 0.9),
         0.0
     );
+}
+
+/// The P2 weight against the exact phase integral: L(ω) = a + b ω·e + c ((ω·u)² − 1/3), its
+/// mean, first moment and quadrupole (1/n) Σ_j (ω_j ω_jᵀ − I/3) L_j taken on the Fibonacci set
+/// as the passes take them. HG's Legendre coefficients are gˡ, so what it sends on in travel
+/// direction −w is a + g b e·w + g² c ((w·u)² − 1/3) exactly; P1 alone misses the last term.
+#[test]
+fn p2_gain_is_the_phase_integral_of_a_quadratic_radiance() {
+    let n = 512;
+    let e = super::super::norm([0.3, -0.5, 0.8]);
+    let u = super::super::norm([-0.7, 0.1, 0.4]);
+    let dot = super::super::dot;
+    for (a, b, c) in [(1.0, 0.6, 0.9), (0.5, -0.45, -0.6), (2.0, 0.0, 1.5)] {
+        let lum = |w: V3| a + b * dot(w, e) + c * (dot(w, u).powi(2) - 1.0 / 3.0);
+        let (mut psi, mut m, mut diag, mut off) = (0.0, [0.0; 3], [0.0; 3], [0.0; 3]);
+        for j in 0..n {
+            let w = fibonacci(j, n);
+            let l = lum(w) / f64::from(n);
+            psi += l;
+            m = add(m, scale(w, l));
+            diag = add(diag, std::array::from_fn(|k| (w[k] * w[k] - 1.0 / 3.0) * l));
+            off = add(off, scale([w[0] * w[1], w[0] * w[2], w[1] * w[2]], l));
+        }
+        for g in [-0.6, 0.3, 0.5, 0.8] {
+            for w in [e, u, scale(u, -1.0), super::super::norm([1.0, 0.2, 0.1])] {
+                let exact = a + g * b * dot(e, w) + g * g * c * (dot(w, u).powi(2) - 1.0 / 3.0);
+                let p2 = psi * last_event_gain([psi; 3], m, Some((diag, off)), w, g);
+                assert!(
+                    (p2 - exact).abs() < 0.01 * a,
+                    "a {a}, b {b}, c {c}, g {g}, w {w:?}: {p2} against {exact}"
+                );
+                // The l = 2 term is what P1 leaves out.
+                let p1 = psi * last_event_gain([psi; 3], m, None, w, g);
+                let missing = g * g * c * (dot(w, u).powi(2) - 1.0 / 3.0);
+                assert!(
+                    (p1 - (exact - missing)).abs() < 0.01 * a,
+                    "P1 at g {g}: {p1} against {}",
+                    exact - missing
+                );
+            }
+        }
+    }
 }
