@@ -8,7 +8,8 @@
 // one dispatch per order k = 1 … K − 1 (K = render.scatter_orders; stage 0 reads Ψ₁, later
 // stages the previous order's volume), ping-ponging between two sets of volumes (order,
 // running sum and their moments); the last adds the geometric tail,
-// over the fixed Fibonacci directions ω_j, with the single-scattered source
+// over the fixed Fibonacci directions ω_j (with g ≠ 0 turned so that one points at a
+// directional light: phase.glsl's scatter_dir), with the single-scattered source
 // Ψ₁(y) = light · T_L(y) + sky · V(y) (with g ≠ 0 the sun's phase below, the sky through the
 // occlusion volume). Orders ≥ 2 keep the true coefficients whatever g is (the similarity
 // relation, σ's = a (1 − g) σ, σ't = σ − a g σ, in the beam too, came out 17% dark against
@@ -218,7 +219,7 @@ void sweep_voxel(uvec3 id) {
     if (id.x >= n || id.y >= n || id.z >= dirs) {
         return;
     }
-    vec3 w = fibonacci_dir(id.z, dirs);
+    vec3 w = scatter_dir(id.z, dirs);
     vec3 dv = w / P.vol_size;
     vec3 adv = abs(dv);
     uint a = adv.x >= adv.y && adv.x >= adv.z ? 0u : (adv.y >= adv.z ? 1u : 2u);
@@ -313,12 +314,12 @@ void main() {
             psi += brought;
             f += radiance.entries[2u * e + 1u].rgb;
             if (P1) {
-                add_moments(moments, fibonacci_dir(j, dirs), brought);
+                add_moments(moments, scatter_dir(j, dirs), brought);
             }
         }
     } else {
         for (uint j = 0u; j < dirs; ++j) {
-            march_direction(x, fibonacci_dir(j, dirs), psi, f, moments);
+            march_direction(x, scatter_dir(j, dirs), psi, f, moments);
         }
     }
     float n_dirs = float(dirs);

@@ -51,38 +51,38 @@ fn multiple_scattering_g0_matches_all_orders() {
     assert_within(&c, &measured(0.05, 2.75));
 }
 
-/// g = 0.5: bias measured −1.5% (within 5%); RMSE 2.51× the noise (issue: 2×), asserted at
-/// 2.65×. The orders carry their first moments (P1, shaders/scatter.comp) and the march's
-/// last event the quadrupole too (P2, the default). With P1 at the last event this was
-/// +1.3%, 2.68×: a forward-peaked field seen sideways comes out too bright. With isotropic
-/// orders ≥ 2 it was 3.5×, the view-angle dependence of forward scattering missing pixel
-/// by pixel though the mean held. Asserted too: P2 closer than P1, pixel by pixel.
+/// g = 0.5: bias measured +0.12% (within 5%); RMSE 2.65× the noise (issue: 2×), asserted at
+/// 2.8×. The orders carry their first moments (P1, shaders/scatter.comp), the march's last
+/// event the quadrupole too (P2, the default), and the directions are turned so that one
+/// points at the sun. With P1 at the last event this is +5.4%, 3.65×: a forward-peaked
+/// field seen sideways comes out too bright. Asserted too: P2 closer than P1, pixel by
+/// pixel.
 #[test]
 fn multiple_scattering_g05_matches_all_orders_in_the_mean() {
     let c = compare_golden("multi_g05");
-    assert_within(&c, &measured(0.05, 2.65));
+    assert_within(&c, &measured(0.05, 2.8));
     let g = golden("multi_g05");
     let (mut scene, volume) = scene_and_volume(&g);
     scene.render.scatter_phase = miga::model::scene::ScatterPhase::P1;
     let p1 = compare(&g, &render_box_filtered(&scene, &volume, SUPERSAMPLE));
     eprintln!("P1 at the last event: {}", p1.row());
     assert!(
-        c.rmse < 0.97 * p1.rmse,
+        c.rmse < 0.8 * p1.rmse,
         "P2 {} against P1 {}",
         c.row(),
         p1.row()
     );
 }
 
-/// Backlit at g = 0.5 with the default grid, the measured failure: miga is 11.5% dark (RMSE
-/// 4.7× the noise; 12.7%, 5.3× with P1 at the last event): the 16 directions' quadrature of
-/// forward-peaked orders (isotropic orders ≥ 2 were 23.9% dark, 8.8×; more directions close
-/// it, below). Asserted as that failure, bounded on both sides, so an improvement shows too.
+/// Backlit at g = 0.5 with the default grid: bias measured +1.2% (within 5%), RMSE 2.26× the
+/// noise (issue: 2×), asserted at 2.4×. With the Fibonacci set unturned this was the
+/// failure of the 16 directions' quadrature of the sun's forward peak: −11.5%, 4.7× (and
+/// −0.2% to −12.7% as the number of directions changed); turned, 20 to 32 directions give
+/// −0.2% to −0.8% and 1.87× to 2.00× (docs/light-methods.md).
 #[test]
-fn multiple_scattering_backlit_g05_is_the_measured_failure() {
+fn multiple_scattering_backlit_g05_matches_all_orders() {
     let c = compare_golden("multi_backlit_g05");
-    assert!(c.bias > -0.16 && c.bias < -0.09, "{}", c.row());
-    assert!(c.rmse < 6.0 * c.noise_rmse, "{}", c.row());
+    assert_within(&c, &measured(0.05, 2.4));
 }
 
 /// The sky through the occlusion volume: with all orders bias +1.1%, RMSE 2.4× the noise
@@ -115,10 +115,8 @@ fn compare_ordinates(name: &str, res: u32, dirs: u32, hop: u32) -> common::mitsu
 /// - g = 0 on 32³ with 32 directions and 4-slice characteristics meets issue #15's bound:
 ///   measured −1.13%, RMSE 1.89× the noise (the default transfer 16 / 16: 2.52×); asserted
 ///   at the issue's 5% and 2×.
-/// - backlit at g = 0.5 with 64 directions on 16³ meets it too: −1.02%, 1.74× (asserted at
-///   the issue's 5% and 2×; with P1 at the last event −1.97%, 2.29×), where the transfer's
-///   16 directions are −11.5%, 4.7×: that failure is the 16 directions' quadrature of the
-///   forward-peaked orders (the transfer too is −0.2% with 20 and −4.0% with 32, under P1).
+/// - backlit at g = 0.5 with 64 directions on 16³ meets it too: −1.71%, 1.88× (asserted at
+///   the issue's 5% and 2×; with P1 at the last event and the set unturned −1.97%, 2.29×).
 /// - 1-slice characteristics diffuse: g = 0 on 32³ / 32 is −2.34%, 2.33× (asserted as that
 ///   shortfall, so that the hop's effect stays visible).
 #[test]

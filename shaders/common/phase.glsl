@@ -23,6 +23,30 @@ vec3 fibonacci_dir(uint j, uint n) {
     return vec3(r * cos(phi), r * sin(phi), z);
 }
 
+// Direction j of the multiple-scattering pass's n: the Fibonacci set, turned (with P1 and a
+// directional light) so that direction n/2 points at the light. The sun's first event
+// weights each direction by the exact HG phase, whose forward peak then lies on a direction
+// of the set instead of between them: measured against Mitsuba at g = 0.5 backlit with 16
+// directions, −11.5% → +1.2% (docs/light-methods.md). A rotation keeps the set's equal
+// weights; the occlusion pass (isotropic sky) keeps the set unturned.
+vec3 scatter_dir(uint j, uint n) {
+    vec3 w = fibonacci_dir(j, n);
+    if (!P1 || LIGHT_KIND != LIGHT_DIRECTIONAL) {
+        return w;
+    }
+    vec3 a = fibonacci_dir(n / 2u, n);
+    vec3 b = P.light_dir;
+    float c = dot(a, b);
+    if (c < -0.9999) {
+        // Half a turn about an axis across a.
+        vec3 u = normalize(cross(a, abs(a.x) < 0.9 ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0)));
+        return 2.0 * dot(u, w) * u - w;
+    }
+    // Rodrigues' rotation taking a onto b.
+    vec3 v = cross(a, b);
+    return w + cross(v, w) + cross(v, cross(v, w)) / (1.0 + c);
+}
+
 // The P1 phase weight of radiance psi (RGB) with first moment m (the channels' mean, see
 // shaders/scatter.comp) scattered on in travel direction −w: 1 + 3g m·w / ψ̄, the first
 // two terms of 4π p_HG's Legendre series, never below 0.

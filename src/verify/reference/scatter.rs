@@ -25,6 +25,35 @@ pub fn fibonacci(j: u32, n: u32) -> V3 {
     [r * phi.cos(), r * phi.sin(), z]
 }
 
+/// Direction j of the multiple-scattering grid's n (shaders/common/phase.glsl's
+/// `scatter_dir`): the Fibonacci set, turned so that direction n/2 points along `light`
+/// (towards a directional light, with g ≠ 0), or unturned.
+pub fn scatter_dir(j: u32, n: u32, light: Option<V3>) -> V3 {
+    let w = fibonacci(j, n);
+    let Some(b) = light else {
+        return w;
+    };
+    let a = fibonacci(n / 2, n);
+    let c = dot(a, b);
+    let cross = super::cross;
+    if c < -0.9999 {
+        // Half a turn about an axis across a.
+        let e = if a[0].abs() < 0.9 {
+            [1.0, 0.0, 0.0]
+        } else {
+            [0.0, 1.0, 0.0]
+        };
+        let u = super::norm(cross(a, e));
+        return add(scale(u, 2.0 * dot(u, w)), scale(w, -1.0));
+    }
+    // Rodrigues' rotation taking a onto b.
+    let v = cross(a, b);
+    add(
+        add(w, cross(v, w)),
+        scale(cross(v, cross(v, w)), 1.0 / (1.0 + c)),
+    )
+}
+
 /// Geometric tail's floor on 1 − f: at most 20× the last explicit order.
 const MIN_ESCAPE: f64 = 0.05;
 
@@ -181,13 +210,18 @@ impl Model<'_> {
 
     /// One order of propagation at x: (1/n) Σ_j ∫ T σ a · source ds, the transfer
     /// (1/n) Σ_j ∫ T σ a ds, per channel, and the moments of the channels' mean L̄_j that
-    /// direction j brought ([`Brought`]). `source(y, ω_j)` is what y sends towards x
-    /// (travel −ω_j).
-    fn propagate(&self, x: V3, dirs: u32, source: &dyn Fn(V3, V3) -> V3) -> Brought {
+    /// direction j brought ([`Brought`]), over the directions [`scatter_dir`] turns towards
+    /// `turn`. `source(y, ω_j)` is what y sends towards x (travel −ω_j).
+    fn propagate(
+        &self,
+        x: V3,
+        (dirs, turn): (u32, Option<V3>),
+        source: &dyn Fn(V3, V3) -> V3,
+    ) -> Brought {
         let (mut psi, mut f, mut moment) = ([0.0; 3], [0.0; 3], [0.0; 3]);
         let (mut diag, mut off) = ([0.0; 3], [0.0; 3]);
         for j in 0..dirs {
-            let wj = fibonacci(j, dirs);
+            let wj = scatter_dir(j, dirs, turn);
             let Some((d, a, b)) = self.ray_span(x, wj) else {
                 continue;
             };
@@ -264,15 +298,19 @@ impl Model<'_> {
                 };
                 add(sun, sky)
             };
+            // The directions, turned towards a directional light when its phase is HG's.
+            let turn = match self.light {
+                super::RefLight::Directional(l) if g != 0.0 => Some(l),
+                _ => None,
+            };
+            let set = (cfg.dirs, turn);
             // The transfer f does not depend on the source: one field serves every order.
-            let transfer = Field::fill(cfg.res, 3, &|p| {
-                self.propagate(p, cfg.dirs, &|_, _| [0.0; 3]).f
-            });
+            let transfer = Field::fill(cfg.res, 3, &|p| self.propagate(p, set, &|_, _| [0.0; 3]).f);
             // An order's radiance, its moment and its quadrupole (diagonal, off-diagonal),
             // from what each y sends towards x.
             let stage = |source: &(dyn Fn(V3, V3) -> V3 + Sync)| {
                 Field::fill_set(cfg.res, &|p| {
-                    let b = self.propagate(p, cfg.dirs, source);
+                    let b = self.propagate(p, set, source);
                     let third = (b.psi[0] + b.psi[1] + b.psi[2]) / 9.0;
                     [b.psi, b.first, b.diag.map(|v| v - third), b.off]
                 })
