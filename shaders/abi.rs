@@ -412,6 +412,7 @@ pub const OCCLUSION: PassLayout = PassLayout {
         slot("OCCLUSION", Descriptor::StorageImage, Use::Write),
         OCCUPANCY,
         COUNTERS,
+        slot("SWEEP", Descriptor::StorageBuffer, Use::ReadWrite),
     ],
 };
 

@@ -52,6 +52,8 @@ fn scenes() -> Vec<(&'static str, Scene)> {
     let mut ordinates = multiple.clone();
     ordinates.render.scatter_method = miga::model::scene::ScatterMethod::Ordinates;
     ordinates.render.scatter_dirs = 12;
+    // The ordinates with the occlusion swept too: its sums and rings.
+    ordinates.render.occlusion_method = miga::model::scene::OcclusionMethod::Sweep;
     out.push(("multiple+sky", multiple));
     out.push(("ordinates", ordinates));
     let mut unlit = small(20, 20);

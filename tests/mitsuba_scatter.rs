@@ -133,3 +133,45 @@ fn ordinates_meet_the_bound_at_g0_and_close_the_backlit_gap() {
     assert!(short.rmse > 2.1 * short.noise_rmse, "{}", short.row());
     assert_within(&short, &measured(0.05, 2.5));
 }
+
+/// `golden(name)`'s comparison with `keys` set on its scene, named `what` in the log.
+fn compare_with(
+    name: &str,
+    what: &str,
+    keys: impl Fn(&mut miga::model::scene::Scene),
+) -> common::mitsuba::Comparison {
+    let g = golden(name);
+    let (mut scene, volume) = scene_and_volume(&g);
+    keys(&mut scene);
+    let c = compare(&g, &render_box_filtered(&scene, &volume, SUPERSAMPLE));
+    eprintln!("{what}: {}", c.row());
+    c
+}
+
+/// The sky's bound met by a finer occlusion volume, swept a slice at a time
+/// (`occlusion_method = "sweep"`, docs/light-methods.md): sky_single with 96³ and 32
+/// directions measured +0.20%, 1.96× the noise (asserted at the 5% and 2×; the
+/// default 32³ / 16 marched is 8.57×, 128³ / 32 swept 1.72×), and sky_multi with that
+/// volume and the ordinates on 32³ / 32: −0.81%, 1.73× (the default 2.43×). Marching every
+/// node of the 96³ volume took 8.6 s here, the sweep 2.2 s.
+#[test]
+fn occlusion_sweep_meets_the_sky_bound() {
+    use miga::model::scene::{OcclusionMethod, ScatterMethod};
+    let fine = |s: &mut miga::model::scene::Scene| {
+        s.render.occlusion_method = OcclusionMethod::Sweep;
+        s.render.occlusion_res = 96;
+        s.render.scatter_dirs = 32;
+    };
+    let c = compare_with("sky_single", "occlusion swept at 96³ / 32", fine);
+    assert_within(&c, &measured(0.05, 2.0));
+    let c = compare_with(
+        "sky_multi",
+        "occlusion swept at 96³ / 32, ordinates 32³ / 32",
+        |s| {
+            fine(s);
+            s.render.scatter_method = ScatterMethod::Ordinates;
+            s.render.scatter_res = 32;
+        },
+    );
+    assert_within(&c, &measured(0.05, 2.0));
+}

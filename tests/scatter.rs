@@ -366,3 +366,45 @@ fn ordinates_match_the_reference_transfer_and_keep_the_furnace() {
     eprintln!("ordinates furnace k = 2: pixels / sky in [{lo}, {hi}]");
     assert!(lo > 0.995 && hi < 1.005, "[{lo}, {hi}]");
 }
+
+/// The occlusion volume swept a slice at a time (`occlusion_method = "sweep"`) against the
+/// reference's exact transmittance at every node (the same grid and directions). Measured:
+/// 4-slice characteristics 0.33% of the light the sky adds (asserted at 1%), 1-slice ones
+/// 2.9% (asserted at 5%, and above the 4-slice error: interpolating every slice diffuses);
+/// and the white furnace, whose sky the volume must let through where nothing absorbs.
+#[test]
+fn occlusion_sweep_matches_the_reference_visibility_and_keeps_the_furnace() {
+    let v = smooth_volume(12);
+    let mut s = physical_scene();
+    s.light.kind = LightKind::None;
+    s.render.scattering = Scattering::Single;
+    s.render.occlusion_res = 16;
+    s.render.occlusion_method = miga::model::scene::OcclusionMethod::Sweep;
+    let mut hop1 = s.clone();
+    hop1.render.scatter_hop = 1;
+    let mut dark = s.clone();
+    dark.sky.radiance = [0.0; 3];
+    let mut white = furnace(s.clone(), 2.0);
+    white.render.occlusion_method = miga::model::scene::OcclusionMethod::Sweep;
+    white.render.scattering = Scattering::Multiple;
+    let frames = render_validated(&v, &[s.clone(), hop1.clone(), white]);
+    let pixels = stratified_pixels(24, 16, 24 * 16, 1);
+    let reference = Model::new(&s, &v).evaluate(&pixels);
+    let added = rms_diff(&reference, &Model::new(&dark, &v).evaluate(&pixels));
+    let e = error_stats(&frames[0], &pixels, &reference);
+    let e1 = error_stats(&frames[1], &pixels, &reference);
+    eprintln!("occlusion sweep: hop 4 {e:?}, hop 1 {e1:?}; the sky adds {added}");
+    assert!(added > 0.02, "the sky must add light: {added}");
+    assert!(e.rmse < 0.01 * added, "{e:?} against {added}");
+    assert!(e1.rmse < 0.05 * added, "{e1:?} against {added}");
+    assert!(e1.rmse > e.rmse, "hop 1 {e1:?} against hop 4 {e:?}");
+    let rgb: Vec<f32> = frames[2]
+        .rgba
+        .chunks(4)
+        .flat_map(|p| p[..3].to_vec())
+        .collect();
+    let lo = rgb.iter().copied().fold(f32::MAX, f32::min) / 0.5;
+    let hi = rgb.iter().copied().fold(f32::MIN, f32::max) / 0.5;
+    eprintln!("occlusion sweep furnace k = 2: pixels / sky in [{lo}, {hi}]");
+    assert!(lo > 0.995 && hi < 1.005, "[{lo}, {hi}]");
+}

@@ -667,6 +667,6 @@ fn human_bytes(b: u64) -> String {
 pub mod limits;
 pub mod scale;
 mod scatter;
-pub use scatter::{radiance_entries, SCATTER_VOLUMES};
+pub use scatter::{occlusion_sweep_floats, radiance_entries, OCCLUSION_SWEEP, SCATTER_VOLUMES};
 #[cfg(test)]
 mod tests;

@@ -316,5 +316,6 @@ fn named_settings_read_from_scene_files_by_their_labels() {
     each("render.scattering", |s| s.render.scattering);
     each("render.scatter_method", |s| s.render.scatter_method);
     each("render.scatter_phase", |s| s.render.scatter_phase);
+    each("render.occlusion_method", |s| s.render.occlusion_method);
     each("crust.shape", |s| s.crust.shape);
 }

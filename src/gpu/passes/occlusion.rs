@@ -19,22 +19,35 @@ pub struct OcclusionPass {
     pipeline: ComputePipeline,
 }
 
+/// How the pass fills the volume, with what it needs for it.
+#[derive(Clone, Copy)]
+pub enum OcclusionRun {
+    /// Every node marches every direction.
+    March,
+    /// Six groups of directions, each swept through the grid's `res` slices (the running
+    /// sums and the slices' rings in the sweep's buffer).
+    Sweep { res: u32 },
+}
+
 impl OcclusionPass {
     /// Compiles the pass with `features` as specialization constants.
     pub fn new(ctx: &Arc<Context>, features: &Features) -> Result<Self> {
-        let pipeline = ComputePipeline::new(
+        let pipeline = ComputePipeline::with_push_constants(
             ctx,
             "occlusion",
             SPIRV,
             &descriptor_types(&OCCLUSION),
             &features.constants(),
             [8, 8, 1],
+            16,
         )?;
         Ok(OcclusionPass { pipeline })
     }
 
     /// Records the pass: `target` is written whole and left ready for sampling; `buffers`
-    /// are the occupancy grid and the per-slice sample counters.
+    /// are the occupancy grid, the per-slice sample counters and the sweep's buffer (a
+    /// placeholder when marching).
+    #[allow(clippy::too_many_arguments)] // the pass's inputs, as the light pass takes them
     pub fn record(
         &self,
         ctx: &Context,
@@ -42,7 +55,8 @@ impl OcclusionPass {
         params: vk::Buffer,
         density: (&Image, &Sampler),
         target: &Image,
-        buffers: (&Buffer, &Buffer),
+        buffers: (&Buffer, &Buffer, &Buffer),
+        run: OcclusionRun,
     ) {
         let bindings = PassBindings::new(
             &OCCLUSION,
@@ -52,17 +66,50 @@ impl OcclusionPass {
                 ("OCCLUSION", Resource::Storage(target)),
                 ("OCCUPANCY", Resource::Buffer(buffers.0.handle)),
                 ("COUNTERS", Resource::Buffer(buffers.1.handle)),
+                ("SWEEP", Resource::Buffer(buffers.2.handle)),
             ],
         );
         bindings.write(ctx, self.pipeline.set);
         // The volume is rewritten whole: discard old contents, make it writable.
         bindings.acquire(ctx, cmd, "OCCLUSION", None);
         let e = target.extent;
+        if let OcclusionRun::Sweep { res, .. } = run {
+            // The table of directions by group, then group by group, slice by slice; each
+            // step reads the table and the rings the steps before wrote, and adds to the sums.
+            self.push(cmd, [0, 0, 3, 0]);
+            self.pipeline.dispatch(cmd, [1, 1, 1]);
+            bindings.release(ctx, cmd, "SWEEP", SWEEP);
+            for group in 0..6 {
+                for step in 0..res {
+                    self.push(cmd, [group, step, 1, 0]);
+                    self.pipeline.dispatch(cmd, [res, res, 1]);
+                    bindings.release(ctx, cmd, "SWEEP", SWEEP);
+                }
+            }
+            self.push(cmd, [0, 0, 2, 0]);
+        } else {
+            self.push(cmd, [0, 0, 0, 0]);
+        }
         self.pipeline.dispatch(cmd, [e.width, e.height, e.depth]);
+        if matches!(run, OcclusionRun::Sweep { .. }) {
+            // The next frame's sweep overwrites what this one read.
+            bindings.release(ctx, cmd, "SWEEP", SWEEP);
+        }
         // The scattering pass and the march sample what this pass wrote (alike).
         bindings.release(ctx, cmd, "OCCLUSION", MARCH_READS_OCCLUSION);
     }
 }
+
+impl OcclusionPass {
+    /// Records `words` as the dispatch's push constants.
+    fn push(&self, cmd: vk::CommandBuffer, words: [u32; 4]) {
+        let bytes: Vec<u8> = words.iter().flat_map(|w| w.to_le_bytes()).collect();
+        self.pipeline.push(cmd, &bytes);
+    }
+}
+
+/// How every sweep step and the last dispatch use the sweep's buffer.
+const SWEEP: Usage = Usage::of(&OCCLUSION.slot("SWEEP"));
 
 /// How the march reads the occlusion volume.
 const MARCH_READS_OCCLUSION: Usage = Usage::of(&MARCH.slot("OCCLUSION"));

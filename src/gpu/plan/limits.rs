@@ -152,6 +152,10 @@ fn remedy(name: &str) -> &'static str {
             "lower render.scatter_res or render.scatter_dirs, or use scatter_method = \"transfer\""
         }
         "occlusion volume" => "lower render.occlusion_res",
+        "occlusion sweep sums and rings" => {
+            "lower render.occlusion_res, render.scatter_dirs or render.scatter_hop, or use \
+             occlusion_method = \"march\""
+        }
         n if n.starts_with("scattering ") => "lower render.scatter_res",
         _ => "use a smaller --size",
     }

@@ -3,7 +3,7 @@
 
 use super::{Format, Lifetime, PlannedPass, PlannedResource};
 use crate::gpu::passes::params::{multiple_left_out, Features};
-use crate::model::scene::{ScatterMethod, Scene};
+use crate::model::scene::{OcclusionMethod, ScatterMethod, Scene};
 
 /// The two passes (in the order they run, before the march), their volumes, and what was
 /// left out; appended to the plan by [`super::Plan::of`].
@@ -21,15 +21,27 @@ pub(super) fn plan(
         runs: on,
         reads: vec!["params", "density", "occupancy bricks"],
         writes: if on {
-            vec!["occlusion volume", "scatter sample counters"]
+            vec![
+                "occlusion volume",
+                "scatter sample counters",
+                OCCLUSION_SWEEP[usize::from(r.occlusion_method == OcclusionMethod::Sweep)],
+            ]
         } else {
             Vec::new()
         },
         why: if on {
             format!(
                 "the sky's visibility: mean transmittance over {dirs} directions per voxel of \
-                 {}³ (skipped when the cached volume still matches)",
-                r.occlusion_res
+                 {}³, {} (skipped when the cached volume still matches)",
+                r.occlusion_res,
+                match r.occlusion_method {
+                    OcclusionMethod::March => "marched from every voxel".to_string(),
+                    OcclusionMethod::Sweep => format!(
+                        "swept a slice at a time in six groups of directions, {}-slice \
+                         characteristics",
+                        r.scatter_hop
+                    ),
+                }
             )
         } else {
             "no sky".into()
@@ -43,6 +55,18 @@ pub(super) fn plan(
             Format::R16f,
             Lifetime::Cached,
         ));
+        resources.push(match r.occlusion_method {
+            OcclusionMethod::Sweep => PlannedResource::buffer(
+                OCCLUSION_SWEEP[1],
+                occlusion_sweep_floats(scene),
+                Format::R32f,
+                Lifetime::Cached,
+            ),
+            // Bound to the pass's unread SWEEP slot.
+            OcclusionMethod::March => {
+                PlannedResource::buffer(OCCLUSION_SWEEP[0], 32, Format::Bytes, Lifetime::Cached)
+            }
+        });
     } else {
         left_out
             .push("occlusion pass and volume: the scene has no sky ([sky] radiance = 0)".into());
@@ -138,6 +162,21 @@ pub(super) fn plan(
             Lifetime::Cached,
         ));
     }
+}
+
+/// The occlusion pass's buffer when marching (a placeholder) and when sweeping.
+pub const OCCLUSION_SWEEP: [&str; 2] = [
+    "occlusion sweep placeholder",
+    "occlusion sweep sums and rings",
+];
+
+/// f32 values of the occlusion sweep's buffer: a running sum per node, the table of
+/// directions by group (eight words and four per direction), then per direction a ring of
+/// `scatter_hop` + 1 slices.
+pub fn occlusion_sweep_floats(scene: &Scene) -> u64 {
+    let r = &scene.render;
+    let (n, dirs) = (u64::from(r.occlusion_res), u64::from(r.scatter_dirs));
+    n.pow(3) + 8 + 4 * dirs + dirs * (u64::from(r.scatter_hop) + 1) * n * n
 }
 
 /// RGBA f32 entries of the ordinates' radiance buffer: two per direction and voxel (what

@@ -226,6 +226,22 @@ fn occlusion_and_scattering_passes_run_only_when_the_scene_needs_them() {
         Some(per_direction)
     );
     assert_eq!(bytes(&o, "scattering radiance placeholder"), None);
+    // Marching the occlusion binds a placeholder; sweeping it keeps a sum per node and, per
+    // direction, a ring of hop + 1 slices (and the table of directions).
+    assert_eq!(bytes(&plan, "occlusion sweep placeholder"), Some(32));
+    let mut swept = s.clone();
+    swept.render.occlusion_method = crate::model::scene::OcclusionMethod::Sweep;
+    let w = FramePlan::of(&swept, [64; 3]);
+    let n = u64::from(r.occlusion_res);
+    let floats = n.pow(3)
+        + 8
+        + 4 * u64::from(r.scatter_dirs)
+        + u64::from(r.scatter_dirs) * u64::from(r.scatter_hop + 1) * n * n;
+    assert_eq!(
+        bytes(&w, "occlusion sweep sums and rings"),
+        Some(4 * floats)
+    );
+    assert_eq!(bytes(&w, "occlusion sweep placeholder"), None);
     // Albedo 0: nothing scatters, so the pass is left out with that reason.
     s.material.diffuse = 0.0;
     let plan = FramePlan::of(&s, [64; 3]);

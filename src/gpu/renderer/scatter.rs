@@ -4,13 +4,13 @@
 
 use super::transfer::{check_memory, require_format};
 use crate::error::Result;
-use crate::gpu::passes::occlusion::OcclusionPass;
+use crate::gpu::passes::occlusion::{OcclusionPass, OcclusionRun};
 use crate::gpu::passes::params::{Features, LightKey};
 use crate::gpu::passes::scatter::{ScatterInputs, ScatterPass};
 use crate::gpu::vk::memory::{Buffer, Image, Sampler};
 use crate::gpu::vk::profiler::Profiler;
 use crate::gpu::vk::Context;
-use crate::model::scene::{LightKind, Scene, ShadowMode};
+use crate::model::scene::{LightKind, OcclusionMethod, Scene, ShadowMode};
 use ash::vk;
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -23,6 +23,9 @@ struct OcclusionKey {
     res: u32,
     dirs: u32,
     steps: u32,
+    /// The method, and the sweep's characteristics (0 when marching).
+    method: OcclusionMethod,
+    hop: u32,
 }
 
 impl OcclusionKey {
@@ -35,6 +38,11 @@ impl OcclusionKey {
             res: scene.render.occlusion_res,
             dirs: scene.render.scatter_dirs,
             steps: scene.render.scatter_steps,
+            method: scene.render.occlusion_method,
+            hop: match scene.render.occlusion_method {
+                OcclusionMethod::March => 0,
+                OcclusionMethod::Sweep => scene.render.scatter_hop,
+            },
         }
     }
 }
@@ -82,7 +90,8 @@ const SET: usize = 5;
 /// The cached volumes and their compiled passes.
 #[derive(Default)]
 pub(super) struct ScatterVolumes {
-    occlusion: Option<(OcclusionKey, Image)>,
+    /// The occlusion volume and the sweep's buffer (a 32-byte placeholder when marching).
+    occlusion: Option<(OcclusionKey, Image, Buffer)>,
     /// Two sets of (order, running sum, their moments, the sum's quadrupole) volumes, the
     /// stages that filled them, and every direction's radiance at every voxel for the
     /// ordinates (a 32-byte placeholder for the other methods).
@@ -152,11 +161,26 @@ impl ScatterVolumes {
         }
         if f.needs_occlusion() {
             let key = OcclusionKey::of(scene);
-            if !self.occlusion.as_ref().is_some_and(|(k, _)| *k == key) {
+            if !self.occlusion.as_ref().is_some_and(|(k, ..)| *k == key) {
                 self.occlusion = None;
                 let n = scene.render.occlusion_res;
                 let image = volume(ctx, "occlusion volume", n, vk::Format::R16_SFLOAT, 2)?;
-                self.occlusion = Some((key, image));
+                let sweeping = scene.render.occlusion_method == OcclusionMethod::Sweep;
+                let name = crate::gpu::plan::OCCLUSION_SWEEP[usize::from(sweeping)];
+                let bytes = if sweeping {
+                    4 * crate::gpu::plan::occlusion_sweep_floats(scene)
+                } else {
+                    32
+                };
+                check_memory(ctx, name, bytes)?;
+                let sweep = Buffer::new(
+                    ctx,
+                    name,
+                    bytes,
+                    vk::BufferUsageFlags::STORAGE_BUFFER,
+                    gpu_allocator::MemoryLocation::GpuOnly,
+                )?;
+                self.occlusion = Some((key, image, sweep));
                 runs.occlusion = true;
             }
             if !self.occlusion_passes.contains_key(f) {
@@ -219,7 +243,7 @@ impl ScatterVolumes {
     /// The occlusion volume for the march (or `placeholder` when the scene has no sky).
     pub fn occlusion<'a>(&'a self, f: &Features, placeholder: &'a Image) -> &'a Image {
         match (&self.occlusion, f.needs_occlusion()) {
-            (Some((_, image)), true) => image,
+            (Some((_, image, _)), true) => image,
             _ => placeholder,
         }
     }
@@ -252,8 +276,13 @@ impl ScatterVolumes {
             return;
         };
         if runs.occlusion {
-            if let (Some(pass), Some((_, target))) = (self.occlusion_passes.get(f), &self.occlusion)
+            if let (Some(pass), Some((key, target, sweep))) =
+                (self.occlusion_passes.get(f), &self.occlusion)
             {
+                let run = match key.method {
+                    OcclusionMethod::March => OcclusionRun::March,
+                    OcclusionMethod::Sweep => OcclusionRun::Sweep { res: key.res },
+                };
                 profiler.pass(cmd, "occlusion", |cmd| {
                     pass.record(
                         ctx,
@@ -261,7 +290,8 @@ impl ScatterVolumes {
                         params,
                         (density, sampler),
                         target,
-                        (occupancy, counters),
+                        (occupancy, counters, sweep),
+                        run,
                     )
                 });
             }

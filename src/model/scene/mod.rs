@@ -141,6 +141,30 @@ impl Sky {
     }
 }
 
+/// How the occlusion pass finds each node's transmittance to the outside
+/// (`[render] occlusion_method`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum OcclusionMethod {
+    /// Every node marches each direction to the box's exit.
+    #[default]
+    March,
+    /// Each direction sweeps the grid slice by slice (short characteristics, as the
+    /// ordinates: a node takes the transmittance `scatter_hop` slices downstream,
+    /// interpolated, times that of the segment between), so finer grids are within reach.
+    Sweep,
+}
+
+impl OcclusionMethod {
+    /// The name used in scene files, on the command line and in JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            OcclusionMethod::March => "march",
+            OcclusionMethod::Sweep => "sweep",
+        }
+    }
+}
+
 /// How the multiple-scattering pass finds the light of orders ≥ 2 (`[render] scatter_method`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -413,6 +437,8 @@ pub struct RenderCfg {
     pub scatter_res: u32,
     /// Resolution per axis of the local-occlusion volume (the sky's visibility).
     pub occlusion_res: u32,
+    /// How the occlusion volume is computed.
+    pub occlusion_method: OcclusionMethod,
     /// Directions each voxel of those volumes marches (a fixed spherical Fibonacci set).
     pub scatter_dirs: u32,
     /// Scattering orders the multiple-scattering pass propagates explicitly (one dispatch
@@ -536,6 +562,7 @@ impl Default for RenderCfg {
             scatter_phase: ScatterPhase::P2,
             scatter_steps: 64,
             scatter_hop: 4,
+            occlusion_method: OcclusionMethod::March,
         }
     }
 }
@@ -782,7 +809,14 @@ named!(
         ScatterMethod::Ordinates
     ]
 );
-named!(ScatterPhase, [ScatterPhase::P1, ScatterPhase::Isotropic]);
+named!(
+    ScatterPhase,
+    [ScatterPhase::P2, ScatterPhase::P1, ScatterPhase::Isotropic]
+);
+named!(
+    OcclusionMethod,
+    [OcclusionMethod::March, OcclusionMethod::Sweep]
+);
 named!(
     CrustShape,
     [

@@ -154,3 +154,25 @@ fn the_ordinates_radiance_buffer_names_its_keys_when_too_large() {
     s.render.scatter_method = crate::model::scene::ScatterMethod::Transfer;
     checked(&s, [128; 3], &roomy()).unwrap();
 }
+
+#[test]
+fn the_occlusion_sweep_buffer_names_its_keys_when_too_large() {
+    let mut s = Scene::builtin_default();
+    s.sky.radiance = [0.3; 3];
+    s.material.diffuse = 1.0;
+    s.render.occlusion_method = crate::model::scene::OcclusionMethod::Sweep;
+    // 512³ sums, then 1024 directions × 17 slices of 512² each: over 17 GiB in one buffer.
+    s.render.occlusion_res = 512;
+    s.render.scatter_dirs = 1024;
+    s.render.scatter_hop = 16;
+    let err = message(checked(&s, [128; 3], &roomy()));
+    for part in [
+        "occlusion sweep sums and rings",
+        "render.occlusion_res, render.scatter_dirs or render.scatter_hop",
+    ] {
+        assert!(err.contains(part), "{part}: {err}");
+    }
+    // Marching keeps no rings: the same grid fits.
+    s.render.occlusion_method = crate::model::scene::OcclusionMethod::March;
+    checked(&s, [128; 3], &roomy()).unwrap();
+}
