@@ -105,7 +105,14 @@ fn bench_compare_covers_the_scattering_methods_against_the_golden() {
             .filter_map(|p| p["name"].as_str().map(String::from))
             .collect()
     };
-    for key in ["naive", "precomputed", "none", "multiple_octaves", "single"] {
+    for key in [
+        "naive",
+        "precomputed",
+        "none",
+        "multiple_octaves",
+        "single",
+        "occlusion_sweep",
+    ] {
         let run = &v[key];
         let passes = names(run);
         assert!(passes.contains(&"occlusion".to_string()), "{key}: {run}");
@@ -122,15 +129,21 @@ fn bench_compare_covers_the_scattering_methods_against_the_golden() {
         v["single"]
     );
     assert!(num(&v["precomputed"]["golden"], "bias").abs() < 0.05, "{v}");
+    // The swept occlusion is the marched one within a fraction of the noise.
+    let bias = |key: &str| num(&v[key]["golden"], "bias");
+    assert!(
+        (bias("occlusion_sweep") - bias("precomputed")).abs() < 0.005,
+        "{v}"
+    );
     assert_eq!(
         num(&v["single"], "scatter_ms"),
         num(&v["single"]["passes"][0], "gpu_ms")
     );
 }
 
-/// With g ≠ 0, `--compare` adds the transfer's other phase treatment: on the backlit g = 0.5
-/// golden the isotropic orders measured −23.9% where P1 is −12.7% (4×4; here 1×1, without
-/// the naive frame, so the gap is asserted, not the figures).
+/// With g ≠ 0, `--compare` adds the transfer's other phase treatments: on the backlit g = 0.5
+/// golden the isotropic orders measured −23.9% where the default P2 is +1.2% (4×4; here 1×1,
+/// so the gap is asserted, not the figures).
 #[test]
 fn bench_compare_puts_the_p1_orders_against_the_isotropic_ones() {
     let v = bench_compare("multi_backlit_g05");

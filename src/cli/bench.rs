@@ -12,7 +12,9 @@ use super::measure::{measure_with_frame, method_label, MeasureArgs, Measured, Re
 use super::trace::{volume_phase, TraceArgs};
 use miga::gpu::renderer::Renderer;
 use miga::io::trace::Trace;
-use miga::model::scene::{LightMethod, ScatterMethod, ScatterPhase, Scattering, Scene, ShadowMode};
+use miga::model::scene::{
+    LightMethod, OcclusionMethod, ScatterMethod, ScatterPhase, Scattering, Scene, ShadowMode,
+};
 use serde_json::json;
 
 /// Arguments of `miga bench`.
@@ -57,7 +59,8 @@ pub struct Args {
 
 /// The frames `bench` measures, each with its label: the scene's shadow mode, or with
 /// `--compare` naive, precomputed and no shadows, and on a multiple-scattering scene the
-/// other scattering method and single scattering (with the scene's shadows).
+/// other scattering methods and single scattering (with the scene's shadows), and with a sky
+/// the other occlusion method.
 fn runs(scene: &Scene, compare: bool) -> Vec<(String, Scene)> {
     let with = |f: &dyn Fn(&mut Scene)| {
         let mut s = scene.clone();
@@ -103,6 +106,17 @@ fn runs(scene: &Scene, compare: bool) -> Vec<(String, Scene)> {
         runs.push((
             "single".to_string(),
             with(&|s| s.render.scattering = Scattering::Single),
+        ));
+    }
+    // With a sky, the occlusion volume by the other method on the same grid.
+    if scene.sky.active() {
+        let other = match scene.render.occlusion_method {
+            OcclusionMethod::March => OcclusionMethod::Sweep,
+            OcclusionMethod::Sweep => OcclusionMethod::March,
+        };
+        runs.push((
+            format!("occlusion_{}", other.name()),
+            with(&|s| s.render.occlusion_method = other),
         ));
     }
     runs
