@@ -20,7 +20,7 @@ layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
 // mode 0: march every node (occlusion_method = "march"); 1: the step-th slice of direction
 // group `group`; 2: the volume from the sums; 3: the table of directions by group.
-layout(push_constant) uniform Sweep {
+layout(push_constant) uniform Step {
     uint group;
     uint step;
     uint mode;
@@ -35,7 +35,7 @@ layout(set = PASS_SET, binding = OCCLUSION_BINDING) uniform writeonly image3D oc
 // words, the first six each group's count, then every direction as four floats, group by
 // group); and per direction of the table, a ring of scatter_hop + 1 slices of
 // transmittance (n² floats each, in the slice's own axes).
-layout(std430, set = PASS_SET, binding = SWEEP_BINDING) buffer SweepBuffer {
+layout(std430, set = PASS_SET, binding = SWEEP_BINDING) buffer Sweep {
     float values[];
 } sweep;
 

@@ -39,7 +39,8 @@ pub struct Args {
     /// Sweep the multiple-scattering pass instead of the shadow methods: the transfer over
     /// scatter_res, scatter_dirs and scatter_orders, the discrete ordinates over
     /// scatter_res, scatter_dirs and scatter_hop, and the octaves (the scene's light
-    /// method; `scattering = "multiple"` is set).
+    /// method; `scattering = "multiple"` is set); with a sky, the occlusion volume's grid
+    /// and method too.
     #[arg(long)]
     pub scattering: bool,
     /// Measure the error against this golden EXR (linear RGB at the scene's image size, e.g.
@@ -80,15 +81,48 @@ fn scatter_configurations(base: &Scene) -> Vec<Scene> {
         c.render.scatter_hop = hop;
         out.push(c);
     }
-    let mut c = s;
+    let mut c = s.clone();
     c.render.scatter_method = ScatterMethod::Octaves;
     c.render.scatter_res = 64;
     out.push(c);
+    // With a sky, the default transfer beside finer occlusion volumes, marched and swept
+    // (the two passes share their directions).
+    if s.sky.active() {
+        use miga::model::scene::OcclusionMethod::{March, Sweep};
+        for (method, res, dirs) in [
+            (Sweep, 32, 16),
+            (March, 64, 32),
+            (Sweep, 64, 32),
+            (Sweep, 96, 32),
+        ] {
+            let mut c = s.clone();
+            c.render.scatter_method = Transfer;
+            c.render.occlusion_method = method;
+            (c.render.occlusion_res, c.render.scatter_dirs) = (res, dirs);
+            out.push(c);
+        }
+    }
     out.into_iter().filter(|c| c.validate().is_ok()).collect()
 }
 
-/// The scattering pass's grid of `s`: res/dirs/orders, with the ordinates' hop.
+/// The scattering pass's grid of `s`: res/dirs/orders, with the ordinates' hop; with a sky,
+/// the occlusion volume's grid and method after it.
 fn scatter_grid(s: &Scene) -> String {
+    let r = &s.render;
+    let grid = scatter_grid_alone(s);
+    if s.sky.active() {
+        format!(
+            "{grid}, occlusion {}³ {}",
+            r.occlusion_res,
+            r.occlusion_method.name()
+        )
+    } else {
+        grid
+    }
+}
+
+/// The scattering pass's own grid of `s`.
+fn scatter_grid_alone(s: &Scene) -> String {
     let r = &s.render;
     match r.scatter_method {
         ScatterMethod::Octaves => format!("{}", r.scatter_res),
@@ -102,9 +136,19 @@ fn scatter_grid(s: &Scene) -> String {
     }
 }
 
-/// A row's series: the shadow method, or the scattering method under `--scattering`.
+/// A row's series: the shadow method, or the scattering method under `--scattering` (and
+/// the occlusion's, when not the default march).
 fn label(s: &Scene, scattering: bool) -> &'static str {
     if scattering {
+        let swept = s.sky.active()
+            && s.render.occlusion_method == miga::model::scene::OcclusionMethod::Sweep;
+        if swept {
+            return match s.render.scatter_method {
+                ScatterMethod::Transfer => "transfer, occlusion swept",
+                ScatterMethod::Ordinates => "ordinates, occlusion swept",
+                ScatterMethod::Octaves => "octaves, occlusion swept",
+            };
+        }
         s.render.scatter_method.name()
     } else {
         method_label(s)
@@ -546,4 +590,36 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         println!("{value}");
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `--scattering` tells every row apart by its series and grid, and with a sky adds
+    /// the occlusion rows (marched and swept) beside the scattering ones.
+    #[test]
+    fn scattering_rows_are_distinct_and_cover_the_occlusion_with_a_sky() {
+        let mut s = Scene::builtin_default();
+        s.material.diffuse = 1.0;
+        let rows = |s: &Scene| -> Vec<(String, String)> {
+            scatter_configurations(s)
+                .iter()
+                .map(|c| (label(c, true).to_string(), scatter_grid(c)))
+                .collect()
+        };
+        let no_sky = rows(&s);
+        assert!(no_sky.iter().all(|(l, _)| !l.contains("occlusion")));
+        s.sky.radiance = [0.3; 3];
+        let sky = rows(&s);
+        assert_eq!(sky.len(), no_sky.len() + 4, "{sky:?}");
+        let distinct: std::collections::BTreeSet<_> = sky.iter().collect();
+        assert_eq!(distinct.len(), sky.len(), "{sky:?}");
+        assert!(sky
+            .iter()
+            .any(|(l, g)| l == "transfer, occlusion swept" && g.contains("occlusion 96³ sweep")));
+        assert!(sky
+            .iter()
+            .any(|(l, g)| l == "transfer" && g.contains("occlusion 64³ march")));
+    }
 }
