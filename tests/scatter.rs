@@ -187,6 +187,13 @@ fn furnace(mut s: Scene, k: f32) -> Scene {
     s
 }
 
+/// The darkest and brightest channel of a furnace frame (`furnace`), over its sky of 0.5.
+fn furnace_span(frame: &miga::gpu::renderer::Frame) -> (f32, f32) {
+    let rgb = frame.rgba.chunks(4).flat_map(|p| p[..3].to_vec());
+    let (lo, hi) = rgb.fold((f32::MAX, f32::MIN), |(lo, hi), c| (lo.min(c), hi.max(c)));
+    (lo / 0.5, hi / 0.5)
+}
+
 /// A white furnace: an albedo-1 medium under a uniform sky, nothing else, and the sky
 /// behind it: every pixel is the sky, whatever the medium. Lost energy (orders cut off, a
 /// coarse occlusion) shows as pixels darker than the sky; made-up energy as brighter.
@@ -356,13 +363,7 @@ fn ordinates_match_the_reference_transfer_and_keep_the_furnace() {
     eprintln!("ordinates: RMSE {e:?} against the reference transfer; light added {added}");
     assert!(added > 0.05, "{added}");
     assert!(e.rmse < 0.02 * added, "{e:?} against {added}");
-    let rgb: Vec<f32> = frames[2]
-        .rgba
-        .chunks(4)
-        .flat_map(|p| p[..3].to_vec())
-        .collect();
-    let lo = rgb.iter().copied().fold(f32::MAX, f32::min) / 0.5;
-    let hi = rgb.iter().copied().fold(f32::MIN, f32::max) / 0.5;
+    let (lo, hi) = furnace_span(&frames[2]);
     eprintln!("ordinates furnace k = 2: pixels / sky in [{lo}, {hi}]");
     assert!(lo > 0.995 && hi < 1.005, "[{lo}, {hi}]");
 }
@@ -398,13 +399,7 @@ fn occlusion_sweep_matches_the_reference_visibility_and_keeps_the_furnace() {
     assert!(e.rmse < 0.01 * added, "{e:?} against {added}");
     assert!(e1.rmse < 0.05 * added, "{e1:?} against {added}");
     assert!(e1.rmse > e.rmse, "hop 1 {e1:?} against hop 4 {e:?}");
-    let rgb: Vec<f32> = frames[2]
-        .rgba
-        .chunks(4)
-        .flat_map(|p| p[..3].to_vec())
-        .collect();
-    let lo = rgb.iter().copied().fold(f32::MAX, f32::min) / 0.5;
-    let hi = rgb.iter().copied().fold(f32::MIN, f32::max) / 0.5;
+    let (lo, hi) = furnace_span(&frames[2]);
     eprintln!("occlusion sweep furnace k = 2: pixels / sky in [{lo}, {hi}]");
     assert!(lo > 0.995 && hi < 1.005, "[{lo}, {hi}]");
 }

@@ -172,14 +172,7 @@ impl ScatterVolumes {
                 } else {
                     32
                 };
-                check_memory(ctx, name, bytes)?;
-                let sweep = Buffer::new(
-                    ctx,
-                    name,
-                    bytes,
-                    vk::BufferUsageFlags::STORAGE_BUFFER,
-                    gpu_allocator::MemoryLocation::GpuOnly,
-                )?;
+                let sweep = pass_buffer(ctx, name, bytes)?;
                 self.occlusion = Some((key, image, sweep));
                 runs.occlusion = true;
             }
@@ -212,14 +205,7 @@ impl ScatterVolumes {
                 } else {
                     ("scattering radiance placeholder", 32)
                 };
-                check_memory(ctx, name, bytes)?;
-                let radiance = Buffer::new(
-                    ctx,
-                    name,
-                    bytes,
-                    vk::BufferUsageFlags::STORAGE_BUFFER,
-                    gpu_allocator::MemoryLocation::GpuOnly,
-                )?;
+                let radiance = pass_buffer(ctx, name, bytes)?;
                 self.scatter = Some((key, images, stages, radiance));
                 runs.scatter = true;
             }
@@ -321,4 +307,17 @@ impl ScatterVolumes {
             }
         }
     }
+}
+
+/// A device-local storage buffer of one of the passes, checked against the device's memory
+/// first.
+fn pass_buffer(ctx: &Arc<Context>, name: &str, bytes: u64) -> Result<Buffer> {
+    check_memory(ctx, name, bytes)?;
+    Buffer::new(
+        ctx,
+        name,
+        bytes,
+        vk::BufferUsageFlags::STORAGE_BUFFER,
+        gpu_allocator::MemoryLocation::GpuOnly,
+    )
 }
