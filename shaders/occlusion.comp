@@ -5,7 +5,6 @@
 // interior sees the sky only through the openings of its walls, so it comes out darker than
 // an open face. The march multiplies the sky's radiance by it; the multiple-scattering pass
 // uses it as the sky's single-scattered source.
-
 //
 // occlusion_method = "sweep" finds the same mean by sweeping the grid once per direction
 // (short characteristics, as the ordinates of shaders/scatter.comp): T(x, ω) = T(p, ω) ·

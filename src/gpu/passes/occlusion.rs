@@ -73,7 +73,7 @@ impl OcclusionPass {
         // The volume is rewritten whole: discard old contents, make it writable.
         bindings.acquire(ctx, cmd, "OCCLUSION", None);
         let e = target.extent;
-        if let OcclusionRun::Sweep { res, .. } = run {
+        if let OcclusionRun::Sweep { res } = run {
             // The table of directions by group, then group by group, slice by slice; each
             // step reads the table and the rings the steps before wrote, and adds to the sums.
             self.push(cmd, [0, 0, 3, 0]);
