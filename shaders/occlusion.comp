@@ -44,12 +44,6 @@ layout(std430, set = PASS_SET, binding = SWEEP_BINDING) buffer Sweep {
 // Optical depth past which a direction's transmittance (< 1e-4) no longer matters.
 const float TAU_OPAQUE = 9.2;
 
-// The axis of w's largest component (volume units), ties to the lower axis: a direction's
-// sweep axis, as the ordinates pick it.
-uint major_axis(vec3 adv) {
-    return adv.x >= adv.y && adv.x >= adv.z ? 0u : (adv.y >= adv.z ? 1u : 2u);
-}
-
 // Mode 3, one invocation: the directions sorted by group, in the order of the set within each.
 void sort_directions(uint n3) {
     uint dirs = P.scatter_dirs;
@@ -59,7 +53,7 @@ void sort_directions(uint n3) {
         for (uint j = 0u; j < dirs; ++j) {
             vec3 w = fibonacci_dir(j, dirs);
             vec3 dv = w / P.vol_size;
-            uint a = major_axis(abs(dv));
+            uint a = sweep_axis(abs(dv));
             if (2u * a + uint(dv[a] > 0.0) == g) {
                 sweep.values[at] = w.x;
                 sweep.values[at + 1u] = w.y;
@@ -132,7 +126,7 @@ void sweep_step(uvec2 uv) {
             float t_far = 0.0;
             for (int k = 0; k < 4; ++k) {
                 ivec2 o = ivec2(k & 1, k >> 1);
-                float wgt = (o.x == 1 ? fr.x : 1.0 - fr.x) * (o.y == 1 ? fr.y : 1.0 - fr.y);
+                float wgt = bilinear_weight(fr, o);
                 uint i = uint(min(lo.y + o.y, int(n) - 1)) * n + uint(min(lo.x + o.x, int(n) - 1));
                 t_far += wgt * sweep.values[base + i];
             }

@@ -222,7 +222,7 @@ void sweep_voxel(uvec3 id) {
     vec3 w = scatter_dir(id.z, dirs);
     vec3 dv = w / P.vol_size;
     vec3 adv = abs(dv);
-    uint a = adv.x >= adv.y && adv.x >= adv.z ? 0u : (adv.y >= adv.z ? 1u : 2u);
+    uint a = sweep_axis(adv);
     uint b = (a + 1u) % 3u;
     uint c = (a + 2u) % 3u;
     ivec3 node;
@@ -266,7 +266,7 @@ void sweep_voxel(uvec3 id) {
         vec3 f_up = vec3(0.0);
         for (int k = 0; k < 4; ++k) {
             ivec2 o = ivec2(k & 1, k >> 1);
-            float wgt = (o.x == 1 ? fr.x : 1.0 - fr.x) * (o.y == 1 ? fr.y : 1.0 - fr.y);
+            float wgt = bilinear_weight(fr, o);
             up[b] = lo.x + o.x;
             up[c] = lo.y + o.y;
             uint e = id.z * n * n * n + (uint(up.z) * n + uint(up.y)) * n + uint(up.x);

@@ -23,6 +23,18 @@ vec3 fibonacci_dir(uint j, uint n) {
     return vec3(r * cos(phi), r * sin(phi), z);
 }
 
+// The axis a sweep along w (volume units, |w| per component) steps through: that of its
+// largest component, ties to the lower axis. The ordinates and the swept occlusion share it.
+uint sweep_axis(vec3 adv) {
+    return adv.x >= adv.y && adv.x >= adv.z ? 0u : (adv.y >= adv.z ? 1u : 2u);
+}
+
+// The bilinear weight of corner o (0 or 1 per axis) at fraction fr within a cell of a
+// sweep's slice.
+float bilinear_weight(vec2 fr, ivec2 o) {
+    return (o.x == 1 ? fr.x : 1.0 - fr.x) * (o.y == 1 ? fr.y : 1.0 - fr.y);
+}
+
 // Direction j of the multiple-scattering pass's n: the Fibonacci set, turned (with P1 and a
 // directional light) so that direction n/2 points at the light. The sun's first event
 // weights each direction by the exact HG phase, whose forward peak then lies on a direction
