@@ -14,6 +14,9 @@ use common::mitsuba::{
 /// Pixel centres per golden pixel and axis (the figures in docs/light-methods.md use 4).
 const SUPERSAMPLE: u32 = 4;
 
+/// P2's RMSE on multi_g05 at most this share of P1's (at the last event).
+const P1_SHARE: f64 = 0.8;
+
 /// Bounds of a measured shortfall: |bias| ≤ `bias`, RMSE ≤ `rmse_factor` × noise RMSE.
 fn measured(bias: f64, rmse_factor: f64) -> Bounds {
     Bounds {
@@ -41,80 +44,92 @@ fn single_scattering_with_phase_g_matches_max_depth_2() {
     }
 }
 
-/// g = 0: within issue #15's 5% bias (measured +0.24%); RMSE measured 2.52× the noise
-/// (issue: 2×), asserted at 2.75×. The error sits where the sun does not reach: the
-/// propagated orders reach too little into shadowed cells.
+/// g = 0 with the defaults (the ordinates on 20³ with 24 directions, hop 4 and 8 orders):
+/// bias measured −0.35% (within issue #15's 5%), RMSE 2.06× the noise (issue: 2×),
+/// asserted at 2.2× (the transfer on 16³ / 16 with 6 orders, the default before the
+/// seventeenth session: 2.52×). The error sits at the lit faces, where the light of the
+/// second order changes within a grid cell.
 #[test]
 fn multiple_scattering_g0_matches_all_orders() {
     let c = compare_golden("multi_g0");
     assert!(c.bias.abs() < 0.05, "{}", c.row());
-    assert_within(&c, &measured(0.05, 2.75));
+    assert_within(&c, &measured(0.05, 2.2));
 }
 
-/// g = 0.5: bias measured +0.12% (within 5%); RMSE 2.65× the noise (issue: 2×), asserted at
-/// 2.8×. The orders carry their first moments (P1, shaders/scatter.comp), the march's last
-/// event the quadrupole too (P2, the default), and the directions are turned so that one
-/// points at the sun. With P1 at the last event this is +5.4%, 3.65×: a forward-peaked
-/// field seen sideways comes out too bright. Asserted too: P2 closer than P1, pixel by
-/// pixel.
+/// g = 0.5 with the defaults meets issue #15's bound: measured −0.66%, 1.93× the noise
+/// (the transfer 16³ / 16 / 6: +0.12%, 2.65×). The orders carry their first moments (P1,
+/// shaders/scatter.comp), the march's last event the quadrupole too (P2, the default), and
+/// the directions are turned so that one points at the sun. With P1 at the last event it
+/// is +5.0%, 2.87×: a forward-peaked field seen sideways comes out too bright. Asserted
+/// too: P2 closer than P1, pixel by pixel.
 #[test]
-fn multiple_scattering_g05_matches_all_orders_in_the_mean() {
+fn multiple_scattering_g05_matches_all_orders() {
     let c = compare_golden("multi_g05");
-    assert_within(&c, &measured(0.05, 2.8));
+    assert_within(&c, &measured(0.05, 2.0));
     let g = golden("multi_g05");
     let (mut scene, volume) = scene_and_volume(&g);
     scene.render.scatter_phase = miga::model::scene::ScatterPhase::P1;
     let p1 = compare(&g, &render_box_filtered(&scene, &volume, SUPERSAMPLE));
     eprintln!("P1 at the last event: {}", p1.row());
     assert!(
-        c.rmse < 0.8 * p1.rmse,
+        c.rmse < P1_SHARE * p1.rmse,
         "P2 {} against P1 {}",
         c.row(),
         p1.row()
     );
 }
 
-/// Backlit at g = 0.5 with the default grid: bias measured +1.2% (within 5%), RMSE 2.26× the
-/// noise (issue: 2×), asserted at 2.4×. With the Fibonacci set unturned this was the
-/// failure of the 16 directions' quadrature of the sun's forward peak: −11.5%, 4.7× (and
-/// −0.2% to −12.7% as the number of directions changed); turned, 20 to 32 directions give
-/// −0.2% to −0.8% and 1.87× to 2.00× (docs/light-methods.md).
+/// Backlit at g = 0.5 with the defaults meets issue #15's bound: measured −0.17%, 1.81×
+/// the noise. With the Fibonacci set unturned this was the failure of the directions'
+/// quadrature of the sun's forward peak (16 directions: −11.5%, 4.7×; docs/light-methods.md).
 #[test]
 fn multiple_scattering_backlit_g05_matches_all_orders() {
     let c = compare_golden("multi_backlit_g05");
-    assert_within(&c, &measured(0.05, 2.4));
+    assert_within(&c, &measured(0.05, 2.0));
 }
 
-/// The sky through the occlusion volume: with all orders bias +1.1%, RMSE 2.4× the noise
-/// (asserted at 2.75×); its single scattering alone −3.6%, RMSE 8.6× the (16384 spp)
-/// noise, 11% of the mean (asserted at 5%, 9.5×): the 32³ occlusion volume blurs the
-/// cells' openings, and its mean over directions ignores where in a cell the sky comes from.
+/// The sky through the occlusion volume with the defaults (swept on 48³ with 24
+/// directions): with all orders bias +0.16%, RMSE 1.65× the noise, within issue #15's
+/// bound; its single scattering alone −2.13%, RMSE 5.5× the (16384 spp) noise (asserted at
+/// 5%, 6×; the 32³ march before it 8.6×): the volume blurs the cells' openings, and its
+/// mean over directions ignores where in a cell the sky comes from. Finer volumes meet it
+/// (`occlusion_sweep_meets_the_sky_bound`).
 #[test]
 fn sky_matches_the_constant_emitter() {
-    assert_within(&compare_golden("sky_multi"), &measured(0.05, 2.75));
-    assert_within(&compare_golden("sky_single"), &measured(0.05, 9.5));
+    assert_within(&compare_golden("sky_multi"), &measured(0.05, 2.0));
+    assert_within(&compare_golden("sky_single"), &measured(0.05, 6.0));
 }
 
 /// `golden(name)`'s comparison with the discrete ordinates (`scatter_method =
-/// "ordinates"`) on a `res`³ grid with `dirs` directions and characteristics of `hop`
-/// slices.
-fn compare_ordinates(name: &str, res: u32, dirs: u32, hop: u32) -> common::mitsuba::Comparison {
+/// "ordinates"`) on a `res`³ grid with `dirs` directions, characteristics of `hop` slices
+/// and `orders` explicit orders.
+fn compare_ordinates(
+    name: &str,
+    res: u32,
+    dirs: u32,
+    hop: u32,
+    orders: u32,
+) -> common::mitsuba::Comparison {
     let g = golden(name);
     let (mut scene, volume) = scene_and_volume(&g);
     scene.render.scatter_method = miga::model::scene::ScatterMethod::Ordinates;
     (scene.render.scatter_res, scene.render.scatter_dirs) = (res, dirs);
     scene.render.scatter_hop = hop;
+    scene.render.scatter_orders = orders;
     let img = render_box_filtered(&scene, &volume, SUPERSAMPLE);
     let c = compare(&g, &img);
-    eprintln!("ordinates {res}³ / {dirs} / hop {hop}: {}", c.row());
+    eprintln!(
+        "ordinates {res}³ / {dirs} / hop {hop} / {orders} orders: {}",
+        c.row()
+    );
     c
 }
 
 /// The discrete ordinates sweep each direction through the grid instead of marching it from
-/// every voxel, so grids and directions cost less (docs/light-methods.md):
+/// every voxel, so grids and directions cost less (docs/light-methods.md), here with the
+/// six orders they were measured with before the default moved to eight:
 /// - g = 0 on 32³ with 32 directions and 4-slice characteristics meets issue #15's bound:
-///   measured −1.13%, RMSE 1.89× the noise (the default transfer 16 / 16: 2.52×); asserted
-///   at the issue's 5% and 2×.
+///   measured −1.13%, RMSE 1.89× the noise; asserted at the issue's 5% and 2×.
 /// - backlit at g = 0.5 with 64 directions on 16³ meets it too: −1.71%, 1.88× (asserted at
 ///   the issue's 5% and 2×; with P1 at the last event and the set unturned −1.97%, 2.29×).
 /// - 1-slice characteristics diffuse: g = 0 on 32³ / 32 is −2.34%, 2.33× (asserted as that
@@ -122,16 +137,41 @@ fn compare_ordinates(name: &str, res: u32, dirs: u32, hop: u32) -> common::mitsu
 #[test]
 fn ordinates_meet_the_bound_at_g0_and_close_the_backlit_gap() {
     assert_within(
-        &compare_ordinates("multi_g0", 32, 32, 4),
+        &compare_ordinates("multi_g0", 32, 32, 4, 6),
         &measured(0.05, 2.0),
     );
     assert_within(
-        &compare_ordinates("multi_backlit_g05", 16, 64, 4),
+        &compare_ordinates("multi_backlit_g05", 16, 64, 4, 6),
         &measured(0.05, 2.0),
     );
-    let short = compare_ordinates("multi_g0", 32, 32, 1);
+    let short = compare_ordinates("multi_g0", 32, 32, 1, 6);
     assert!(short.rmse > 2.1 * short.noise_rmse, "{}", short.row());
     assert_within(&short, &measured(0.05, 2.5));
+}
+
+/// Past the explicit orders the pass assumes a geometric tail with each voxel's own
+/// transfer f (`shaders/scatter.comp`), which holds where the neighbourhood is uniformly
+/// lit; on the crumb it is not, and the orders it stands in for carry real error. Front
+/// lit at g = 0.5 on the ordinates' 32³ / 32 grid, 6 orders measured −3.58%, 2.34× the
+/// noise and 12 orders −2.55%, 1.85×; with 12 orders that grid meets issue #15's 5% and 2×
+/// on all three sun-lit goldens (g = 0: −1.04%, 1.74×; backlit −1.78%, 1.81×).
+#[test]
+fn more_orders_meet_the_bound_front_lit_at_g05() {
+    let six = compare_ordinates("multi_g05", 32, 32, 4, 6);
+    let twelve = compare_ordinates("multi_g05", 32, 32, 4, 12);
+    assert!(
+        twelve.rmse < 0.85 * six.rmse,
+        "12 orders {} against 6 {}",
+        twelve.row(),
+        six.row()
+    );
+    assert_within(&twelve, &measured(0.05, 2.0));
+    for name in ["multi_g0", "multi_backlit_g05"] {
+        assert_within(
+            &compare_ordinates(name, 32, 32, 4, 12),
+            &measured(0.05, 2.0),
+        );
+    }
 }
 
 /// `golden(name)`'s comparison with `keys` set on its scene, named `what` in the log.
@@ -151,9 +191,9 @@ fn compare_with(
 /// The sky's bound met by a finer occlusion volume, swept a slice at a time
 /// (`occlusion_method = "sweep"`, docs/light-methods.md): sky_single with 96³ and 32
 /// directions measured +0.20%, 1.96× the noise (asserted at the issue's 5% and 2×; the
-/// default 32³ / 16 marched is 8.57×, 128³ / 32 swept 1.72×), and sky_multi with that
-/// volume and the ordinates on 32³ / 32: −0.81%, 1.73× (the default 2.43×). Marching every
-/// node of the 96³ volume took 8.6 s here, the sweep 2.2 s.
+/// default 48³ / 24 is 5.5×, 128³ / 32 1.72×), and sky_multi with that volume and the
+/// ordinates on 32³ / 32 with 8 orders (with 6: −0.81%, 1.73×). Marching every node of the
+/// 96³ volume took 8.6 s here, the sweep 2.2 s.
 #[test]
 fn occlusion_sweep_meets_the_sky_bound() {
     use miga::model::scene::{OcclusionMethod, ScatterMethod};

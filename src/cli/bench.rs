@@ -90,15 +90,16 @@ fn runs(scene: &Scene, compare: bool) -> Vec<(String, Scene)> {
                 with(&|s| s.render.scatter_method = other),
             ));
         }
-        // With g ≠ 0, the transfer's other phase treatments (the last event's quadrupole,
-        // P1 throughout, isotropic orders).
-        if scene.material.phase_g != 0.0 && scene.render.scatter_method == ScatterMethod::Transfer {
+        // With g ≠ 0, the scene's method with its other phase treatments (the last event's
+        // quadrupole, P1 throughout, isotropic orders).
+        let method = scene.render.scatter_method;
+        if scene.material.phase_g != 0.0 && method != ScatterMethod::Octaves {
             let phases = [ScatterPhase::P2, ScatterPhase::P1, ScatterPhase::Isotropic]
                 .into_iter()
                 .filter(|&p| p != scene.render.scatter_phase);
             for phase in phases {
                 runs.push((
-                    format!("multiple_transfer_{}", phase.name()),
+                    format!("multiple_{}_{}", method.name(), phase.name()),
                     with(&|s| s.render.scatter_phase = phase),
                 ));
             }

@@ -50,29 +50,32 @@ pub struct Args {
     pub golden: Option<PathBuf>,
 }
 
-/// The multiple-scattering configurations of `--scattering`: the transfer around the
-/// defaults one key at a time, and the octaves.
+/// The multiple-scattering configurations of `--scattering`: the discrete ordinates around
+/// the defaults (grid, directions, orders, hop), the transfer, and the octaves.
 fn scatter_configurations(base: &Scene) -> Vec<Scene> {
     let mut out = Vec::new();
     let mut s = base.clone();
     s.render.scattering = miga::model::scene::Scattering::Multiple;
-    // The transfer around its defaults (which reads no hop), then the discrete ordinates
-    // (the same orders, each direction swept through the grid) at both ends of their hop.
+    // The discrete ordinates around their defaults (20³ / 24 / 8 orders, hop 4), the
+    // orders past the geometric tail's reach included; then the transfer (which reads no
+    // hop), marched from every voxel on the grids it affords.
     use ScatterMethod::{Ordinates, Transfer};
     for (method, res, dirs, orders, hop) in [
-        (Transfer, 16, 16, 2, 4),
-        (Transfer, 16, 16, 4, 4),
-        (Transfer, 16, 8, 6, 4),
-        (Transfer, 16, 16, 6, 4),
-        (Transfer, 16, 32, 6, 4),
-        (Transfer, 16, 16, 10, 4),
-        (Transfer, 24, 16, 6, 4),
-        (Transfer, 32, 16, 6, 4),
         (Ordinates, 16, 16, 6, 1),
         (Ordinates, 16, 16, 6, 4),
-        (Ordinates, 16, 64, 6, 4),
-        (Ordinates, 32, 32, 6, 1),
+        (Ordinates, 16, 24, 8, 4),
+        (Ordinates, 20, 24, 6, 4),
+        (Ordinates, 20, 24, 8, 1),
+        (Ordinates, 20, 24, 8, 4),
+        (Ordinates, 20, 24, 12, 4),
+        (Ordinates, 24, 24, 8, 4),
         (Ordinates, 32, 32, 6, 4),
+        (Ordinates, 32, 32, 12, 4),
+        (Transfer, 16, 16, 2, 4),
+        (Transfer, 16, 16, 6, 4),
+        (Transfer, 16, 16, 10, 4),
+        (Transfer, 16, 32, 6, 4),
+        (Transfer, 24, 16, 6, 4),
     ] {
         let mut c = s.clone();
         c.render.scatter_method = method;
@@ -85,7 +88,7 @@ fn scatter_configurations(base: &Scene) -> Vec<Scene> {
     c.render.scatter_method = ScatterMethod::Octaves;
     c.render.scatter_res = 64;
     out.push(c);
-    // With a sky, the default transfer beside finer occlusion volumes, marched and swept
+    // With a sky, the scene's scattering beside finer occlusion volumes, marched and swept
     // (the two passes share their directions).
     if s.sky.active() {
         use miga::model::scene::OcclusionMethod::{March, Sweep};
@@ -96,7 +99,6 @@ fn scatter_configurations(base: &Scene) -> Vec<Scene> {
             (Sweep, 96, 32),
         ] {
             let mut c = s.clone();
-            c.render.scatter_method = Transfer;
             c.render.occlusion_method = method;
             (c.render.occlusion_res, c.render.scatter_dirs) = (res, dirs);
             out.push(c);
@@ -617,9 +619,9 @@ mod tests {
         assert_eq!(distinct.len(), sky.len(), "{sky:?}");
         assert!(sky
             .iter()
-            .any(|(l, g)| l == "transfer, occlusion swept" && g.contains("occlusion 96³ sweep")));
+            .any(|(l, g)| l == "ordinates, occlusion swept" && g.contains("occlusion 96³ sweep")));
         assert!(sky
             .iter()
-            .any(|(l, g)| l == "transfer" && g.contains("occlusion 64³ march")));
+            .any(|(l, g)| l == "ordinates" && g.contains("occlusion 64³ march")));
     }
 }
