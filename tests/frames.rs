@@ -49,9 +49,6 @@ fn scenes() -> Vec<(&'static str, Scene)> {
     multiple.sky.radiance = [0.2; 3];
     multiple.render.scatter_res = 8;
     multiple.render.occlusion_res = 8;
-    // The transfer and the marched occlusion; the defaults (ordinates, swept) below.
-    multiple.render.scatter_method = miga::model::scene::ScatterMethod::Transfer;
-    multiple.render.occlusion_method = miga::model::scene::OcclusionMethod::March;
     let mut ordinates = multiple.clone();
     ordinates.render.scatter_method = miga::model::scene::ScatterMethod::Ordinates;
     ordinates.render.scatter_dirs = 12;

@@ -111,7 +111,7 @@ fn bench_compare_covers_the_scattering_methods_against_the_golden() {
         "none",
         "multiple_octaves",
         "single",
-        "occlusion_march",
+        "occlusion_sweep",
     ] {
         let run = &v[key];
         let passes = names(run);
@@ -129,10 +129,10 @@ fn bench_compare_covers_the_scattering_methods_against_the_golden() {
         v["single"]
     );
     assert!(num(&v["precomputed"]["golden"], "bias").abs() < 0.05, "{v}");
-    // The marched occlusion is the swept one (the default) within a fraction of the noise.
+    // The swept occlusion is the marched one within a fraction of the noise.
     let bias = |key: &str| num(&v[key]["golden"], "bias");
     assert!(
-        (bias("occlusion_march") - bias("precomputed")).abs() < 0.005,
+        (bias("occlusion_sweep") - bias("precomputed")).abs() < 0.005,
         "{v}"
     );
     assert_eq!(
@@ -141,18 +141,19 @@ fn bench_compare_covers_the_scattering_methods_against_the_golden() {
     );
 }
 
-/// With g ≠ 0, `--compare` adds the scene's method (the default ordinates) with its other
-/// phase treatments: on the backlit g = 0.5 golden the transfer's isotropic orders measured
-/// −23.9% where its P2 is +1.2% (4×4; here 1×1, so the gap is asserted, not the figures).
+/// With g ≠ 0, `--compare` adds the scene's method (the default transfer) with its other
+/// phase treatments: on the backlit g = 0.5 golden the isotropic orders measured −23.9%
+/// with 6 orders where P2 was +1.2% (4×4; here 1×1, so the gap is asserted, not the
+/// figures).
 #[test]
 fn bench_compare_puts_the_p1_orders_against_the_isotropic_ones() {
     let v = bench_compare("multi_backlit_g05");
     let p1 = num(&v["precomputed"]["golden"], "bias");
-    let iso = num(&v["multiple_ordinates_isotropic"]["golden"], "bias");
+    let iso = num(&v["multiple_transfer_isotropic"]["golden"], "bias");
     assert!(iso < p1 - 0.05, "isotropic {iso} against P1 {p1}: {v}");
     let rmse = |key: &str| num(&v[key]["golden"], "rmse_over_noise");
     assert!(
-        rmse("multiple_ordinates_isotropic") > 1.3 * rmse("precomputed"),
+        rmse("multiple_transfer_isotropic") > 1.3 * rmse("precomputed"),
         "{v}"
     );
 }
@@ -208,7 +209,7 @@ fn profile_fits_the_occlusion_and_scatter_passes() {
         "[image]\nwidth = 32\nheight = 24\n[volume]\nsize = 16\n[sky]\nradiance = [0.5, 0.5, 0.5]\n\
          [render]\nsteps = 16\nshadow_steps = 8\nlight_res = 8\nscattering = \"multiple\"\n\
          scatter_res = 4\nscatter_dirs = 4\nscatter_orders = 3\nscatter_steps = 8\n\
-         occlusion_res = 4\nscatter_method = \"transfer\"\n",
+         occlusion_res = 4\n",
     )
     .unwrap();
     let out = miga(&[

@@ -62,10 +62,6 @@ fn physical_scene() -> Scene {
     s.render.steps = 96;
     s.render.shadow_steps = 96;
     s.render.scattering = Scattering::Multiple;
-    // The reference's own methods (the default ordinates and swept occlusion match it
-    // within 2% and 1%, tested apart).
-    s.render.scatter_method = miga::model::scene::ScatterMethod::Transfer;
-    s.render.occlusion_method = miga::model::scene::OcclusionMethod::March;
     s.render.scatter_res = 8;
     s.render.occlusion_res = 8;
     s.render.scatter_dirs = 12;

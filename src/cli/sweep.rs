@@ -50,32 +50,34 @@ pub struct Args {
     pub golden: Option<PathBuf>,
 }
 
-/// The multiple-scattering configurations of `--scattering`: the discrete ordinates around
-/// the defaults (grid, directions, orders, hop), the transfer, and the octaves.
+/// The multiple-scattering configurations of `--scattering`: the transfer around the
+/// defaults (grid, directions, orders), the discrete ordinates (with the grids and orders
+/// that meet issue #15's bound), and the octaves.
 fn scatter_configurations(base: &Scene) -> Vec<Scene> {
     let mut out = Vec::new();
     let mut s = base.clone();
     s.render.scattering = miga::model::scene::Scattering::Multiple;
-    // The discrete ordinates around their defaults (20³ / 24 / 8 orders, hop 4), the
-    // orders past the geometric tail's reach included; then the transfer (which reads no
-    // hop), marched from every voxel on the grids it affords.
+    // The transfer around its defaults (16³ / 16 / 10 orders; it reads no hop), the orders
+    // past the geometric tail's reach included; then the discrete ordinates (the same
+    // orders, each direction swept through the grid) at both ends of their hop.
     use ScatterMethod::{Ordinates, Transfer};
     for (method, res, dirs, orders, hop) in [
-        (Ordinates, 16, 16, 6, 1),
-        (Ordinates, 16, 16, 6, 4),
-        (Ordinates, 16, 24, 8, 4),
-        (Ordinates, 20, 24, 6, 4),
-        (Ordinates, 20, 24, 8, 1),
-        (Ordinates, 20, 24, 8, 4),
-        (Ordinates, 20, 24, 12, 4),
-        (Ordinates, 24, 24, 8, 4),
-        (Ordinates, 32, 32, 6, 4),
-        (Ordinates, 32, 32, 12, 4),
         (Transfer, 16, 16, 2, 4),
         (Transfer, 16, 16, 6, 4),
         (Transfer, 16, 16, 10, 4),
+        (Transfer, 16, 16, 16, 4),
+        (Transfer, 16, 8, 10, 4),
+        (Transfer, 16, 20, 10, 4),
         (Transfer, 16, 32, 6, 4),
         (Transfer, 24, 16, 6, 4),
+        (Ordinates, 16, 16, 6, 1),
+        (Ordinates, 16, 16, 6, 4),
+        (Ordinates, 16, 24, 8, 4),
+        (Ordinates, 20, 24, 8, 1),
+        (Ordinates, 20, 24, 8, 4),
+        (Ordinates, 24, 24, 10, 4),
+        (Ordinates, 32, 32, 6, 4),
+        (Ordinates, 32, 32, 12, 4),
     ] {
         let mut c = s.clone();
         c.render.scatter_method = method;
@@ -619,9 +621,9 @@ mod tests {
         assert_eq!(distinct.len(), sky.len(), "{sky:?}");
         assert!(sky
             .iter()
-            .any(|(l, g)| l == "ordinates, occlusion swept" && g.contains("occlusion 96³ sweep")));
+            .any(|(l, g)| l == "transfer, occlusion swept" && g.contains("occlusion 96³ sweep")));
         assert!(sky
             .iter()
-            .any(|(l, g)| l == "ordinates" && g.contains("occlusion 64³ march")));
+            .any(|(l, g)| l == "transfer" && g.contains("occlusion 64³ march")));
     }
 }

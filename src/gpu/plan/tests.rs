@@ -187,9 +187,6 @@ fn occlusion_and_scattering_passes_run_only_when_the_scene_needs_them() {
     s.material.diffuse = 1.0;
     s.render.scattering = crate::model::scene::Scattering::Multiple;
     s.sky.radiance = [0.3; 3];
-    // The transfer and the marched occlusion first, the default ordinates and sweep after.
-    s.render.scatter_method = crate::model::scene::ScatterMethod::Transfer;
-    s.render.occlusion_method = crate::model::scene::OcclusionMethod::March;
     let plan = FramePlan::of(&s, [64; 3]);
     assert!(runs(&plan, "occlusion") && runs(&plan, "scatter"));
     let order: Vec<&str> = plan.passes.iter().map(|p| p.name).collect();

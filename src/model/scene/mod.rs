@@ -147,13 +147,11 @@ impl Sky {
 #[serde(rename_all = "lowercase")]
 pub enum OcclusionMethod {
     /// Every node marches each direction to the box's exit.
+    #[default]
     March,
     /// Each direction sweeps the grid slice by slice (short characteristics, as the
     /// ordinates: a node takes the transmittance `scatter_hop` slices downstream,
     /// interpolated, times that of the segment between), so finer grids are within reach.
-    /// The default since the seventeenth session, on a 48³ grid for about the 32³ march's
-    /// cost.
-    #[default]
     Sweep,
 }
 
@@ -173,6 +171,7 @@ impl OcclusionMethod {
 pub enum ScatterMethod {
     /// Per voxel, the second order over a fixed set of directions, propagated order by
     /// order (`scatter_orders`), then a geometric tail (Hillaire 2020's transfer factor).
+    #[default]
     Transfer,
     /// Wrenninge et al. (2013)'s octaves from the light volume alone: Σₙ aⁿ T_L^(bⁿ),
     /// n = 1 … 3, with a = 0.5 and b = 0.5 (no directions marched).
@@ -180,10 +179,7 @@ pub enum ScatterMethod {
     /// Discrete ordinates: the transfer's orders and tail, but each direction's radiance
     /// at every voxel found by one sweep of the grid along it (short characteristics: a
     /// voxel takes the voxel slice upwind of it, interpolated, plus the segment between),
-    /// O(N³) per direction instead of a march per voxel. The default since the seventeenth
-    /// session: at the same cost it affords a finer grid, more directions and more orders
-    /// (docs/light-methods.md, "Where it stands").
-    #[default]
+    /// O(N³) per direction instead of a march per voxel.
     Ordinates,
 }
 
@@ -558,15 +554,15 @@ impl Default for RenderCfg {
             clip_to_material: true,
             density_format: DensityFormat::Auto,
             scattering: Scattering::Single,
-            scatter_res: 20,
-            occlusion_res: 48,
-            scatter_dirs: 24,
-            scatter_orders: 8,
-            scatter_method: ScatterMethod::Ordinates,
+            scatter_res: 16,
+            occlusion_res: 32,
+            scatter_dirs: 16,
+            scatter_orders: 10,
+            scatter_method: ScatterMethod::Transfer,
             scatter_phase: ScatterPhase::P2,
             scatter_steps: 64,
             scatter_hop: 4,
-            occlusion_method: OcclusionMethod::Sweep,
+            occlusion_method: OcclusionMethod::March,
         }
     }
 }

@@ -127,7 +127,7 @@ fn scattering_features_follow_the_scene() {
     s.sky.radiance = [0.2, 0.3, 0.4];
     let f = Features::of(&s);
     assert!(f.phase_hg && f.multiple && f.sky && f.needs_occlusion() && f.p1 && f.p2);
-    // P1 needs g ≠ 0 and the orders with a phase treatment that is not isotropic; P2, the
+    // P1 needs g ≠ 0 and the transfer with a phase treatment that is not isotropic; P2, the
     // default one.
     let mut iso = s.clone();
     iso.render.scatter_phase = crate::model::scene::ScatterPhase::Isotropic;
@@ -138,13 +138,12 @@ fn scattering_features_follow_the_scene() {
     let mut octaves = s.clone();
     octaves.render.scatter_method = ScatterMethod::Octaves;
     assert!(!Features::of(&octaves).p1 && !Features::of(&octaves).p2);
-    // The ordinates (the default) sweep the same orders as the transfer, moments and all.
-    let f = Features::of(&s);
+    // The ordinates sweep the same orders, moments and all.
+    let mut ordinates = s.clone();
+    ordinates.render.scatter_method = ScatterMethod::Ordinates;
+    let f = Features::of(&ordinates);
     assert!(f.p1 && f.p2 && f.ordinates && !f.octaves);
-    let mut transfer = s.clone();
-    transfer.render.scatter_method = ScatterMethod::Transfer;
-    let f = Features::of(&transfer);
-    assert!(f.p1 && f.p2 && !f.ordinates && !f.octaves);
+    assert!(!Features::of(&s).ordinates);
     let mut g0 = s.clone();
     g0.material.phase_g = 0.0;
     assert!(!Features::of(&g0).p1 && !Features::of(&g0).p2);
@@ -158,7 +157,7 @@ fn scattering_features_follow_the_scene() {
     assert_eq!(p.sky, [0.2, 0.3, 0.4]);
     assert_eq!(
         [p.scatter_res, p.scatter_dirs, p.occlusion_res],
-        [20, 24, 48]
+        [16, 16, 32]
     );
     // Left out with a reason: albedo 0, nothing lighting it, single scattering.
     let mut dark = s.clone();
