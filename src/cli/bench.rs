@@ -283,3 +283,53 @@ fn measure_traced(
     }
     Ok(measured)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// With g ≠ 0, `--compare`'s phase rows are the scene's own method's (the transfer's or
+    /// the ordinates'), each phase treatment but the scene's; the octaves have none.
+    #[test]
+    fn phase_rows_follow_the_scenes_method() {
+        let mut s = Scene::builtin_default();
+        s.material.diffuse = 1.0;
+        s.material.phase_g = 0.5;
+        s.render.scattering = Scattering::Multiple;
+        let labels =
+            |s: &Scene| -> Vec<String> { runs(s, true).into_iter().map(|r| r.0).collect() };
+        let transfer = labels(&s);
+        for key in [
+            "multiple_transfer_p1",
+            "multiple_transfer_isotropic",
+            "multiple_ordinates",
+        ] {
+            assert!(transfer.iter().any(|l| l == key), "{key}: {transfer:?}");
+        }
+        assert!(
+            !transfer.iter().any(|l| l == "multiple_transfer_p2"),
+            "{transfer:?}"
+        );
+        s.render.scatter_method = ScatterMethod::Ordinates;
+        let ordinates = labels(&s);
+        for key in [
+            "multiple_ordinates_p1",
+            "multiple_ordinates_isotropic",
+            "multiple_transfer",
+        ] {
+            assert!(ordinates.iter().any(|l| l == key), "{key}: {ordinates:?}");
+        }
+        assert!(
+            !ordinates
+                .iter()
+                .any(|l| l.starts_with("multiple_transfer_")),
+            "{ordinates:?}"
+        );
+        s.render.scatter_method = ScatterMethod::Octaves;
+        let octaves = labels(&s);
+        assert!(!octaves.iter().any(|l| l.ends_with("_p1")), "{octaves:?}");
+        s.material.phase_g = 0.0;
+        s.render.scatter_method = ScatterMethod::Transfer;
+        assert!(!labels(&s).iter().any(|l| l.ends_with("_p1")));
+    }
+}
