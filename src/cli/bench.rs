@@ -288,6 +288,15 @@ fn measure_traced(
 mod tests {
     use super::*;
 
+    /// `--compare`'s labels for `s` hold every one of `present` and none that `absent` picks.
+    fn assert_rows(s: &Scene, present: &[&str], absent: impl Fn(&str) -> bool) {
+        let labels: Vec<String> = runs(s, true).into_iter().map(|r| r.0).collect();
+        for key in present {
+            assert!(labels.iter().any(|l| l == key), "{key}: {labels:?}");
+        }
+        assert!(!labels.iter().any(|l| absent(l)), "{labels:?}");
+    }
+
     /// With g ≠ 0, `--compare`'s phase rows are the scene's own method's (the transfer's or
     /// the ordinates'), each phase treatment but the scene's; the octaves have none.
     #[test]
@@ -296,40 +305,23 @@ mod tests {
         s.material.diffuse = 1.0;
         s.material.phase_g = 0.5;
         s.render.scattering = Scattering::Multiple;
-        let labels =
-            |s: &Scene| -> Vec<String> { runs(s, true).into_iter().map(|r| r.0).collect() };
-        let transfer = labels(&s);
-        for key in [
+        let transfer = [
             "multiple_transfer_p1",
             "multiple_transfer_isotropic",
             "multiple_ordinates",
-        ] {
-            assert!(transfer.iter().any(|l| l == key), "{key}: {transfer:?}");
-        }
-        assert!(
-            !transfer.iter().any(|l| l == "multiple_transfer_p2"),
-            "{transfer:?}"
-        );
+        ];
+        assert_rows(&s, &transfer, |l| l == "multiple_transfer_p2");
         s.render.scatter_method = ScatterMethod::Ordinates;
-        let ordinates = labels(&s);
-        for key in [
+        let ordinates = [
             "multiple_ordinates_p1",
             "multiple_ordinates_isotropic",
             "multiple_transfer",
-        ] {
-            assert!(ordinates.iter().any(|l| l == key), "{key}: {ordinates:?}");
-        }
-        assert!(
-            !ordinates
-                .iter()
-                .any(|l| l.starts_with("multiple_transfer_")),
-            "{ordinates:?}"
-        );
+        ];
+        assert_rows(&s, &ordinates, |l| l.starts_with("multiple_transfer_"));
         s.render.scatter_method = ScatterMethod::Octaves;
-        let octaves = labels(&s);
-        assert!(!octaves.iter().any(|l| l.ends_with("_p1")), "{octaves:?}");
+        assert_rows(&s, &[], |l| l.ends_with("_p1"));
         s.material.phase_g = 0.0;
         s.render.scatter_method = ScatterMethod::Transfer;
-        assert!(!labels(&s).iter().any(|l| l.ends_with("_p1")));
+        assert_rows(&s, &[], |l| l.ends_with("_p1"));
     }
 }
