@@ -42,8 +42,9 @@
 layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
 // stage: which order this dispatch computes (0: the second, from Ψ₁); last: add the tail.
-// With ORDINATES each stage is N sweep dispatches (sweeping = 1, step = 0 … N − 1: the
-// step-th slice of every direction) and then one that sums them (sweeping = 0).
+// With ORDINATES each stage is ⌈N / b⌉ sweep dispatches (sweeping = b, at most the hop;
+// step = 0, 1, …: slices step · b … step · b + b − 1 of every direction) and then one that
+// sums them (sweeping = 0).
 layout(push_constant) uniform Stage {
     uint stage;
     uint last;
@@ -116,7 +117,8 @@ void scatter_segment(vec3 q, float seg, vec3 w, inout float tau, inout vec3 psi,
     if (sigma <= 0.0) {
         return;
     }
-    vec3 a = albedo_at(browning_at(q)) * P.diffuse;
+    // material_density reported the browning at q.
+    vec3 a = albedo_at(crust) * P.diffuse;
     float x_seg = sigma * seg;
     vec3 weight = exp(-tau) * a * (1.0 - exp(-x_seg));
     psi += weight * source(q, w);
@@ -201,7 +203,7 @@ vec3 octaves(vec3 x) {
     return ms;
 }
 
-// ORDINATES, one sweep step: voxel (u, v) of the S.step-th slice of direction j = id.z,
+// ORDINATES, one sweep step: voxel (u, v) of one of the step's slices of direction j,
 // counted from the side the direction's light comes from. What arrives at its centre x from
 // w is what arrives at the point p where the ray x + s·w crosses the slice h = P.scatter_hop
 // slices upwind (bilinear in that slice's voxels), attenuated over the segment x → p, plus
@@ -216,23 +218,27 @@ vec3 octaves(vec3 x) {
 void sweep_voxel(uvec3 id) {
     uint n = P.scatter_res;
     uint dirs = P.scatter_dirs;
-    if (id.x >= n || id.y >= n || id.z >= dirs) {
+    uint hop = P.scatter_hop;
+    // Dispatch S.step holds the S.sweeping (≤ hop) slices from S.step · S.sweeping on, of
+    // every direction (id.z = direction + dirs · slice within the batch): none reads another.
+    uint dir = id.z % dirs;
+    uint step = S.step * S.sweeping + id.z / dirs;
+    if (id.x >= n || id.y >= n || step >= n) {
         return;
     }
-    vec3 w = scatter_dir(id.z, dirs);
+    vec3 w = scatter_dir(dir, dirs);
     vec3 dv = w / P.vol_size;
     vec3 adv = abs(dv);
     uint a = sweep_axis(adv);
     uint b = (a + 1u) % 3u;
     uint c = (a + 2u) % 3u;
     ivec3 node;
-    node[a] = dv[a] > 0.0 ? int(n - 1u - S.step) : int(S.step);
+    node[a] = dv[a] > 0.0 ? int(n - 1u - step) : int(step);
     node[b] = int(id.x);
     node[c] = int(id.y);
     vec3 x = (vec3(node) + 0.5) / float(n);
     // World length to the upwind slice, and where the ray crosses it in that slice's
     // voxel coordinates.
-    uint hop = P.scatter_hop;
     float t_up = float(hop) / (float(n) * adv[a]);
     vec2 at = vec2(float(id.x), float(id.y)) + float(hop) * vec2(dv[b], dv[c]) / adv[a];
     vec2 span = material_interval(x, dv);
@@ -242,7 +248,7 @@ void sweep_voxel(uvec3 id) {
     // the box) the voxel integrates its own ray to the end instead, as at the first slice:
     // clamping to the outer voxel would carry light along the face from the whole slab.
     bool inside = all(greaterThanEqual(at, vec2(0.0))) && all(lessThanEqual(at, vec2(float(n - 1u))));
-    bool upwind = S.step >= hop && span.y >= t_up && inside;
+    bool upwind = step >= hop && span.y >= t_up && inside;
     float t_hi = upwind ? t_up : span.y;
     vec3 psi = vec3(0.0);
     vec3 f = vec3(0.0);
@@ -269,7 +275,7 @@ void sweep_voxel(uvec3 id) {
             float wgt = bilinear_weight(fr, o);
             up[b] = lo.x + o.x;
             up[c] = lo.y + o.y;
-            uint e = id.z * n * n * n + (uint(up.z) * n + uint(up.y)) * n + uint(up.x);
+            uint e = dir * n * n * n + (uint(up.z) * n + uint(up.y)) * n + uint(up.x);
             l_up += wgt * radiance.entries[2u * e].rgb;
             f_up += wgt * radiance.entries[2u * e + 1u].rgb;
         }
@@ -277,7 +283,7 @@ void sweep_voxel(uvec3 id) {
         psi += t * l_up;
         f += t * f_up;
     }
-    uint e = id.z * n * n * n + (uint(node.z) * n + uint(node.y)) * n + uint(node.x);
+    uint e = dir * n * n * n + (uint(node.z) * n + uint(node.y)) * n + uint(node.x);
     radiance.entries[2u * e] = vec4(psi, 0.0);
     radiance.entries[2u * e + 1u] = vec4(f, 0.0);
     if (COUNT_SAMPLES) {

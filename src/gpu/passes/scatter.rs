@@ -38,6 +38,9 @@ pub struct ScatterInputs<'a> {
     /// Resolution and directions of the grid (the sweeps' dispatch).
     pub res: u32,
     pub dirs: u32,
+    /// Slices between a sweep node and the slice it reads: so many slices at once per
+    /// sweep dispatch.
+    pub hop: u32,
 }
 
 /// The multiple-scattering pass for one set of shader features: two pipelines of the same
@@ -144,10 +147,12 @@ impl ScatterPass {
             }
             let last = u32::from(k + 1 == stages);
             if self.ordinates {
-                // Slice by slice, every direction at once; each step reads the one before.
-                for step in 0..i.res {
-                    push(pipeline, cmd, [k, last, step, 1]);
-                    pipeline.dispatch(cmd, [i.res, i.res, i.dirs]);
+                // `hop` slices at a time, every direction at once: a slice reads the one
+                // `hop` slices upwind, which the dispatch before wrote.
+                let batch = sweep_batch(i.hop, i.res, i.dirs);
+                for step in 0..i.res.div_ceil(batch) {
+                    push(pipeline, cmd, [k, last, step, batch]);
+                    pipeline.dispatch(cmd, [i.res, i.res, i.dirs * batch]);
                     bindings[n].release(ctx, cmd, "RADIANCE", RADIANCE);
                 }
             }
@@ -166,11 +171,23 @@ impl ScatterPass {
     }
 }
 
+/// Slices per sweep dispatch: the hop (a slice reads the one `hop` upwind, which an earlier
+/// dispatch wrote), no more than the grid has, and no more than a dispatch's 65535
+/// workgroups along z hold with every direction in each slice.
+fn sweep_batch(hop: u32, res: u32, dirs: u32) -> u32 {
+    hop.clamp(1, res.max(1))
+        .min((MAX_GROUPS_Z / dirs.max(1)).max(1))
+}
+
 /// Records `words` as the stage's push constants.
 fn push(pipeline: &ComputePipeline, cmd: vk::CommandBuffer, words: [u32; 4]) {
     let bytes: Vec<u8> = words.iter().flat_map(|w| w.to_le_bytes()).collect();
     pipeline.push(cmd, &bytes);
 }
+
+/// The workgroups every device takes along a dispatch's z (`maxComputeWorkGroupCount`'s
+/// required minimum); the sweeps' workgroups are one invocation deep.
+const MAX_GROUPS_Z: u32 = 65_535;
 
 /// How every sweep step and the sum use the radiance buffer.
 const RADIANCE: Usage = Usage::of(&SCATTER.slot("RADIANCE"));
@@ -199,3 +216,28 @@ const STAGES: [(&str, &str, Usage); 5] = [
         Usage::of(&SCATTER.slot("PREV_SUM_QUAD")),
     ),
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_sweep_batch_never_reads_its_own_slices_and_fits_a_dispatch() {
+        for hop in [1, 2, 3, 4, 7, 64, 256] {
+            for res in [2, 5, 20, 32, 256] {
+                for dirs in [1, 16, 24, 255, 256, 1024] {
+                    let b = sweep_batch(hop, res, dirs);
+                    assert!(b >= 1, "hop {hop} res {res} dirs {dirs}");
+                    // Slices step·b … step·b + b − 1 read slices a hop upwind: all earlier.
+                    assert!(b <= hop && b <= res, "hop {hop} res {res} dirs {dirs}: {b}");
+                    assert!(b == 1 || dirs * b <= MAX_GROUPS_Z, "{dirs} × {b}");
+                    // Every slice is covered once.
+                    assert!(res.div_ceil(b) * b >= res);
+                }
+            }
+        }
+        assert_eq!(sweep_batch(4, 20, 24), 4);
+        assert_eq!(sweep_batch(256, 256, 1024), 63);
+        assert_eq!(sweep_batch(8, 4, 16), 4);
+    }
+}

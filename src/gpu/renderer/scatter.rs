@@ -52,6 +52,8 @@ impl OcclusionKey {
 struct ScatterKey {
     occlusion: OcclusionKey,
     res: u32,
+    /// The ordinates' hop (slices between a node and the one it reads).
+    hop: u32,
     light: LightKey,
     shadows: ShadowMode,
     /// Colours, diffuse, phase g, light colour · intensity, sky radiance.
@@ -70,12 +72,12 @@ impl ScatterKey {
         shading.push(scene.render.scatter_orders as f32);
         shading.push(scene.render.scatter_method as u32 as f32);
         shading.push(scene.render.scatter_phase as u32 as f32);
-        shading.push(scene.render.scatter_hop as f32);
         shading.extend(l.color);
         shading.extend(scene.sky.radiance);
         ScatterKey {
             occlusion: OcclusionKey::of(scene),
             res: scene.render.scatter_res,
+            hop: scene.render.scatter_hop,
             light: LightKey::of(scene),
             shadows: scene.render.shadows,
             shading,
@@ -302,6 +304,7 @@ impl ScatterVolumes {
                     radiance,
                     res: v[0].extent.width,
                     dirs: key.occlusion.dirs,
+                    hop: key.hop,
                 };
                 profiler.pass(cmd, "scatter", |cmd| pass.record(ctx, cmd, &inputs));
             }
