@@ -8,7 +8,7 @@
 //
 // occlusion_method = "sweep" finds the same mean by sweeping the grid once per direction
 // (short characteristics, as the ordinates of shaders/scatter.comp): T(x, ω) = T(p, ω) ·
-// exp(−τ(x → p)), p where the ray x + sω crosses the slice scatter_hop slices downstream
+// exp(−τ(x → p)), p where the ray x + sω crosses the slice occlusion_hop slices downstream
 // (bilinear in that slice's nodes). Directions are swept in six groups by the axis and sign
 // of their largest component, so that every direction of a group steps through the same
 // slices; one dispatch that sorts the directions into their groups (mode 3), one per group
@@ -32,7 +32,7 @@ layout(set = PASS_SET, binding = DENSITY_BINDING) uniform sampler3D density_tex;
 layout(set = PASS_SET, binding = OCCLUSION_BINDING) uniform writeonly image3D occlusion_img;
 // The sweep's running sums (one float per node, x fastest); the table of directions (eight
 // words, the first six each group's count, then every direction as four floats, group by
-// group); and per direction of the table, a ring of scatter_hop + 1 slices of
+// group); and per direction of the table, a ring of occlusion_hop + 1 slices of
 // transmittance (n² floats each, in the slice's own axes).
 layout(std430, set = PASS_SET, binding = SWEEP_BINDING) buffer Sweep {
     float values[];
@@ -46,7 +46,7 @@ const float TAU_OPAQUE = 9.2;
 
 // Mode 3, one invocation: the directions sorted by group, in the order of the set within each.
 void sort_directions(uint n3) {
-    uint dirs = P.scatter_dirs;
+    uint dirs = P.occlusion_dirs;
     uint at = n3 + 8u;
     for (uint g = 0u; g < 6u; ++g) {
         uint count = 0u;
@@ -83,8 +83,8 @@ void sweep_step(uvec2 uv) {
     node[b] = int(uv.x);
     node[c] = int(uv.y);
     vec3 x = (vec3(node) + 0.5) / float(n);
-    uint dirs = P.scatter_dirs;
-    uint hop = P.scatter_hop;
+    uint dirs = P.occlusion_dirs;
+    uint hop = P.occlusion_hop;
     uint ring = hop + 1u;
     uint n3 = n * n * n;
     uint slice = n * n;
@@ -159,12 +159,12 @@ void main() {
         return;
     }
     if (S.mode == 2u) {
-        float v = sweep.values[(id.z * n + id.y) * n + id.x] / float(P.scatter_dirs);
+        float v = sweep.values[(id.z * n + id.y) * n + id.x] / float(P.occlusion_dirs);
         imageStore(occlusion_img, ivec3(id), vec4(v));
         return;
     }
     vec3 p = (vec3(id) + 0.5) / float(n);
-    uint dirs = P.scatter_dirs;
+    uint dirs = P.occlusion_dirs;
     float v = 0.0;
     for (uint j = 0u; j < dirs; ++j) {
         float tau = optical_depth_along(p, fibonacci_dir(j, dirs), 3.0e38, TAU_OPAQUE, P.scatter_step);

@@ -141,19 +141,19 @@ fn bench_compare_covers_the_scattering_methods_against_the_golden() {
     );
 }
 
-/// With g ≠ 0, `--compare` adds the scene's method (the default transfer) with its other
-/// phase treatments: on the backlit g = 0.5 golden the isotropic orders measured −23.9%
-/// with 6 orders where P2 was +1.2% (4×4; here 1×1, so the gap is asserted, not the
-/// figures).
+/// With g ≠ 0, `--compare` adds the scene's method (the default ordinates) with its other
+/// phase treatments: on the backlit g = 0.5 golden the transfer's isotropic orders
+/// measured −23.9% with 6 orders where P2 was +1.2% (4×4; here 1×1, so the gap is
+/// asserted, not the figures).
 #[test]
 fn bench_compare_puts_the_p1_orders_against_the_isotropic_ones() {
     let v = bench_compare("multi_backlit_g05");
     let p1 = num(&v["precomputed"]["golden"], "bias");
-    let iso = num(&v["multiple_transfer_isotropic"]["golden"], "bias");
+    let iso = num(&v["multiple_ordinates_isotropic"]["golden"], "bias");
     assert!(iso < p1 - 0.05, "isotropic {iso} against P1 {p1}: {v}");
     let rmse = |key: &str| num(&v[key]["golden"], "rmse_over_noise");
     assert!(
-        rmse("multiple_transfer_isotropic") > 1.3 * rmse("precomputed"),
+        rmse("multiple_ordinates_isotropic") > 1.3 * rmse("precomputed"),
         "{v}"
     );
 }
@@ -209,7 +209,7 @@ fn profile_fits_the_occlusion_and_scatter_passes() {
         "[image]\nwidth = 32\nheight = 24\n[volume]\nsize = 16\n[sky]\nradiance = [0.5, 0.5, 0.5]\n\
          [render]\nsteps = 16\nshadow_steps = 8\nlight_res = 8\nscattering = \"multiple\"\n\
          scatter_res = 4\nscatter_dirs = 4\nscatter_orders = 3\nscatter_steps = 8\n\
-         occlusion_res = 4\n",
+         scatter_hop = 3\nocclusion_res = 4\nocclusion_dirs = 6\n",
     )
     .unwrap();
     let out = miga(&[
@@ -232,19 +232,25 @@ fn profile_fits_the_occlusion_and_scatter_passes() {
     assert_eq!(runs.len(), 4, "{s}");
     let res: Vec<f64> = runs.iter().map(|r| num(r, "scatter_res")).collect();
     let dirs: Vec<f64> = runs.iter().map(|r| num(r, "scatter_dirs")).collect();
+    let occlusion_dirs: Vec<f64> = runs.iter().map(|r| num(r, "occlusion_dirs")).collect();
     assert_eq!(
-        (res, dirs),
-        (vec![4.0, 6.0, 4.0, 4.0], vec![4.0, 4.0, 8.0, 2.0])
+        (res, dirs, occlusion_dirs),
+        (
+            vec![4.0, 6.0, 4.0, 4.0],
+            vec![4.0, 4.0, 8.0, 2.0],
+            vec![6.0, 6.0, 6.0, 3.0]
+        )
     );
     for r in runs {
         let cube = |k: &str| num(r, k).powi(3);
+        // The ordinates (the default) integrate scatter_hop = 3 slices per node.
         assert_eq!(
             num(r, "scatter_work"),
-            cube("scatter_res") * num(r, "scatter_dirs") * 2.0
+            cube("scatter_res") * num(r, "scatter_dirs") * 2.0 * 3.0
         );
         assert_eq!(
             num(r, "occlusion_work"),
-            cube("occlusion_res") * num(r, "scatter_dirs")
+            cube("occlusion_res") * num(r, "occlusion_dirs")
         );
         assert!(
             num(r, "occlusion_ms") > 0.0 && num(r, "scatter_ms") > 0.0,

@@ -44,28 +44,29 @@ fn single_scattering_with_phase_g_matches_max_depth_2() {
     }
 }
 
-/// g = 0 with the defaults (the transfer on 16³ with 16 directions and 10 orders): bias
-/// measured +0.08% (within issue #15's 5%), RMSE 2.30× the noise (issue: 2×), asserted at
-/// 2.45× (with the 6 orders of the default before the seventeenth session: 2.52×). The
-/// error sits at the lit faces, where the light of the second order changes within a grid
-/// cell; finer grids meet the bound (`more_orders_meet_the_bound_front_lit_at_g05`).
+/// g = 0 with the defaults (the discrete ordinates on 20³ with 24 directions, 2-slice
+/// characteristics and 8 orders): bias measured −0.53% (within issue #15's 5%), RMSE 2.09×
+/// the noise (issue: 2×), asserted at 2.2× (the transfer on 16³ / 16 / 10 orders, the
+/// default before the eighteenth session: +0.08%, 2.30×). The error sits at the lit faces,
+/// where the light of the second order changes within a grid cell; finer grids meet the
+/// bound (`more_orders_meet_the_bound_front_lit_at_g05`).
 #[test]
 fn multiple_scattering_g0_matches_all_orders() {
     let c = compare_golden("multi_g0");
     assert!(c.bias.abs() < 0.05, "{}", c.row());
-    assert_within(&c, &measured(0.05, 2.45));
+    assert_within(&c, &measured(0.05, 2.2));
 }
 
-/// g = 0.5 with the defaults: bias measured +0.76% (within 5%), RMSE 2.26× the noise
-/// (issue: 2×; 6 orders: 2.65×), asserted at 2.4×. The orders carry their first moments
-/// (P1, shaders/scatter.comp), the march's last event the quadrupole too (P2, the
-/// default), and the directions are turned so that one points at the sun. With P1 at the
-/// last event it is +5.97%, 3.41×: a forward-peaked field seen sideways comes out too
-/// bright. Asserted too: P2 closer than P1, pixel by pixel.
+/// g = 0.5 with the defaults: bias measured −0.80%, RMSE 1.93× the noise, within issue
+/// #15's 5% and 2× (the transfer default before: +0.76%, 2.26×). The orders carry their
+/// first moments (P1, shaders/scatter.comp), the march's last event the quadrupole too
+/// (P2, the default), and the directions are turned so that one points at the sun. With
+/// P1 at the last event it is +4.88%, 2.81×: a forward-peaked field seen sideways comes out
+/// too bright. Asserted too: P2 closer than P1, pixel by pixel.
 #[test]
 fn multiple_scattering_g05_matches_all_orders_in_the_mean() {
     let c = compare_golden("multi_g05");
-    assert_within(&c, &measured(0.05, 2.4));
+    assert_within(&c, &measured(0.05, 2.0));
     let g = golden("multi_g05");
     let (mut scene, volume) = scene_and_volume(&g);
     scene.render.scatter_phase = miga::model::scene::ScatterPhase::P1;
@@ -79,25 +80,25 @@ fn multiple_scattering_g05_matches_all_orders_in_the_mean() {
     );
 }
 
-/// Backlit at g = 0.5 with the defaults: bias measured +3.06% (within 5%), RMSE 2.19× the
-/// noise (issue: 2×; 6 orders: +1.22%, 2.26×), asserted at 2.35×. With the Fibonacci set
-/// unturned this was the failure of the directions' quadrature of the sun's forward peak
-/// (−11.5%, 4.7×); turned, 20 directions with 10 orders meet the bound (+1.53%, 1.83×;
-/// docs/light-methods.md).
+/// Backlit at g = 0.5 with the defaults: bias measured −0.57%, RMSE 1.80× the noise,
+/// within issue #15's 5% and 2× (the transfer default before: +3.06%, 2.19×). With the
+/// Fibonacci set unturned this was the failure of the directions' quadrature of the sun's
+/// forward peak (−11.5%, 4.7×; docs/light-methods.md).
 #[test]
 fn multiple_scattering_backlit_g05_matches_all_orders() {
     let c = compare_golden("multi_backlit_g05");
-    assert_within(&c, &measured(0.05, 2.35));
+    assert_within(&c, &measured(0.05, 2.0));
 }
 
-/// The sky through the occlusion volume: with all orders bias +1.49%, RMSE 2.14× the noise
-/// (asserted at 2.3×); its single scattering alone −3.6%, RMSE 8.6× the (16384 spp) noise,
+/// The sky through the occlusion volume: with all orders bias −0.04%, RMSE 1.73× the noise,
+/// within issue #15's 5% and 2× (the transfer default before: +1.49%, 2.14×); its single
+/// scattering alone −3.6%, RMSE 8.6× the (16384 spp) noise,
 /// 11% of the mean (asserted at 5%, 9.5×): the 32³ occlusion volume blurs the cells'
 /// openings, and its mean over directions ignores where in a cell the sky comes from.
 /// Finer volumes meet it (`occlusion_sweep_meets_the_sky_bound`).
 #[test]
 fn sky_matches_the_constant_emitter() {
-    assert_within(&compare_golden("sky_multi"), &measured(0.05, 2.3));
+    assert_within(&compare_golden("sky_multi"), &measured(0.05, 2.0));
     assert_within(&compare_golden("sky_single"), &measured(0.05, 9.5));
 }
 
@@ -193,15 +194,15 @@ fn compare_with(
 /// (`occlusion_method = "sweep"`, docs/light-methods.md): sky_single with 96³ and 32
 /// directions measured +0.20%, 1.96× the noise (asserted at the issue's 5% and 2×; the
 /// default 32³ / 16 marched is 8.57×, 128³ / 32 swept 1.72×), and sky_multi with that
-/// volume and the ordinates on 32³ / 32 (with 6 orders −0.81%, 1.73×; with 12, −0.04%,
-/// 1.48×). Marching every node of the 96³ volume took 8.6 s here, the sweep 2.2 s.
+/// volume and the ordinates on 32³ / 32 / hop 4 (with 6 orders −0.81%, 1.73×; with 12,
+/// −0.04%, 1.48×; run with 10: −0.27%, 1.49×). Marching every node of the 96³ volume took 8.6 s here, the sweep 2.2 s.
 #[test]
 fn occlusion_sweep_meets_the_sky_bound() {
     use miga::model::scene::{OcclusionMethod, ScatterMethod};
     let fine = |s: &mut miga::model::scene::Scene| {
         s.render.occlusion_method = OcclusionMethod::Sweep;
         s.render.occlusion_res = 96;
-        s.render.scatter_dirs = 32;
+        s.render.occlusion_dirs = 32;
     };
     let c = compare_with("sky_single", "occlusion swept at 96³ / 32", fine);
     assert_within(&c, &measured(0.05, 2.0));
@@ -211,7 +212,9 @@ fn occlusion_sweep_meets_the_sky_bound() {
         |s| {
             fine(s);
             s.render.scatter_method = ScatterMethod::Ordinates;
-            s.render.scatter_res = 32;
+            (s.render.scatter_res, s.render.scatter_dirs) = (32, 32);
+            s.render.scatter_hop = 4;
+            s.render.scatter_orders = 10;
         },
     );
     assert_within(&c, &measured(0.05, 2.0));

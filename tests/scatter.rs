@@ -197,16 +197,18 @@ fn furnace_span(frame: &miga::gpu::renderer::Frame) -> (f32, f32) {
 /// A white furnace: an albedo-1 medium under a uniform sky, nothing else, and the sky
 /// behind it: every pixel is the sky, whatever the medium. Lost energy (orders cut off, a
 /// coarse occlusion) shows as pixels darker than the sky; made-up energy as brighter.
-/// Measured (16³ grids, 16 directions, 6 orders): k = 2 within 0.1% everywhere; k = 8 mean
-/// within 1% but single pixels from −5.4% to +13%, where the geometric tail's local transfer
-/// f (x) meets a last order that came from elsewhere. The bounds below are those measured
-/// failures with a little room (docs/light-methods.md), not a claim of exactness.
+/// Measured with the transfer (16³ grids, 16 directions, 6 orders): k = 2 within 0.1%
+/// everywhere; k = 8 mean within 1% but single pixels from −5.4% to +13%, where the
+/// geometric tail's local transfer f (x) meets a last order that came from elsewhere. With
+/// the default ordinates (20³ / 24 / hop 2 / 8 orders) k = 2 loses up to 0.52% (their
+/// interpolation; hop 4 lost 0.26%). The bounds below are those measured failures with a
+/// little room (docs/light-methods.md), not a claim of exactness.
 #[test]
 fn white_furnace_is_uniformly_the_sky() {
     let v = smooth_volume(12);
     let mut scenes = Vec::new();
     for (k, lo_bound, hi_bound, mean_bound) in
-        [(2.0f32, 0.995, 1.005, 0.005), (8.0, 0.93, 1.15, 0.02)]
+        [(2.0f32, 0.993, 1.005, 0.005), (8.0, 0.93, 1.15, 0.02)]
     {
         scenes.push((furnace(physical_scene(), k), lo_bound, hi_bound, mean_bound));
     }
@@ -341,11 +343,11 @@ fn sweep_golden_of_the_wrong_size_exits_2() {
 
 /// The discrete ordinates (`scatter_method = "ordinates"`) compute the transfer's orders on
 /// the same grid and directions, each direction by one sweep of the grid (characteristics of
-/// `scatter_hop` slices, default 4) instead of a march per voxel. Against the reference's
-/// exact transfer they differ by the sweep's interpolation: measured 0.9% of the light the
-/// passes add (2.5% with 1-slice characteristics), asserted at 2%. In a white furnace at
-/// k = 2 they make no light and lose at most 0.26% (1.2% with 1-slice characteristics; the
-/// transfer 0.1%), asserted at 0.5%.
+/// `scatter_hop` slices, default 2) instead of a march per voxel. Against the reference's
+/// exact transfer they differ by the sweep's interpolation: measured 0.87% of the light the
+/// passes add (hop 4: 0.9%; 2.5% with 1-slice characteristics), asserted at 2%. In a white
+/// furnace at k = 2 they make no light and lose at most 0.52% (hop 4: 0.26%; 1-slice
+/// characteristics 1.2%; the transfer 0.1%), asserted at 0.7%.
 #[test]
 fn ordinates_match_the_reference_transfer_and_keep_the_furnace() {
     let v = smooth_volume(12);
@@ -365,7 +367,7 @@ fn ordinates_match_the_reference_transfer_and_keep_the_furnace() {
     assert!(e.rmse < 0.02 * added, "{e:?} against {added}");
     let (lo, hi) = furnace_span(&frames[2]);
     eprintln!("ordinates furnace k = 2: pixels / sky in [{lo}, {hi}]");
-    assert!(lo > 0.995 && hi < 1.005, "[{lo}, {hi}]");
+    assert!(lo > 0.993 && hi < 1.005, "[{lo}, {hi}]");
 }
 
 /// The occlusion volume swept a slice at a time (`occlusion_method = "sweep"`) against the
@@ -382,7 +384,7 @@ fn occlusion_sweep_matches_the_reference_visibility_and_keeps_the_furnace() {
     s.render.occlusion_res = 16;
     s.render.occlusion_method = miga::model::scene::OcclusionMethod::Sweep;
     let mut hop1 = s.clone();
-    hop1.render.scatter_hop = 1;
+    hop1.render.occlusion_hop = 1;
     let mut dark = s.clone();
     dark.sky.radiance = [0.0; 3];
     let mut white = furnace(s.clone(), 2.0);

@@ -305,6 +305,7 @@ mod tests {
         s.material.diffuse = 1.0;
         s.material.phase_g = 0.5;
         s.render.scattering = Scattering::Multiple;
+        s.render.scatter_method = ScatterMethod::Transfer;
         let transfer = [
             "multiple_transfer_p1",
             "multiple_transfer_isotropic",

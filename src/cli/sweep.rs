@@ -57,9 +57,10 @@ fn scatter_configurations(base: &Scene) -> Vec<Scene> {
     let mut out = Vec::new();
     let mut s = base.clone();
     s.render.scattering = miga::model::scene::Scattering::Multiple;
-    // The transfer around its defaults (16³ / 16 / 10 orders; it reads no hop), the orders
-    // past the geometric tail's reach included; then the discrete ordinates (the same
-    // orders, each direction swept through the grid) at both ends of their hop.
+    // The transfer around its old defaults (16³ / 16 / 10 orders; it reads no hop), the
+    // orders past the geometric tail's reach included; then the discrete ordinates (the
+    // same orders, each direction swept through the grid) around their defaults (20³ / 24 /
+    // 8 orders, 2-slice characteristics) and at both ends of their hop.
     use ScatterMethod::{Ordinates, Transfer};
     for (method, res, dirs, orders, hop) in [
         (Transfer, 16, 16, 2, 4),
@@ -74,7 +75,9 @@ fn scatter_configurations(base: &Scene) -> Vec<Scene> {
         (Ordinates, 16, 16, 6, 4),
         (Ordinates, 16, 24, 8, 4),
         (Ordinates, 20, 24, 8, 1),
+        (Ordinates, 20, 24, 8, 2),
         (Ordinates, 20, 24, 8, 4),
+        (Ordinates, 32, 24, 8, 2),
         (Ordinates, 24, 24, 10, 4),
         (Ordinates, 32, 32, 6, 4),
         (Ordinates, 32, 32, 12, 4),
@@ -90,8 +93,7 @@ fn scatter_configurations(base: &Scene) -> Vec<Scene> {
     c.render.scatter_method = ScatterMethod::Octaves;
     c.render.scatter_res = 64;
     out.push(c);
-    // With a sky, the scene's scattering beside finer occlusion volumes, marched and swept
-    // (the two passes share their directions).
+    // With a sky, the scene's scattering beside finer occlusion volumes, marched and swept.
     if s.sky.active() {
         use miga::model::scene::OcclusionMethod::{March, Sweep};
         for (method, res, dirs) in [
@@ -102,7 +104,7 @@ fn scatter_configurations(base: &Scene) -> Vec<Scene> {
         ] {
             let mut c = s.clone();
             c.render.occlusion_method = method;
-            (c.render.occlusion_res, c.render.scatter_dirs) = (res, dirs);
+            (c.render.occlusion_res, c.render.occlusion_dirs) = (res, dirs);
             out.push(c);
         }
     }
@@ -116,8 +118,9 @@ fn scatter_grid(s: &Scene) -> String {
     let grid = scatter_grid_alone(s);
     if s.sky.active() {
         format!(
-            "{grid}, occlusion {}³ {}",
+            "{grid}, occlusion {}³ / {} {}",
             r.occlusion_res,
+            r.occlusion_dirs,
             r.occlusion_method.name()
         )
     } else {
@@ -606,6 +609,7 @@ mod tests {
     fn scattering_rows_are_distinct_and_cover_the_occlusion_with_a_sky() {
         let mut s = Scene::builtin_default();
         s.material.diffuse = 1.0;
+        s.render.scatter_method = ScatterMethod::Transfer;
         let rows = |s: &Scene| -> Vec<(String, String)> {
             scatter_configurations(s)
                 .iter()
@@ -619,11 +623,11 @@ mod tests {
         assert_eq!(sky.len(), no_sky.len() + 4, "{sky:?}");
         let distinct: std::collections::BTreeSet<_> = sky.iter().collect();
         assert_eq!(distinct.len(), sky.len(), "{sky:?}");
+        assert!(sky.iter().any(
+            |(l, g)| l == "transfer, occlusion swept" && g.contains("occlusion 96³ / 32 sweep")
+        ));
         assert!(sky
             .iter()
-            .any(|(l, g)| l == "transfer, occlusion swept" && g.contains("occlusion 96³ sweep")));
-        assert!(sky
-            .iter()
-            .any(|(l, g)| l == "transfer" && g.contains("occlusion 64³ march")));
+            .any(|(l, g)| l == "transfer" && g.contains("occlusion 64³ / 32 march")));
     }
 }

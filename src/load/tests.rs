@@ -234,14 +234,36 @@ fn scattering_keys_are_read_with_documented_defaults() {
     assert_eq!(s.material.phase_g, 0.0);
     assert_eq!(s.render.scattering, Scattering::Single);
     assert!(!s.sky.active());
+    // docs/scenes.md: the ordinates on 20³ / 24 / hop 2 / 8 orders, the occlusion 32³ / 16
+    // (hop 4 when swept).
+    let r = &s.render;
+    assert_eq!(
+        r.scatter_method,
+        crate::model::scene::ScatterMethod::Ordinates
+    );
+    assert_eq!(
+        [
+            r.scatter_res,
+            r.scatter_dirs,
+            r.scatter_hop,
+            r.scatter_orders
+        ],
+        [20, 24, 2, 8]
+    );
+    assert_eq!(
+        [r.occlusion_res, r.occlusion_dirs, r.occlusion_hop],
+        [32, 16, 4]
+    );
     let s = parse(
         "[material]\nphase_g = -0.3\ndiffuse = 1.0\n[render]\nscattering = \"multiple\"\n\
-         scatter_orders = 4\n[sky]\nradiance = [0.1, 0.2, 0.3]\n",
+         scatter_orders = 4\nocclusion_dirs = 40\nocclusion_hop = 3\n\
+         [sky]\nradiance = [0.1, 0.2, 0.3]\n",
     )
     .unwrap();
     assert_eq!(s.material.phase_g, -0.3);
     assert_eq!(s.render.scattering, Scattering::Multiple);
     assert_eq!(s.render.scatter_orders, 4);
+    assert_eq!([s.render.occlusion_dirs, s.render.occlusion_hop], [40, 3]);
     assert_eq!(s.sky.radiance, [0.1, 0.2, 0.3]);
 }
 
@@ -271,6 +293,18 @@ fn scattering_values_out_of_range_name_key_value_and_range() {
             "render.scatter_orders",
             "1",
             "[2, 16]",
+        ),
+        (
+            "[render]\nocclusion_dirs = 0\n",
+            "render.occlusion_dirs",
+            "0",
+            "[1, 1024]",
+        ),
+        (
+            "[render]\nocclusion_hop = 300\n",
+            "render.occlusion_hop",
+            "300",
+            "[1, 256]",
         ),
         (
             "[material]\ndiffuse = 1.2\n[render]\nscattering = \"multiple\"\n",

@@ -20,6 +20,7 @@ pub struct ScatterRun {
     pub scatter_dirs: u32,
     pub scatter_orders: u32,
     pub occlusion_res: u32,
+    pub occlusion_dirs: u32,
     /// Occlusion work: occlusion nodes × directions (0 without a sky).
     pub occlusion_work: f64,
     /// Scatter work: nodes × directions × propagated orders (× scatter_hop for the
@@ -44,18 +45,24 @@ pub fn applies(scene: &Scene) -> bool {
 /// alone (the work terms must vary apart for the fits).
 fn configurations(scene: &Scene) -> Vec<Scene> {
     let r = &scene.render;
-    let (res, dirs, occ) = (r.scatter_res, r.scatter_dirs, r.occlusion_res);
+    let (res, dirs, occ, odirs) = (
+        r.scatter_res,
+        r.scatter_dirs,
+        r.occlusion_res,
+        r.occlusion_dirs,
+    );
     let mut out = Vec::new();
-    for (res, dirs, occ) in [
-        (res, dirs, occ),
-        (res * 3 / 2, dirs, occ),
-        (res, dirs * 2, occ),
-        (res, dirs / 2, occ / 2),
+    for (res, dirs, occ, odirs) in [
+        (res, dirs, occ, odirs),
+        (res * 3 / 2, dirs, occ, odirs),
+        (res, dirs * 2, occ, odirs),
+        (res, dirs / 2, occ / 2, odirs / 2),
     ] {
         let mut s = scene.clone();
         s.render.scatter_res = res.max(2);
         s.render.scatter_dirs = dirs.max(1);
         s.render.occlusion_res = occ.max(2);
+        s.render.occlusion_dirs = odirs.max(1);
         if s.validate().is_ok() {
             out.push(s);
         }
@@ -67,7 +74,7 @@ fn work(s: &Scene) -> (f64, f64) {
     let r = &s.render;
     let cube = |n: u32| f64::from(n).powi(3);
     let occlusion = if s.sky.active() {
-        cube(r.occlusion_res) * f64::from(r.scatter_dirs)
+        cube(r.occlusion_res) * f64::from(r.occlusion_dirs)
     } else {
         0.0
     };
@@ -122,6 +129,7 @@ pub fn run(
             scatter_dirs: r.scatter_dirs,
             scatter_orders: r.scatter_orders,
             occlusion_res: r.occlusion_res,
+            occlusion_dirs: r.occlusion_dirs,
             occlusion_work,
             scatter_work,
             occlusion_ms: pass("occlusion"),
@@ -131,13 +139,14 @@ pub fn run(
             golden,
         };
         eprintln!(
-            "miga: scattering {} res {:>3} dirs {:>3} orders {} occlusion {:>3}: occlusion \
+            "miga: scattering {} res {:>3} dirs {:>3} orders {} occlusion {:>3} / {:>3}: occlusion \
              {:>9.2} ms, scatter {:>9.2} ms, {:.1}% of {:.2} ms{}",
             run.scatter_method,
             run.scatter_res,
             run.scatter_dirs,
             run.scatter_orders,
             run.occlusion_res,
+            run.occlusion_dirs,
             run.occlusion_ms,
             run.scatter_ms,
             100.0 * run.fraction,

@@ -351,6 +351,8 @@ pub fn gpu_params(scene: &Scene) -> GpuParams {
         sky: scene.sky.radiance,
         scatter_res: r.scatter_res,
         scatter_dirs: r.scatter_dirs,
+        occlusion_dirs: r.occlusion_dirs,
+        occlusion_hop: r.occlusion_hop,
         occlusion_res: r.occlusion_res,
         scatter_hop: r.scatter_hop,
         ..GpuParams::default()

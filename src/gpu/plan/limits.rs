@@ -153,7 +153,7 @@ fn remedy(name: &str) -> &'static str {
         }
         "occlusion volume" => "lower render.occlusion_res",
         "occlusion sweep sums and rings" => {
-            "lower render.occlusion_res, render.scatter_dirs or render.scatter_hop, or use \
+            "lower render.occlusion_res, render.occlusion_dirs or render.occlusion_hop, or use \
              occlusion_method = \"march\""
         }
         n if n.starts_with("scattering ") => "lower render.scatter_res",

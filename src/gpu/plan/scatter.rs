@@ -15,7 +15,7 @@ pub(super) fn plan(
     left_out: &mut Vec<String>,
 ) {
     let r = &scene.render;
-    let (on, dirs) = (f.needs_occlusion(), r.scatter_dirs);
+    let on = f.needs_occlusion();
     passes.push(PlannedPass {
         name: "occlusion",
         runs: on,
@@ -31,15 +31,16 @@ pub(super) fn plan(
         },
         why: if on {
             format!(
-                "the sky's visibility: mean transmittance over {dirs} directions per voxel of \
+                "the sky's visibility: mean transmittance over {} directions per voxel of \
                  {}³, {} (skipped when the cached volume still matches)",
+                r.occlusion_dirs,
                 r.occlusion_res,
                 match r.occlusion_method {
                     OcclusionMethod::March => "marched from every voxel".to_string(),
                     OcclusionMethod::Sweep => format!(
                         "swept a slice at a time in six groups of directions, {}-slice \
                          characteristics",
-                        r.scatter_hop
+                        r.occlusion_hop
                     ),
                 }
             )
@@ -103,9 +104,10 @@ pub(super) fn plan(
                 )
             }
             (None, ScatterMethod::Transfer) => format!(
-                "orders 2..{} propagated over {dirs} directions per voxel of {}³{}, then the \
+                "orders 2..{} propagated over {} directions per voxel of {}³{}, then the \
                  transfer's geometric tail (skipped when the cached volume still matches)",
                 r.scatter_orders,
+                r.scatter_dirs,
                 r.scatter_res,
                 if Features::of(scene).p1 {
                     ", each with its first moment (P1, g != 0)"
@@ -114,11 +116,13 @@ pub(super) fn plan(
                 }
             ),
             (None, ScatterMethod::Ordinates) => format!(
-                "orders 2..{} by discrete ordinates: {dirs} sweeps of {}³ voxels a slice at a \
+                "orders 2..{} by discrete ordinates: {} sweeps of {}³ voxels {} slices at a \
                  time, summed per voxel{}, then the transfer's geometric tail (skipped when \
                  the cached volume still matches)",
                 r.scatter_orders,
+                r.scatter_dirs,
                 r.scatter_res,
+                r.scatter_hop.clamp(1, r.scatter_res),
                 if Features::of(scene).p1 {
                     " with its first moment (P1, g != 0)"
                 } else {
@@ -172,11 +176,11 @@ pub const OCCLUSION_SWEEP: [&str; 2] = [
 
 /// f32 values of the occlusion sweep's buffer: a running sum per node, the table of
 /// directions by group (eight words and four per direction), then per direction a ring of
-/// `scatter_hop` + 1 slices.
+/// `occlusion_hop` + 1 slices.
 pub fn occlusion_sweep_floats(scene: &Scene) -> u64 {
     let r = &scene.render;
-    let (n, dirs) = (u64::from(r.occlusion_res), u64::from(r.scatter_dirs));
-    n.pow(3) + 8 + 4 * dirs + dirs * (u64::from(r.scatter_hop) + 1) * n * n
+    let (n, dirs) = (u64::from(r.occlusion_res), u64::from(r.occlusion_dirs));
+    n.pow(3) + 8 + 4 * dirs + dirs * (u64::from(r.occlusion_hop) + 1) * n * n
 }
 
 /// RGBA f32 entries of the ordinates' radiance buffer: two per direction and voxel (what

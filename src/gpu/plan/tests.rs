@@ -186,6 +186,7 @@ fn occlusion_and_scattering_passes_run_only_when_the_scene_needs_them() {
     assert!(!has_resource(&plan, "occlusion volume"));
     s.material.diffuse = 1.0;
     s.render.scattering = crate::model::scene::Scattering::Multiple;
+    s.render.scatter_method = crate::model::scene::ScatterMethod::Transfer;
     s.sky.radiance = [0.3; 3];
     let plan = FramePlan::of(&s, [64; 3]);
     assert!(runs(&plan, "occlusion") && runs(&plan, "scatter"));
@@ -235,8 +236,8 @@ fn occlusion_and_scattering_passes_run_only_when_the_scene_needs_them() {
     let n = u64::from(r.occlusion_res);
     let floats = n.pow(3)
         + 8
-        + 4 * u64::from(r.scatter_dirs)
-        + u64::from(r.scatter_dirs) * u64::from(r.scatter_hop + 1) * n * n;
+        + 4 * u64::from(r.occlusion_dirs)
+        + u64::from(r.occlusion_dirs) * u64::from(r.occlusion_hop + 1) * n * n;
     assert_eq!(
         bytes(&w, "occlusion sweep sums and rings"),
         Some(4 * floats)

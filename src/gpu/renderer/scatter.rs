@@ -36,12 +36,12 @@ impl OcclusionKey {
         OcclusionKey {
             geometry: LightKey::of(&unlit),
             res: scene.render.occlusion_res,
-            dirs: scene.render.scatter_dirs,
+            dirs: scene.render.occlusion_dirs,
             steps: scene.render.scatter_steps,
             method: scene.render.occlusion_method,
             hop: match scene.render.occlusion_method {
                 OcclusionMethod::March => 0,
-                OcclusionMethod::Sweep => scene.render.scatter_hop,
+                OcclusionMethod::Sweep => scene.render.occlusion_hop,
             },
         }
     }
@@ -52,6 +52,7 @@ impl OcclusionKey {
 struct ScatterKey {
     occlusion: OcclusionKey,
     res: u32,
+    dirs: u32,
     /// The ordinates' hop (slices between a node and the one it reads).
     hop: u32,
     light: LightKey,
@@ -77,6 +78,7 @@ impl ScatterKey {
         ScatterKey {
             occlusion: OcclusionKey::of(scene),
             res: scene.render.scatter_res,
+            dirs: scene.render.scatter_dirs,
             hop: scene.render.scatter_hop,
             light: LightKey::of(scene),
             shadows: scene.render.shadows,
@@ -303,7 +305,7 @@ impl ScatterVolumes {
                     counters,
                     radiance,
                     res: v[0].extent.width,
-                    dirs: key.occlusion.dirs,
+                    dirs: key.dirs,
                     hop: key.hop,
                 };
                 profiler.pass(cmd, "scatter", |cmd| pass.record(ctx, cmd, &inputs));

@@ -150,7 +150,7 @@ pub enum OcclusionMethod {
     #[default]
     March,
     /// Each direction sweeps the grid slice by slice (short characteristics, as the
-    /// ordinates: a node takes the transmittance `scatter_hop` slices downstream,
+    /// ordinates: a node takes the transmittance `occlusion_hop` slices downstream,
     /// interpolated, times that of the segment between), so finer grids are within reach.
     Sweep,
 }
@@ -171,7 +171,6 @@ impl OcclusionMethod {
 pub enum ScatterMethod {
     /// Per voxel, the second order over a fixed set of directions, propagated order by
     /// order (`scatter_orders`), then a geometric tail (Hillaire 2020's transfer factor).
-    #[default]
     Transfer,
     /// Wrenninge et al. (2013)'s octaves from the light volume alone: Σₙ aⁿ T_L^(bⁿ),
     /// n = 1 … 3, with a = 0.5 and b = 0.5 (no directions marched).
@@ -179,7 +178,8 @@ pub enum ScatterMethod {
     /// Discrete ordinates: the transfer's orders and tail, but each direction's radiance
     /// at every voxel found by one sweep of the grid along it (short characteristics: a
     /// voxel takes the voxel slice upwind of it, interpolated, plus the segment between),
-    /// O(N³) per direction instead of a march per voxel.
+    /// O(N³) per direction instead of a march per voxel. The default (docs/light-methods.md).
+    #[default]
     Ordinates,
 }
 
@@ -439,8 +439,14 @@ pub struct RenderCfg {
     pub occlusion_res: u32,
     /// How the occlusion volume is computed.
     pub occlusion_method: OcclusionMethod,
-    /// Directions each voxel of those volumes marches (a fixed spherical Fibonacci set).
+    /// Directions each voxel of the multiple-scattering volume gathers (a fixed spherical
+    /// Fibonacci set).
     pub scatter_dirs: u32,
+    /// Directions each voxel of the occlusion volume looks along (the same kind of set).
+    pub occlusion_dirs: u32,
+    /// Slices each characteristic of the swept occlusion spans (`occlusion_method =
+    /// "sweep"`), as `scatter_hop` for the ordinates.
+    pub occlusion_hop: u32,
     /// Scattering orders the multiple-scattering pass propagates explicitly (one dispatch
     /// per order from the second); the orders beyond continue as a geometric series.
     pub scatter_orders: u32,
@@ -554,14 +560,16 @@ impl Default for RenderCfg {
             clip_to_material: true,
             density_format: DensityFormat::Auto,
             scattering: Scattering::Single,
-            scatter_res: 16,
+            scatter_res: 20,
             occlusion_res: 32,
-            scatter_dirs: 16,
-            scatter_orders: 10,
-            scatter_method: ScatterMethod::Transfer,
+            scatter_dirs: 24,
+            occlusion_dirs: 16,
+            occlusion_hop: 4,
+            scatter_orders: 8,
+            scatter_method: ScatterMethod::Ordinates,
             scatter_phase: ScatterPhase::P2,
             scatter_steps: 64,
-            scatter_hop: 4,
+            scatter_hop: 2,
             occlusion_method: OcclusionMethod::March,
         }
     }
@@ -706,6 +714,8 @@ impl Scene {
         range_u32("render.scatter_res", r.scatter_res, 2, 256)?;
         range_u32("render.occlusion_res", r.occlusion_res, 2, 256)?;
         range_u32("render.scatter_dirs", r.scatter_dirs, 1, 1024)?;
+        range_u32("render.occlusion_dirs", r.occlusion_dirs, 1, 1024)?;
+        range_u32("render.occlusion_hop", r.occlusion_hop, 1, 256)?;
         range_u32("render.scatter_orders", r.scatter_orders, 2, 16)?;
         range_u32("render.scatter_steps", r.scatter_steps, 1, 100_000)?;
         range_u32("render.scatter_hop", r.scatter_hop, 1, 256)?;

@@ -168,6 +168,7 @@ impl<'a> Model<'a> {
             sky: model.sky,
             multiple: crate::model::scene::Scattering::Multiple == r.scattering,
             occlusion_res: r.occlusion_res as usize,
+            occlusion_dirs: r.occlusion_dirs,
             res: r.scatter_res as usize,
             dirs: r.scatter_dirs,
             orders: r.scatter_orders,

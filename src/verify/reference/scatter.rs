@@ -3,7 +3,7 @@
 //! and multiple-scattering grids of docs/light-methods.md in f64, with exact optical depths
 //! (the GPU marches with the shadow step) and the exact transmittance to the light at every
 //! quadrature node (the GPU reads its light volume). The grids are the method's own
-//! discretisation (`render.occlusion_res`, `scatter_res`, `scatter_dirs`, `scatter_orders`),
+//! discretisation (`render.occlusion_res`, `occlusion_dirs`, `scatter_res`, `scatter_dirs`, `scatter_orders`),
 //! so the reference of a physically lit scene depends on those keys; between grid nodes
 //! both sides interpolate trilinearly with clamp to edge.
 
@@ -181,6 +181,7 @@ pub(super) struct ScatterCfg {
     pub sky: V3,
     pub multiple: bool,
     pub occlusion_res: usize,
+    pub occlusion_dirs: u32,
     pub res: usize,
     pub dirs: u32,
     pub orders: u32,
@@ -274,8 +275,11 @@ impl Model<'_> {
     /// Builds the grids `cfg` asks for.
     pub(super) fn build_scatter(&self, cfg: &ScatterCfg) -> Scatter {
         let sky_on = cfg.sky.iter().any(|&c| c > 0.0);
-        let occlusion = sky_on
-            .then(|| Field::fill(cfg.occlusion_res, 1, &|p| [self.visibility(p, cfg.dirs); 3]));
+        let occlusion = sky_on.then(|| {
+            Field::fill(cfg.occlusion_res, 1, &|p| {
+                [self.visibility(p, cfg.occlusion_dirs); 3]
+            })
+        });
         let g = cfg.g;
         let multiple = cfg.multiple.then(|| {
             let first = |p: V3, w: V3| {

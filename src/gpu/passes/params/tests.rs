@@ -143,7 +143,12 @@ fn scattering_features_follow_the_scene() {
     ordinates.render.scatter_method = ScatterMethod::Ordinates;
     let f = Features::of(&ordinates);
     assert!(f.p1 && f.p2 && f.ordinates && !f.octaves);
-    assert!(!Features::of(&s).ordinates);
+    // They are the default; the transfer marches instead.
+    assert!(Features::of(&s).ordinates);
+    let mut transfer = s.clone();
+    transfer.render.scatter_method = ScatterMethod::Transfer;
+    let f = Features::of(&transfer);
+    assert!(f.p1 && f.p2 && !f.ordinates && !f.octaves);
     let mut g0 = s.clone();
     g0.material.phase_g = 0.0;
     assert!(!Features::of(&g0).p1 && !Features::of(&g0).p2);
@@ -156,9 +161,15 @@ fn scattering_features_follow_the_scene() {
     assert_eq!(p.phase_g, 0.5);
     assert_eq!(p.sky, [0.2, 0.3, 0.4]);
     assert_eq!(
-        [p.scatter_res, p.scatter_dirs, p.occlusion_res],
-        [16, 16, 32]
+        [
+            p.scatter_res,
+            p.scatter_dirs,
+            p.occlusion_res,
+            p.occlusion_dirs
+        ],
+        [20, 24, 32, 16]
     );
+    assert_eq!([p.scatter_hop, p.occlusion_hop], [2, 4]);
     // Left out with a reason: albedo 0, nothing lighting it, single scattering.
     let mut dark = s.clone();
     dark.material.diffuse = 0.0;

@@ -163,12 +163,12 @@ fn the_occlusion_sweep_buffer_names_its_keys_when_too_large() {
     s.render.occlusion_method = crate::model::scene::OcclusionMethod::Sweep;
     // 512³ sums, then 1024 directions × 17 slices of 512² each: over 17 GiB in one buffer.
     s.render.occlusion_res = 512;
-    s.render.scatter_dirs = 1024;
-    s.render.scatter_hop = 16;
+    s.render.occlusion_dirs = 1024;
+    s.render.occlusion_hop = 16;
     let err = message(checked(&s, [128; 3], &roomy()));
     for part in [
         "occlusion sweep sums and rings",
-        "render.occlusion_res, render.scatter_dirs or render.scatter_hop",
+        "render.occlusion_res, render.occlusion_dirs or render.occlusion_hop",
     ] {
         assert!(err.contains(part), "{part}: {err}");
     }
