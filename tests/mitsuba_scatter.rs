@@ -195,7 +195,8 @@ fn compare_with(
 /// directions measured +0.20%, 1.96× the noise (asserted at the 5% and 2×; the
 /// default 32³ / 16 marched is 8.57×, 128³ / 32 swept 1.72×), and sky_multi with that
 /// volume and the ordinates on 32³ / 32 / hop 4 (with 6 orders −0.81%, 1.73×; with 12,
-/// −0.04%, 1.48×; run with 10: −0.27%, 1.49×). Marching every node of the 96³ volume took 8.6 s here, the sweep 2.2 s.
+/// −0.04%, 1.48×; run with 10: −0.27%, 1.49×). Marching every node of the 96³ volume took
+/// 8.6 s here, the sweep 2.2 s.
 #[test]
 fn occlusion_sweep_meets_the_sky_bound() {
     use miga::model::scene::{OcclusionMethod, ScatterMethod};
