@@ -174,7 +174,7 @@ impl ScatterPass {
 /// Slices per sweep dispatch: the hop (a slice reads the one `hop` upwind, which an earlier
 /// dispatch wrote), no more than the grid has, and no more than a dispatch's 65535
 /// workgroups along z hold with every direction in each slice.
-fn sweep_batch(hop: u32, res: u32, dirs: u32) -> u32 {
+pub(crate) fn sweep_batch(hop: u32, res: u32, dirs: u32) -> u32 {
     hop.clamp(1, res.max(1))
         .min((MAX_GROUPS_Z / dirs.max(1)).max(1))
 }

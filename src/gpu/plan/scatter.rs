@@ -122,7 +122,11 @@ pub(super) fn plan(
                 r.scatter_orders,
                 r.scatter_dirs,
                 r.scatter_res,
-                r.scatter_hop.clamp(1, r.scatter_res),
+                crate::gpu::passes::scatter::sweep_batch(
+                    r.scatter_hop,
+                    r.scatter_res,
+                    r.scatter_dirs
+                ),
                 if Features::of(scene).p1 {
                     " with its first moment (P1, g != 0)"
                 } else {
