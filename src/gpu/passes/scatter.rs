@@ -231,8 +231,6 @@ mod tests {
                     // Slices step·b … step·b + b − 1 read slices a hop upwind: all earlier.
                     assert!(b <= hop && b <= res, "hop {hop} res {res} dirs {dirs}: {b}");
                     assert!(b == 1 || dirs * b <= MAX_GROUPS_Z, "{dirs} × {b}");
-                    // Every slice is covered once.
-                    assert!(res.div_ceil(b) * b >= res);
                 }
             }
         }
