@@ -163,6 +163,69 @@ fn piped_json_runs_get_one_object_on_stdout_and_no_bar() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// The committed frontier of the scattering passes against a Mitsuba golden
+/// (docs/sweep-scattering-sky_multi.csv, `sweep --scattering --golden`) replots with its
+/// own axes: the passes' time against RMSE over the golden's noise, the 2× bound in the
+/// legend, and every label a series, the occlusion's (quoted in the CSV, a comma inside) too.
+#[test]
+fn sweep_replots_a_scattering_frontier_against_a_golden() {
+    let dir = temp_dir("replot-golden");
+    let svg = dir.join("sweep.svg");
+    let table = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/docs/sweep-scattering-sky_multi.csv"
+    );
+    let out = miga(&["sweep", "--replot", table, "--plot", svg.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = std::fs::read_to_string(table).unwrap();
+    // The method is the first cell, quoted where it holds a comma; the frontier follows
+    // the ten cells after it.
+    let rows: Vec<(String, Vec<&str>)> = text
+        .lines()
+        .skip(1)
+        .map(|l| match l.strip_prefix('"') {
+            Some(rest) => {
+                let end = rest.find('"').unwrap();
+                (
+                    rest[..end].to_string(),
+                    rest[end + 2..].split(',').collect(),
+                )
+            }
+            None => {
+                let (m, rest) = l.split_once(',').unwrap();
+                (m.to_string(), rest.split(',').collect())
+            }
+        })
+        .collect();
+    let mut methods: Vec<&str> = rows.iter().map(|r| r.0.as_str()).collect();
+    methods.sort();
+    methods.dedup();
+    assert!(
+        methods.contains(&"ordinates, occlusion swept"),
+        "{methods:?}"
+    );
+    let frontier = rows.iter().filter(|r| r.1[9] == "true").count();
+    let doc = std::fs::read_to_string(&svg).unwrap();
+    let circles = |r: &str| {
+        doc.split("<circle")
+            .skip(1)
+            .filter(|c| c.contains(r))
+            .count()
+    };
+    assert_eq!(circles("r=\"4\""), rows.len() + methods.len());
+    assert_eq!((circles("r=\"8\""), circles("r=\"7\"")), (frontier, 1));
+    let t = texts(&doc);
+    for label in methods.iter().copied().chain([
+        "frontier",
+        "occlusion + scatter passes, GPU time (ms)",
+        "RMSE over the golden&apos;s noise RMSE",
+        "2× the golden&apos;s noise (the bound)",
+    ]) {
+        assert!(t.iter().any(|x| x == label), "no {label:?} in {t:?}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn sweep_replots_a_committed_table_without_measuring() {
     let dir = temp_dir("replot");

@@ -7,7 +7,7 @@
 //! the CPU reference: mean bias and RMSE over the golden's noise. `--paper` reruns the paper's Tables 1 and 2 instead (see `paper.rs`).
 
 use super::common::{load_volume, open_context, SceneArgs};
-use super::golden::{Golden, GoldenArgs, GoldenError};
+use super::golden::{GoldenArgs, GoldenError};
 use super::measure::{measure_with_frame, method_label, MeasureArgs, Measured, Reference};
 use super::trace::{volume_phase, TraceArgs};
 use miga::gpu::renderer::Renderer;
@@ -160,7 +160,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         renderer.set_trace(trace);
         let bar = super::progress::Bar::counting("bench", runs.len());
         for (label, s) in runs {
-            let s = supersampled(&s, golden.as_ref());
+            let s = match &golden {
+                Some(g) => g.supersampled(&s),
+                None => s,
+            };
             let (mut m, frame) =
                 measure_traced(&mut renderer, &s, args.measure.frames, &reference)?;
             bar.inc();
@@ -255,16 +258,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         println!("{value}");
     }
     Ok(())
-}
-
-/// `scene` at `golden`'s supersampling (the golden's pixels box-filter it), or as it is.
-fn supersampled(scene: &Scene, golden: Option<&Golden>) -> Scene {
-    let mut s = scene.clone();
-    if let Some(g) = golden {
-        s.image.width *= g.supersample;
-        s.image.height *= g.supersample;
-    }
-    s
 }
 
 /// [`measure_with_frame`], with the frames it rendered tagged in the renderer's trace: the shadow mode,

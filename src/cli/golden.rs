@@ -130,6 +130,15 @@ impl GoldenArgs {
 }
 
 impl Golden {
+    /// `scene` at the golden's supersampling: `supersample` times its image size per axis,
+    /// so that the golden's pixels box-filter the frame.
+    pub fn supersampled(&self, scene: &miga::model::scene::Scene) -> miga::model::scene::Scene {
+        let mut s = scene.clone();
+        s.image.width *= self.supersample;
+        s.image.height *= self.supersample;
+        s
+    }
+
     /// Compares `rgba` (linear RGBA of `supersample` times the golden's size per axis)
     /// with the golden.
     pub fn compare(&self, rgba: &[f32]) -> GoldenError {

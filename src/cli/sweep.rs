@@ -3,7 +3,8 @@
 //! reference, in a table sorted by time with the Pareto frontier marked.
 
 use super::common::{load_volume, open_context, SceneArgs};
-use super::measure::{measure, method_label, MeasureArgs, Measured, Reference};
+use super::golden::{Golden, GoldenArgs, GoldenError};
+use super::measure::{measure_with_frame, method_label, MeasureArgs, Measured, Reference};
 use super::plot;
 use miga::gpu::renderer::Renderer;
 use miga::model::scene::{LightFormat, LightMethod, ScatterMethod, Scene, ShadowMode};
@@ -43,11 +44,12 @@ pub struct Args {
     /// and method too.
     #[arg(long)]
     pub scattering: bool,
-    /// Measure the error against this golden EXR (linear RGB at the scene's image size, e.g.
-    /// a Mitsuba golden of tests/fixtures/mitsuba) on every pixel, instead of the CPU
-    /// reference. miga renders pixel centres: a box-filtered golden adds its aliasing.
-    #[arg(long, value_name = "EXR")]
-    pub golden: Option<PathBuf>,
+    /// `--golden` measures every configuration against a golden EXR (e.g. a Mitsuba golden
+    /// of tests/fixtures/mitsuba) instead of the CPU reference, as `bench --golden` does:
+    /// rendered `--supersample` times larger per axis and box-filtered, then bias and RMSE
+    /// over the golden's noise, which the plot draws against time beside the 2× bound.
+    #[command(flatten)]
+    pub golden: GoldenArgs,
 }
 
 /// The multiple-scattering configurations of `--scattering`: the transfer around the
@@ -162,32 +164,6 @@ fn label(s: &Scene, scattering: bool) -> &'static str {
     }
 }
 
-/// The golden EXR as a reference on every pixel; refused unless it has the scene's size.
-fn golden_reference(path: &Path, scene: &Scene) -> anyhow::Result<Reference> {
-    let img = image::open(path)
-        .map_err(|e| anyhow::anyhow!("--golden {}: {e}", path.display()))?
-        .into_rgb32f();
-    let (w, h) = (scene.image.width, scene.image.height);
-    if (img.width(), img.height()) != (w, h) {
-        return Err(miga::Error::invalid(
-            "--golden",
-            format!("{} ({}x{})", path.display(), img.width(), img.height()),
-            &format!("an EXR of the scene's image size {w}x{h}"),
-        )
-        .into());
-    }
-    let pixels: Vec<(u32, u32)> = (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).collect();
-    let values = pixels
-        .iter()
-        .map(|&(x, y)| img.get_pixel(x, y).0.map(f64::from))
-        .collect();
-    Ok(Reference {
-        pixels,
-        values,
-        seconds: 0.0,
-    })
-}
-
 /// One row of the table.
 #[derive(Clone, Debug, Serialize)]
 pub struct Row {
@@ -203,6 +179,29 @@ pub struct Row {
     /// ordinates).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub scatter: Option<String>,
+    /// Under `--golden`: the frame against the golden (its RMSE and maximum error are also
+    /// `measured`'s).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub golden: Option<GoldenError>,
+}
+
+impl Row {
+    /// The time the frontier and the plot use: under `--scattering` the occlusion and
+    /// scatter passes' (the rows differ only there, and the march's own noise would
+    /// otherwise reorder them), else the whole frame's.
+    fn time(&self) -> f64 {
+        match self.scatter {
+            Some(_) => self.measured.scatter_ms,
+            None => self.measured.total_gpu_ms,
+        }
+    }
+
+    /// The error the frontier and the plot use: RMSE over the golden's noise under
+    /// `--golden`, else the RMSE against the CPU reference.
+    fn error(&self) -> f64 {
+        self.golden
+            .map_or(self.measured.rmse, |g| g.rmse_over_noise)
+    }
 }
 
 /// The configurations to run: for every method the primary steps, and for the light-volume
@@ -295,8 +294,8 @@ fn normalize(s: &mut Scene) {
 fn mark_frontier(rows: &mut [Row]) {
     let mut best = f64::INFINITY;
     for row in rows.iter_mut() {
-        row.frontier = row.measured.rmse < best * (1.0 - FRONTIER_TIE);
-        best = best.min(row.measured.rmse);
+        row.frontier = row.error() < best * (1.0 - FRONTIER_TIE);
+        best = best.min(row.error());
     }
 }
 
@@ -305,9 +304,15 @@ pub const FRONTIER_TIE: f64 = 1e-3;
 
 fn table(rows: &[Row]) -> String {
     let mut t = String::new();
+    // The method column fits the longest label ("ordinates, occlusion swept").
+    let w = rows
+        .iter()
+        .map(|r| r.method.chars().count())
+        .fold(9, usize::max);
+    let scattering = rows.iter().any(|r| r.scatter.is_some());
     let _ = writeln!(
         t,
-        "  {:<9} {:>5} {:>6} {:>5} {:>5} {:>10} {:>10} {:>10} {:>9} {:>8}  frontier{}",
+        "  {:<w$} {:>5} {:>6} {:>5} {:>5} {:>10} {:>10}{} {:>10} {:>9} {:>8}{}  frontier{}",
         "method",
         "steps",
         "shadow",
@@ -315,19 +320,25 @@ fn table(rows: &[Row]) -> String {
         "fmt",
         "light ms",
         "march ms",
+        if scattering {
+            format!(" {:>10}", "scatter ms")
+        } else {
+            String::new()
+        },
         "total ms",
         "RMSE",
         "max",
-        if rows.iter().any(|r| r.scatter.is_some()) {
-            "  grid"
+        if rows.iter().any(|r| r.golden.is_some()) {
+            format!(" {:>8} {:>7}", "bias", "×noise")
         } else {
-            ""
-        }
+            String::new()
+        },
+        if scattering { "  grid" } else { "" }
     );
     for r in rows {
         let m = &r.measured;
         let line = format!(
-            "  {:<9} {:>5} {:>6} {:>5} {:>5} {:>10.2} {:>10.2} {:>10.2} {:>9.5} {:>8.4}  {:<8}  {}",
+            "  {:<w$} {:>5} {:>6} {:>5} {:>5} {:>10.2} {:>10.2}{} {:>10.2} {:>9.5} {:>8.4}{}  {:<8}  {}",
             r.method,
             r.steps,
             r.shadow_steps,
@@ -335,9 +346,19 @@ fn table(rows: &[Row]) -> String {
             r.light_format.name(),
             m.light_ms,
             m.march_ms,
+            if scattering {
+                format!(" {:>10.2}", m.scatter_ms)
+            } else {
+                String::new()
+            },
             m.total_gpu_ms,
             m.rmse,
             m.max_err,
+            r.golden.map_or(String::new(), |g| format!(
+                " {:>+7.2}% {:>7.2}",
+                100.0 * g.bias,
+                g.rmse_over_noise
+            )),
             if r.frontier { "*" } else { "" },
             r.scatter.as_deref().unwrap_or("")
         );
@@ -348,14 +369,24 @@ fn table(rows: &[Row]) -> String {
 
 fn csv(rows: &[Row]) -> String {
     let mut t = String::from(
-        "method,steps,shadow_steps,light_res,light_format,light_ms,march_ms,total_gpu_ms,rmse,max_err,frontier\n",
+        "method,steps,shadow_steps,light_res,light_format,light_ms,march_ms,total_gpu_ms,rmse,max_err,frontier,bias,rmse_over_noise,scatter_ms\n",
     );
     for r in rows {
         let m = &r.measured;
+        let (bias, ratio) = r.golden.map_or((String::new(), String::new()), |g| {
+            (
+                format!("{:.7}", g.bias),
+                format!("{:.5}", g.rmse_over_noise),
+            )
+        });
+        let scatter_ms = match r.scatter {
+            Some(_) => format!("{:.4}", m.scatter_ms),
+            None => String::new(),
+        };
         let _ = writeln!(
             t,
-            "{},{},{},{},{},{:.4},{:.4},{:.4},{:.7},{:.7},{}",
-            r.method,
+            "{},{},{},{},{},{:.4},{:.4},{:.4},{:.7},{:.7},{},{bias},{ratio},{scatter_ms}",
+            csv_field(r.method),
             r.steps,
             r.shadow_steps,
             r.light_res,
@@ -371,22 +402,68 @@ fn csv(rows: &[Row]) -> String {
     t
 }
 
-/// One point of the plot: method, GPU ms per frame, RMSE, whether on the frontier.
+/// `field` as one CSV cell (RFC 4180): quoted, its quotes doubled, where it holds a comma or
+/// a quote (the occlusion's labels, "transfer, occlusion swept").
+fn csv_field(field: &str) -> String {
+    if field.contains([',', '"']) {
+        format!("\"{}\"", field.replace('"', "\"\""))
+    } else {
+        field.to_string()
+    }
+}
+
+/// The cells of one CSV line, as [`csv_field`] writes them.
+fn csv_cells(line: &str) -> Vec<String> {
+    let (mut cells, mut cell) = (Vec::new(), String::new());
+    let mut quoted = false;
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '"' if quoted && chars.peek() == Some(&'"') => {
+                cell.push('"');
+                chars.next();
+            }
+            '"' => quoted = !quoted,
+            ',' if !quoted => cells.push(std::mem::take(&mut cell)),
+            c => cell.push(c),
+        }
+    }
+    cells.push(cell);
+    cells
+}
+
+/// One point of the plot: method, GPU ms per frame, error, whether on the frontier.
 type PlotPoint<'a> = (&'a str, f64, f64, bool);
 
-/// Error against GPU time, one series per method (in a fixed order, so each keeps its
-/// colour), with the frontier ringed and joined; `size` is the image's, when known.
-fn figure(points: &[PlotPoint], size: Option<(u32, u32)>) -> plot::Figure {
-    let names = [
-        "none",
-        "naive",
-        "march",
-        "sweep",
-        "shear",
-        "transfer",
-        "ordinates",
-        "octaves",
-    ];
+/// What a sweep's error measures: the RMSE against the CPU reference, or the RMSE over a
+/// golden's noise RMSE (`--golden`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Against {
+    Reference,
+    Golden,
+}
+
+/// The golden bound the plot draws under `--golden`: RMSE at most twice the golden's own
+/// noise RMSE (docs/mitsuba.md; issue #15's bound).
+pub const GOLDEN_BOUND: f64 = 2.0;
+
+/// The scattering methods' series (a row's label starts with one under `--scattering`).
+const SCATTER_SERIES: [&str; 3] = ["transfer", "ordinates", "octaves"];
+
+/// Error against GPU time, one series per method (the shadow methods, then the scattering
+/// ones, then any other label in order of appearance), with the frontier ringed and joined;
+/// `size` names the image, when known. Against a golden the error axis is the RMSE over the
+/// golden's noise, with the bound drawn as a line across the measured times.
+fn figure(points: &[PlotPoint], size: Option<String>, against: Against) -> plot::Figure {
+    let mut names: Vec<&str> = ["none", "naive", "march", "sweep", "shear"]
+        .into_iter()
+        .chain(SCATTER_SERIES)
+        .collect();
+    for p in points {
+        if !names.contains(&p.0) {
+            names.push(p.0);
+        }
+    }
     let mut series: Vec<plot::Series> = names
         .iter()
         .map(|&method| plot::Series {
@@ -405,23 +482,62 @@ fn figure(points: &[PlotPoint], size: Option<(u32, u32)>) -> plot::Figure {
         mark: plot::Mark::Frontier,
         points: points.iter().filter(|p| p.3).map(|p| (p.1, p.2)).collect(),
     });
+    let times = points.iter().map(|p| p.1);
+    let (lo, hi) = (
+        times.clone().fold(f64::INFINITY, f64::min),
+        times.fold(f64::NEG_INFINITY, f64::max),
+    );
+    if against == Against::Golden && lo <= hi {
+        series.push(plot::Series {
+            name: format!("{GOLDEN_BOUND}× the golden's noise (the bound)"),
+            mark: plot::Mark::Line,
+            points: vec![(lo, GOLDEN_BOUND), (hi, GOLDEN_BOUND)],
+        });
+    }
+    let scattering = points
+        .iter()
+        .any(|p| SCATTER_SERIES.iter().any(|n| p.0.starts_with(n)));
     plot::Figure {
         title: match size {
-            Some((w, h)) => format!("miga sweep: error against time ({w}×{h})"),
+            Some(size) => format!("miga sweep: error against time ({size})"),
             None => "miga sweep: error against time".to_string(),
         },
         panels: vec![plot::Panel {
-            title: "each shadow method over steps, light-volume resolution and format".into(),
-            x_label: "GPU time per frame (ms)".into(),
-            y_label: "RMSE against the CPU reference".into(),
-            legend: plot::Corner::LowerLeft,
+            title: if scattering {
+                "the multiple-scattering pass over grid, directions, orders and hop; \
+                 the occlusion over grid and method"
+                    .into()
+            } else {
+                "each shadow method over steps, light-volume resolution and format".into()
+            },
+            x_label: if scattering {
+                "occlusion + scatter passes, GPU time (ms)".into()
+            } else {
+                "GPU time per frame (ms)".into()
+            },
+            y_label: match against {
+                Against::Reference => "RMSE against the CPU reference".into(),
+                Against::Golden => "RMSE over the golden's noise RMSE".into(),
+            },
+            // Errors fall with time: against a golden the slow, accurate rows sit on the
+            // bound in the lower right, and the upper right is free.
+            legend: match against {
+                Against::Reference => plot::Corner::LowerLeft,
+                Against::Golden => plot::Corner::UpperRight,
+            },
             series,
         }],
     }
 }
 
-/// The plot's points from a table written by `--csv`: method, total_gpu_ms, rmse, frontier.
-fn read_csv(path: &Path) -> miga::Result<Vec<(String, f64, f64, bool)>> {
+/// A plot point read back from a table: method, time, error, whether on the frontier.
+type CsvPoint = (String, f64, f64, bool);
+
+/// The plot's points from a table written by `--csv`: method, time, error, frontier; the
+/// time is `scatter_ms` and the error `rmse_over_noise` where the table has them on every
+/// row (a sweep of the scattering passes, against a golden), else `total_gpu_ms` and
+/// `rmse`.
+fn read_csv(path: &Path) -> miga::Result<(Vec<CsvPoint>, Against)> {
     let text = std::fs::read_to_string(path).map_err(|source| miga::Error::Io {
         path: path.to_path_buf(),
         source,
@@ -444,43 +560,83 @@ fn read_csv(path: &Path) -> miga::Result<Vec<(String, f64, f64, bool)>> {
         col("rmse")?,
         col("frontier")?,
     ];
+    let rows: Vec<(usize, Vec<String>)> = lines
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+        .map(|(i, l)| (i + 2, csv_cells(l)))
+        .collect();
+    // A column filled on every row (an older table lacks it, a shadow sweep leaves it empty).
+    let full = |name: &str| {
+        header.iter().position(|h| *h == name).filter(|&c| {
+            !rows.is_empty()
+                && rows
+                    .iter()
+                    .all(|(_, r)| r.get(c).is_some_and(|v| !v.is_empty()))
+        })
+    };
+    let (error_col, against) = match full("rmse_over_noise") {
+        Some(c) => (c, Against::Golden),
+        None => (cols[2], Against::Reference),
+    };
+    let time_col = full("scatter_ms").unwrap_or(cols[1]);
     let mut out = Vec::new();
-    for (i, line) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
-        let cells: Vec<&str> = line.split(',').collect();
-        let cell = |c: usize| cells.get(c).copied().unwrap_or("");
+    for (line, cells) in &rows {
+        let cell = |c: usize| cells.get(c).map_or("", String::as_str);
         let number = |c: usize| {
             cell(c)
                 .parse::<f64>()
-                .map_err(|_| bad(i + 2, format!("`{}` is not a number", cell(c))))
+                .map_err(|_| bad(*line, format!("`{}` is not a number", cell(c))))
         };
         let frontier = match cell(cols[3]) {
             "true" => true,
             "false" => false,
             other => {
                 return Err(bad(
-                    i + 2,
+                    *line,
                     format!("frontier `{other}` is not true or false"),
                 ))
             }
         };
         out.push((
             cell(cols[0]).to_string(),
-            number(cols[1])?,
-            number(cols[2])?,
+            number(time_col)?,
+            number(error_col)?,
             frontier,
         ));
     }
-    Ok(out)
+    Ok((out, against))
 }
 
 /// `--replot`: draws the plot of an earlier run from its table, measuring nothing.
 fn replot(csv: &Path, path: &Path) -> anyhow::Result<()> {
     plot::target(path)?;
-    let rows = read_csv(csv)?;
+    let (rows, against) = read_csv(csv)?;
     let points: Vec<PlotPoint> = rows.iter().map(|r| (r.0.as_str(), r.1, r.2, r.3)).collect();
-    plot::write(&figure(&points, None), path)?;
+    plot::write(&figure(&points, None, against), path)?;
     eprintln!("miga: wrote {}", path.display());
     Ok(())
+}
+
+/// Measures one configuration: against the CPU reference, or rendered at the golden's
+/// supersampling and compared with it (the golden's RMSE and maximum error then stand in
+/// the measurement's).
+fn measure_row(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    frames: u32,
+    reference: &Reference,
+    golden: Option<&Golden>,
+) -> miga::Result<(Measured, Option<GoldenError>)> {
+    let Some(g) = golden else {
+        let (m, _) = measure_with_frame(renderer, scene, frames, reference)?;
+        return Ok((m, None));
+    };
+    let (mut m, frame) = measure_with_frame(renderer, &g.supersampled(scene), frames, reference)?;
+    let error = frame.map(|f| g.compare(&f.rgba));
+    if let Some(e) = &error {
+        (m.rmse, m.max_err) = (e.rmse, e.max_err);
+    }
+    Ok((m, error))
 }
 
 /// Runs `miga sweep`.
@@ -513,8 +669,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let ctx = open_context(&args.scene)?;
     let debug = ctx.debug_state();
-    let reference = match &args.golden {
-        Some(path) => golden_reference(path, &scene)?,
+    let golden = args.golden.load(scene.image.width, scene.image.height)?;
+    let reference = match &golden {
+        Some(_) => Reference::empty(),
         None => Reference::new(&scene, &volume, measure_args.pixels),
     };
     let mut rows = Vec::new();
@@ -522,11 +679,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let mut renderer = Renderer::new(&ctx, &volume)?;
         let bar = super::progress::Bar::counting("sweep", configs.len());
         for (i, s) in configs.iter().enumerate() {
-            let m = measure(&mut renderer, s, measure_args.frames, &reference)?;
+            let (m, error) = measure_row(
+                &mut renderer,
+                s,
+                measure_args.frames,
+                &reference,
+                golden.as_ref(),
+            )?;
             bar.inc();
             let r = &s.render;
             bar.note(&format!(
-                "miga: [{}/{}] {:<6} steps {:>4} shadow {:>3} res {:>4} {:>9.2} ms RMSE {:.5}",
+                "miga: [{}/{}] {:<6} steps {:>4} shadow {:>3} res {:>4} {:>9.2} ms {}",
                 i + 1,
                 configs.len(),
                 label(s, args.scattering),
@@ -534,7 +697,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 r.shadow_steps,
                 r.light_res,
                 m.total_gpu_ms,
-                m.rmse
+                error.map_or(format!("RMSE {:.5}", m.rmse), |e| e.line())
             ));
             if args.scattering {
                 bar.note(&format!(
@@ -551,6 +714,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 measured: m,
                 frontier: false,
                 scatter: args.scattering.then(|| scatter_grid(s)),
+                golden: error,
             });
         }
         bar.finish();
@@ -560,7 +724,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if debug.errors() > 0 {
         return Err(miga::Error::Validation(debug.errors()).into());
     }
-    rows.sort_by(|a, b| a.measured.total_gpu_ms.total_cmp(&b.measured.total_gpu_ms));
+    rows.sort_by(|a, b| a.time().total_cmp(&b.time()));
     mark_frontier(&mut rows);
     eprint!("{}", table(&rows));
     if let Some(path) = &args.csv {
@@ -570,17 +734,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(path) = &args.plot {
         let points: Vec<PlotPoint> = rows
             .iter()
-            .map(|r| {
-                (
-                    r.method,
-                    r.measured.total_gpu_ms,
-                    r.measured.rmse,
-                    r.frontier,
-                )
-            })
+            .map(|r| (r.method, r.time(), r.error(), r.frontier))
             .collect();
-        let size = (scene.image.width, scene.image.height);
-        plot::write(&figure(&points, Some(size)), path)?;
+        let (w, h) = (scene.image.width, scene.image.height);
+        let (size, against) = match &golden {
+            Some(g) => (
+                format!("{w}×{h}, {0}×{0} supersampled", g.supersample),
+                Against::Golden,
+            ),
+            None => (format!("{w}×{h}"), Against::Reference),
+        };
+        plot::write(&figure(&points, Some(size), against), path)?;
         eprintln!("miga: wrote {}", path.display());
     }
     if args.json {
@@ -592,6 +756,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "frames": measure_args.frames,
             "reference_pixels": reference.pixels.len(),
             "reference_seconds": reference.seconds,
+            "golden": golden.as_ref().map(|g| json!({"path": g.path, "supersample": g.supersample})),
             "configs": rows,
         });
         println!("{value}");
@@ -629,5 +794,128 @@ mod tests {
         assert!(sky
             .iter()
             .any(|(l, g)| l == "transfer" && g.contains("occlusion 64³ / 32 march")));
+    }
+
+    /// A row of `ms` (a scattering row's passes take `ms` of a frame 1000 ms longer).
+    fn row(method: &'static str, ms: f64, rmse: f64, golden: Option<(f64, f64)>) -> Row {
+        let scattering = golden.is_some();
+        let total = if scattering { ms + 1000.0 } else { ms };
+        Row {
+            method,
+            steps: 100,
+            shadow_steps: 64,
+            light_res: 64,
+            light_format: LightFormat::R16f,
+            measured: Measured {
+                passes: Vec::new(),
+                total_gpu_ms: total,
+                light_ms: 0.0,
+                march_ms: total - if scattering { ms } else { 0.0 },
+                scatter_ms: if scattering { ms } else { 0.0 },
+                rmse,
+                max_err: rmse,
+            },
+            frontier: false,
+            scatter: scattering.then(|| "20/24/8 hop 2".to_string()),
+            golden: golden.map(|(bias, ratio)| GoldenError {
+                bias,
+                rmse,
+                noise_rmse: rmse / ratio,
+                rmse_over_noise: ratio,
+                ..GoldenError::default()
+            }),
+        }
+    }
+
+    /// Against a golden the frontier, the table, the CSV and the plot all use the RMSE over
+    /// the golden's noise, and under `--scattering` the passes' time; `--replot` reads both
+    /// back from the CSV (the occlusion's labels, which hold a comma, quoted) and draws the
+    /// 2× bound across the measured times, with every label as its own series.
+    #[test]
+    fn a_golden_sweep_ranks_and_plots_by_rmse_over_noise() {
+        // Noise RMSE differs per row only here, so RMSE and its ratio rank differently:
+        // by RMSE the slow row would not be on the frontier, by the ratio it is.
+        let mut rows = vec![
+            row("transfer", 10.0, 0.010, Some((0.01, 3.0))),
+            row(
+                "ordinates, occlusion swept",
+                20.0,
+                0.020,
+                Some((-0.02, 1.5)),
+            ),
+        ];
+        mark_frontier(&mut rows);
+        assert!(rows[0].frontier && rows[1].frontier, "{rows:?}");
+        let t = table(&rows);
+        assert!(
+            t.contains("×noise") && t.contains("-2.00%") && t.contains("1.50"),
+            "{t}"
+        );
+        assert!(t.contains("scatter ms") && t.contains("1020.00"), "{t}");
+        assert!(csv(&rows).contains("\"ordinates, occlusion swept\""));
+        let dir = std::env::temp_dir().join(format!("miga-sweep-csv-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("golden.csv");
+        std::fs::write(&path, csv(&rows)).unwrap();
+        let (points, against) = read_csv(&path).unwrap();
+        assert_eq!(against, Against::Golden);
+        let errors: Vec<f64> = points.iter().map(|p| p.2).collect();
+        assert_eq!(errors, [3.0, 1.5]);
+        let points: Vec<PlotPoint> = points
+            .iter()
+            .map(|r| (r.0.as_str(), r.1, r.2, r.3))
+            .collect();
+        let f = figure(&points, None, against);
+        let panel = &f.panels[0];
+        assert!(panel.y_label.contains("noise"), "{}", panel.y_label);
+        assert!(
+            panel.title.contains("multiple-scattering"),
+            "{}",
+            panel.title
+        );
+        assert!(panel.x_label.contains("passes"), "{}", panel.x_label);
+        let bound = panel
+            .series
+            .iter()
+            .find(|s| s.mark == plot::Mark::Line)
+            .expect("the bound's line");
+        assert_eq!(bound.points, [(10.0, GOLDEN_BOUND), (20.0, GOLDEN_BOUND)]);
+        assert!(panel
+            .series
+            .iter()
+            .any(|s| s.name == "ordinates, occlusion swept" && s.points == [(20.0, 1.5)]));
+        // Without a golden the CSV's ratio cells are empty: the RMSE, and no bound.
+        let plain = [
+            row("shear", 5.0, 0.004, None),
+            row("march", 8.0, 0.003, None),
+        ];
+        std::fs::write(&path, csv(&plain)).unwrap();
+        let (points, against) = read_csv(&path).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert_eq!(against, Against::Reference);
+        assert_eq!(
+            points.iter().map(|p| p.2).collect::<Vec<_>>(),
+            [0.004, 0.003]
+        );
+        let points: Vec<PlotPoint> = points
+            .iter()
+            .map(|r| (r.0.as_str(), r.1, r.2, r.3))
+            .collect();
+        let f = figure(&points, None, against);
+        assert!(f.panels[0]
+            .series
+            .iter()
+            .all(|s| s.mark != plot::Mark::Line));
+        assert!(f.panels[0].y_label.contains("CPU reference"));
+        assert!(f.panels[0].x_label.contains("per frame"));
+        assert_eq!(
+            f.panels[0]
+                .series
+                .iter()
+                .find(|s| s.name == "shear")
+                .unwrap()
+                .points,
+            [(5.0, 0.004)]
+        );
     }
 }

@@ -172,6 +172,7 @@ impl Axes<'_> {
             .position(match p.legend {
                 Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
                 Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
+                Corner::UpperRight => SeriesLabelPosition::UpperRight,
             })
             .label_font((FONT, 14))
             .background_style(WHITE.mix(0.85))

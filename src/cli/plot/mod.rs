@@ -41,6 +41,7 @@ pub struct Series {
 pub enum Corner {
     UpperLeft,
     LowerLeft,
+    UpperRight,
 }
 
 /// One chart: its axes (labels with units) and series.

@@ -103,11 +103,11 @@ pub fn run(
     golden: Option<&Golden>,
 ) -> miga::Result<serde_json::Value> {
     let mut runs = Vec::new();
-    for mut s in configurations(scene) {
-        if let Some(g) = golden {
-            s.image.width *= g.supersample;
-            s.image.height *= g.supersample;
-        }
+    for s in configurations(scene) {
+        let s = match golden {
+            Some(g) => g.supersampled(&s),
+            None => s,
+        };
         let (mut measured, frame) = measure_with_frame(renderer, &s, frames, reference)?;
         let golden = golden.zip(frame.as_ref()).map(|(g, f)| g.compare(&f.rgba));
         if let Some(e) = &golden {
