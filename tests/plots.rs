@@ -163,6 +163,19 @@ fn piped_json_runs_get_one_object_on_stdout_and_no_bar() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// A sweep plot's marks in SVG `doc`: a dot per row and per legend entry of its `series`
+/// methods, a ring per frontier row and one in the legend.
+fn assert_sweep_marks(doc: &str, rows: usize, series: usize, frontier: usize) {
+    let circles = |r: &str| {
+        doc.split("<circle")
+            .skip(1)
+            .filter(|c| c.contains(r))
+            .count()
+    };
+    assert_eq!(circles("r=\"4\""), rows + series);
+    assert_eq!((circles("r=\"8\""), circles("r=\"7\"")), (frontier, 1));
+}
+
 /// The committed frontier of the scattering passes against a Mitsuba golden
 /// (docs/sweep-scattering-sky_multi.csv, `sweep --scattering --golden`) replots with its
 /// own axes: the passes' time against RMSE over the golden's noise, the 2× bound in the
@@ -206,14 +219,7 @@ fn sweep_replots_a_scattering_frontier_against_a_golden() {
     );
     let frontier = rows.iter().filter(|r| r.1[9] == "true").count();
     let doc = std::fs::read_to_string(&svg).unwrap();
-    let circles = |r: &str| {
-        doc.split("<circle")
-            .skip(1)
-            .filter(|c| c.contains(r))
-            .count()
-    };
-    assert_eq!(circles("r=\"4\""), rows.len() + methods.len());
-    assert_eq!((circles("r=\"8\""), circles("r=\"7\"")), (frontier, 1));
+    assert_sweep_marks(&doc, rows.len(), methods.len(), frontier);
     let t = texts(&doc);
     for label in methods.iter().copied().chain([
         "frontier",
@@ -244,15 +250,7 @@ fn sweep_replots_a_committed_table_without_measuring() {
     methods.dedup();
     let frontier = rows.iter().filter(|r| r[10] == "true").count();
     let doc = std::fs::read_to_string(&svg).unwrap();
-    let circles = |r: &str| {
-        doc.split("<circle")
-            .skip(1)
-            .filter(|c| c.contains(r))
-            .count()
-    };
-    // A dot per row and per legend entry; a ring per frontier row and one in the legend.
-    assert_eq!(circles("r=\"4\""), rows.len() + methods.len());
-    assert_eq!((circles("r=\"8\""), circles("r=\"7\"")), (frontier, 1));
+    assert_sweep_marks(&doc, rows.len(), methods.len(), frontier);
     let t = texts(&doc);
     for label in methods
         .iter()
