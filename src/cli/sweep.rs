@@ -109,6 +109,15 @@ fn scatter_configurations(base: &Scene) -> Vec<Scene> {
             (c.render.occlusion_res, c.render.occlusion_dirs) = (res, dirs);
             out.push(c);
         }
+        // And both at once: docs/light-methods.md's accurate configuration, the ordinates
+        // on 32³ / 32 / 12 orders / hop 4 under the swept 96³ / 32 occlusion.
+        let mut c = s.clone();
+        c.render.scatter_method = Ordinates;
+        (c.render.scatter_res, c.render.scatter_dirs) = (32, 32);
+        (c.render.scatter_orders, c.render.scatter_hop) = (12, 4);
+        c.render.occlusion_method = Sweep;
+        (c.render.occlusion_res, c.render.occlusion_dirs) = (96, 32);
+        out.push(c);
     }
     out.into_iter().filter(|c| c.validate().is_ok()).collect()
 }
@@ -785,7 +794,7 @@ mod tests {
         assert!(no_sky.iter().all(|(l, _)| !l.contains("occlusion")));
         s.sky.radiance = [0.3; 3];
         let sky = rows(&s);
-        assert_eq!(sky.len(), no_sky.len() + 4, "{sky:?}");
+        assert_eq!(sky.len(), no_sky.len() + 5, "{sky:?}");
         let distinct: std::collections::BTreeSet<_> = sky.iter().collect();
         assert_eq!(distinct.len(), sky.len(), "{sky:?}");
         assert!(sky.iter().any(
@@ -794,6 +803,8 @@ mod tests {
         assert!(sky
             .iter()
             .any(|(l, g)| l == "transfer" && g.contains("occlusion 64³ / 32 march")));
+        assert!(sky.iter().any(|(l, g)| l == "ordinates, occlusion swept"
+            && g == "32/32/12 hop 4, occlusion 96³ / 32 sweep"));
     }
 
     /// A row of `ms` (a scattering row's passes take `ms` of a frame 1000 ms longer).
