@@ -169,9 +169,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             bar.inc();
             let error = match (&golden, &frame) {
                 (Some(g), Some(f)) => {
-                    let e = g.compare(&f.rgba);
-                    // The golden is this run's reference: its RMSE and maximum error.
-                    (m.rmse, m.max_err) = (e.rmse, e.max_err);
+                    let e = g.judge(&mut m, &f.rgba);
                     errors.push((label.clone(), e));
                     e.line()
                 }

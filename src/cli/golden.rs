@@ -6,6 +6,9 @@
 //! docs/mitsuba.md: relative mean bias and its noise, RMSE, the noise RMSE and their ratio
 //! (1 when the difference is the golden's own noise).
 
+use super::measure::{measure_with_frame, Measured, Reference};
+use miga::gpu::renderer::Renderer;
+use miga::model::scene::Scene;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -132,11 +135,20 @@ impl GoldenArgs {
 impl Golden {
     /// `scene` at the golden's supersampling: `supersample` times its image size per axis,
     /// so that the golden's pixels box-filter the frame.
-    pub fn supersampled(&self, scene: &miga::model::scene::Scene) -> miga::model::scene::Scene {
+    pub fn supersampled(&self, scene: &Scene) -> Scene {
         let mut s = scene.clone();
         s.image.width *= self.supersample;
         s.image.height *= self.supersample;
         s
+    }
+
+    /// Compares the frame measurement `m` rendered (`rgba`, at [`Golden::supersampled`]'s
+    /// size) with the golden, which is then the measurement's reference: its RMSE and
+    /// maximum error replace `m`'s.
+    pub fn judge(&self, m: &mut Measured, rgba: &[f32]) -> GoldenError {
+        let e = self.compare(rgba);
+        (m.rmse, m.max_err) = (e.rmse, e.max_err);
+        e
     }
 
     /// Compares `rgba` (linear RGBA of `supersample` times the golden's size per axis)
@@ -145,6 +157,24 @@ impl Golden {
         let rgb = box_filter(rgba, self.width, self.height, self.supersample);
         compare(&rgb, &self.mean, &self.stderr)
     }
+}
+
+/// Measures `scene` as [`measure_with_frame`] does, against `golden` where given (rendered
+/// at its supersampling and judged by it), else against the CPU `reference`.
+pub fn measure(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    frames: u32,
+    reference: &Reference,
+    golden: Option<&Golden>,
+) -> miga::Result<(Measured, Option<GoldenError>)> {
+    let Some(g) = golden else {
+        let (m, _) = measure_with_frame(renderer, scene, frames, reference)?;
+        return Ok((m, None));
+    };
+    let (mut m, frame) = measure_with_frame(renderer, &g.supersampled(scene), frames, reference)?;
+    let error = frame.map(|f| g.judge(&mut m, &f.rgba));
+    Ok((m, error))
 }
 
 /// RGBA of a (width·ss)×(height·ss) image averaged over blocks of ss² pixels: RGB at

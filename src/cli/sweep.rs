@@ -3,8 +3,8 @@
 //! reference, in a table sorted by time with the Pareto frontier marked.
 
 use super::common::{load_volume, open_context, SceneArgs};
-use super::golden::{Golden, GoldenArgs, GoldenError};
-use super::measure::{measure_with_frame, method_label, MeasureArgs, Measured, Reference};
+use super::golden::{self, GoldenArgs, GoldenError};
+use super::measure::{method_label, MeasureArgs, Measured, Reference};
 use super::plot;
 use miga::gpu::renderer::Renderer;
 use miga::model::scene::{LightFormat, LightMethod, ScatterMethod, Scene, ShadowMode};
@@ -626,28 +626,6 @@ fn replot(csv: &Path, path: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Measures one configuration: against the CPU reference, or rendered at the golden's
-/// supersampling and compared with it (the golden's RMSE and maximum error then stand in
-/// the measurement's).
-fn measure_row(
-    renderer: &mut Renderer,
-    scene: &Scene,
-    frames: u32,
-    reference: &Reference,
-    golden: Option<&Golden>,
-) -> miga::Result<(Measured, Option<GoldenError>)> {
-    let Some(g) = golden else {
-        let (m, _) = measure_with_frame(renderer, scene, frames, reference)?;
-        return Ok((m, None));
-    };
-    let (mut m, frame) = measure_with_frame(renderer, &g.supersampled(scene), frames, reference)?;
-    let error = frame.map(|f| g.compare(&f.rgba));
-    if let Some(e) = &error {
-        (m.rmse, m.max_err) = (e.rmse, e.max_err);
-    }
-    Ok((m, error))
-}
-
 /// Runs `miga sweep`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     if let (Some(csv), Some(path)) = (&args.replot, &args.plot) {
@@ -688,7 +666,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let mut renderer = Renderer::new(&ctx, &volume)?;
         let bar = super::progress::Bar::counting("sweep", configs.len());
         for (i, s) in configs.iter().enumerate() {
-            let (m, error) = measure_row(
+            let (m, error) = golden::measure(
                 &mut renderer,
                 s,
                 measure_args.frames,

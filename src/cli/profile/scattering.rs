@@ -4,8 +4,8 @@
 //! times the propagated orders for the scatter pass), each run's share of its frame, and,
 //! with `--golden`, each run's error against the golden.
 
-use super::super::golden::{Golden, GoldenError};
-use super::super::measure::{measure_with_frame, Measured, Reference};
+use super::super::golden::{self, Golden, GoldenError};
+use super::super::measure::{Measured, Reference};
 use super::fit;
 use miga::gpu::renderer::Renderer;
 use miga::model::scene::{ScatterMethod, Scattering, Scene};
@@ -104,15 +104,7 @@ pub fn run(
 ) -> miga::Result<serde_json::Value> {
     let mut runs = Vec::new();
     for s in configurations(scene) {
-        let s = match golden {
-            Some(g) => g.supersampled(&s),
-            None => s,
-        };
-        let (mut measured, frame) = measure_with_frame(renderer, &s, frames, reference)?;
-        let golden = golden.zip(frame.as_ref()).map(|(g, f)| g.compare(&f.rgba));
-        if let Some(e) = &golden {
-            (measured.rmse, measured.max_err) = (e.rmse, e.max_err);
-        }
+        let (measured, golden) = golden::measure(renderer, &s, frames, reference, golden)?;
         let pass = |name: &str| {
             measured
                 .passes
